@@ -1,0 +1,33 @@
+# Every dependency comes from a Debian package; a missing one stops the
+# configure step with the package that provides it.
+function(agvsim_require found_var what package)
+  if(NOT ${found_var})
+    message(FATAL_ERROR
+      "agvsim needs ${what}. Install it with: apt-get install ${package} "
+      "(or run: bash .ci/install-deps)")
+  endif()
+endfunction()
+
+find_package(Boost 1.74 QUIET COMPONENTS graph)
+agvsim_require(Boost_FOUND "Boost.Graph" libboost-graph-dev)
+
+find_package(Eigen3 3.4 QUIET NO_MODULE)
+agvsim_require(Eigen3_FOUND "Eigen 3.4" libeigen3-dev)
+
+find_package(SQLite3 QUIET)
+agvsim_require(SQLite3_FOUND "SQLite 3" libsqlite3-dev)
+
+find_package(fmt 9 QUIET)
+agvsim_require(fmt_FOUND "fmt" libfmt-dev)
+
+find_package(CLI11 2 QUIET)
+agvsim_require(CLI11_FOUND "CLI11" libcli11-dev)
+
+if(AGVSIM_BUILD_TESTS)
+  find_package(GTest QUIET)
+  agvsim_require(GTest_FOUND "GoogleTest" libgtest-dev)
+endif()
+if(AGVSIM_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  agvsim_require(benchmark_FOUND "Google Benchmark" libbenchmark-dev)
+endif()

@@ -1,0 +1,30 @@
+# Warnings and optimisation flags as INTERFACE targets: every agvsim target
+# links agvsim::warnings, so no target sets flags of its own.
+add_library(agvsim_warnings INTERFACE)
+add_library(agvsim::warnings ALIAS agvsim_warnings)
+target_compile_options(agvsim_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference
+  -Wimplicit-fallthrough)
+
+add_library(agvsim_options INTERFACE)
+add_library(agvsim::options ALIAS agvsim_options)
+target_compile_options(agvsim_options INTERFACE
+  $<$<CONFIG:Release>:-O3>)
+if(AGVSIM_NATIVE)
+  target_compile_options(agvsim_options INTERFACE -march=native)
+endif()
+
+# Creates library agvsim::<name> from <folder>/src/*.cpp with public headers
+# under <folder>/include/agvsim/<name>/.
+function(agvsim_library name)
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+  add_library(agvsim_${name} ${sources})
+  add_library(agvsim::${name} ALIAS agvsim_${name})
+  target_include_directories(agvsim_${name} PUBLIC
+    "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  target_link_libraries(agvsim_${name}
+    PUBLIC ${ARG_DEPS}
+    PRIVATE agvsim::warnings agvsim::options ${ARG_PRIVATE_DEPS})
+endfunction()
