@@ -1,0 +1,1 @@
+agvsim_library(core DEPS agvsim::graph fmt::fmt)

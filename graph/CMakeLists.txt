@@ -1,0 +1,1 @@
+agvsim_library(graph DEPS Boost::graph)

@@ -1,0 +1,141 @@
+// The warehouse as a graph: nodes (racks, halts, parks, doors, ...) joined by
+// aisles. Boost.Graph holds the topology; this header is the small interface
+// the rest of agvsim uses, so the graph library stays an implementation detail.
+//
+// An aisle is one physical edge. A two-way aisle becomes two directed arcs that
+// share the aisle's index, so the safety layer can lock the aisle as a whole
+// (no head-on passing on a one-lane aisle) while routing follows arcs.
+#pragma once
+
+#include <boost/graph/adjacency_list.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+namespace agvsim {
+
+enum class NodeKind : std::uint8_t { waypoint, rack, halt, park, door, charger, repair };
+inline constexpr int kNodeKindCount = 7;
+
+std::string_view to_string(NodeKind kind);
+std::optional<NodeKind> parse_node_kind(std::string_view text);
+
+enum class AisleDirection : std::uint8_t { both, forward };
+std::string_view to_string(AisleDirection direction);
+std::optional<AisleDirection> parse_aisle_direction(std::string_view text);
+
+struct Point {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  friend bool operator==(const Point&, const Point&) = default;
+};
+
+double distance_m(Point a, Point b);
+
+using NodeIndex = std::uint32_t;
+using AisleIndex = std::uint32_t;
+inline constexpr NodeIndex kNoNode = std::numeric_limits<NodeIndex>::max();
+inline constexpr AisleIndex kNoAisle = std::numeric_limits<AisleIndex>::max();
+inline constexpr double kNoSpeedLimit = std::numeric_limits<double>::infinity();
+
+struct Node {
+  std::string id;
+  NodeKind kind = NodeKind::waypoint;
+  Point position;
+  std::vector<std::string> aliases;
+};
+
+struct Aisle {
+  NodeIndex from = kNoNode;
+  NodeIndex to = kNoNode;
+  double length_m = 0.0;
+  AisleDirection direction = AisleDirection::both;
+  double max_speed_mps = kNoSpeedLimit;
+  int lanes = 1;  // 1 = narrow: AGVs may not pass each other on it
+};
+
+// A rectangle AGVs may not enter (rack, office, wall), lower-left corner + size.
+struct Obstacle {
+  std::string id;
+  std::string kind;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double width_m = 0.0;
+  double height_m = 0.0;
+};
+
+struct Outline {
+  double width_m = 0.0;
+  double height_m = 0.0;
+};
+
+// Bundled properties of the Boost graph.
+struct ArcProps {
+  AisleIndex aisle = kNoAisle;
+  double length_m = 0.0;
+  double max_speed_mps = kNoSpeedLimit;
+};
+using LayoutGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS,
+                                          boost::no_property, ArcProps>;
+
+// One directed way out of a node.
+struct Arc {
+  NodeIndex to = kNoNode;
+  AisleIndex aisle = kNoAisle;
+  double length_m = 0.0;
+  double max_speed_mps = kNoSpeedLimit;
+};
+
+class Layout {
+ public:
+  // Throws std::invalid_argument on a duplicate id or an alias equal to a node id.
+  NodeIndex add_node(Node node);
+  // Throws std::invalid_argument for unknown endpoints or a self-loop; the
+  // geometric checks belong to the importer (see geometry.hpp).
+  AisleIndex add_aisle(Aisle aisle);
+  void add_obstacle(Obstacle obstacle);
+  void set_outline(Outline outline);
+
+  std::size_t node_count() const { return nodes_.size(); }
+  std::size_t aisle_count() const { return aisles_.size(); }
+  const Node& node(NodeIndex n) const { return nodes_.at(n); }
+  const Aisle& aisle(AisleIndex a) const { return aisles_.at(a); }
+  const std::vector<Node>& nodes() const { return nodes_; }
+  const std::vector<Aisle>& aisles() const { return aisles_; }
+  const std::vector<Obstacle>& obstacles() const { return obstacles_; }
+
+  // The explicit outline, or the bounding box of nodes and obstacles from the origin.
+  Outline outline() const;
+  bool has_explicit_outline() const { return outline_.has_value(); }
+
+  std::optional<NodeIndex> find(std::string_view id) const;
+  // A node id names one node; an alias may name several ("Door" = every door bay).
+  // Empty when nothing matches.
+  std::vector<NodeIndex> resolve(std::string_view id_or_alias) const;
+
+  std::vector<NodeIndex> nodes_of_kind(NodeKind kind) const;
+  // Directed ways out of / into a node (a forward aisle gives one arc only).
+  std::vector<Arc> arcs_from(NodeIndex n) const;
+  std::vector<Arc> arcs_into(NodeIndex n) const;
+  // The aisle joining a and b that may be driven a -> b, if any.
+  std::optional<Arc> arc_between(NodeIndex a, NodeIndex b) const;
+
+  const LayoutGraph& graph() const { return graph_; }
+
+ private:
+  std::vector<Node> nodes_;
+  std::vector<Aisle> aisles_;
+  std::vector<Obstacle> obstacles_;
+  std::optional<Outline> outline_;
+  std::unordered_map<std::string, NodeIndex> by_id_;
+  std::unordered_map<std::string, std::vector<NodeIndex>> by_alias_;
+  LayoutGraph graph_;
+};
+
+}  // namespace agvsim

@@ -1,0 +1,133 @@
+#include "agvsim/graph/layout.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+namespace agvsim {
+namespace {
+constexpr std::array<std::string_view, kNodeKindCount> kKindNames = {
+    "waypoint", "rack", "halt", "park", "door", "charger", "repair"};
+}
+
+std::string_view to_string(NodeKind kind) { return kKindNames.at(static_cast<std::size_t>(kind)); }
+
+std::optional<NodeKind> parse_node_kind(std::string_view text) {
+  for (std::size_t i = 0; i < kKindNames.size(); ++i) {
+    if (kKindNames[i] == text) return static_cast<NodeKind>(i);
+  }
+  return std::nullopt;
+}
+
+std::string_view to_string(AisleDirection direction) {
+  return direction == AisleDirection::both ? "both" : "forward";
+}
+
+std::optional<AisleDirection> parse_aisle_direction(std::string_view text) {
+  if (text == "both") return AisleDirection::both;
+  if (text == "forward") return AisleDirection::forward;
+  return std::nullopt;
+}
+
+double distance_m(Point a, Point b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
+
+NodeIndex Layout::add_node(Node node) {
+  if (by_id_.contains(node.id) || by_alias_.contains(node.id)) {
+    throw std::invalid_argument("duplicate node id '" + node.id + "'");
+  }
+  for (const auto& alias : node.aliases) {
+    if (by_id_.contains(alias)) {
+      throw std::invalid_argument("alias '" + alias + "' is already a node id");
+    }
+  }
+  const auto index = static_cast<NodeIndex>(nodes_.size());
+  by_id_.emplace(node.id, index);
+  for (const auto& alias : node.aliases) by_alias_[alias].push_back(index);
+  nodes_.push_back(std::move(node));
+  const auto vertex = boost::add_vertex(graph_);
+  static_cast<void>(vertex);  // vecS: the vertex descriptor equals the node index
+  return index;
+}
+
+AisleIndex Layout::add_aisle(Aisle aisle) {
+  if (aisle.from >= nodes_.size() || aisle.to >= nodes_.size()) {
+    throw std::invalid_argument("aisle endpoint is not a node");
+  }
+  if (aisle.from == aisle.to) throw std::invalid_argument("aisle is a self-loop");
+  const auto index = static_cast<AisleIndex>(aisles_.size());
+  const ArcProps props{index, aisle.length_m, aisle.max_speed_mps};
+  boost::add_edge(aisle.from, aisle.to, props, graph_);
+  if (aisle.direction == AisleDirection::both) boost::add_edge(aisle.to, aisle.from, props, graph_);
+  aisles_.push_back(aisle);
+  return index;
+}
+
+void Layout::add_obstacle(Obstacle obstacle) { obstacles_.push_back(std::move(obstacle)); }
+
+void Layout::set_outline(Outline outline) { outline_ = outline; }
+
+Outline Layout::outline() const {
+  if (outline_) return *outline_;
+  Outline box;
+  for (const auto& n : nodes_) {
+    box.width_m = std::max(box.width_m, n.position.x_m);
+    box.height_m = std::max(box.height_m, n.position.y_m);
+  }
+  for (const auto& o : obstacles_) {
+    box.width_m = std::max(box.width_m, o.x_m + o.width_m);
+    box.height_m = std::max(box.height_m, o.y_m + o.height_m);
+  }
+  return box;
+}
+
+std::optional<NodeIndex> Layout::find(std::string_view id) const {
+  const auto it = by_id_.find(std::string(id));
+  if (it == by_id_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::vector<NodeIndex> Layout::resolve(std::string_view id_or_alias) const {
+  if (auto n = find(id_or_alias)) return {*n};
+  const auto it = by_alias_.find(std::string(id_or_alias));
+  if (it == by_alias_.end()) return {};
+  return it->second;
+}
+
+std::vector<NodeIndex> Layout::nodes_of_kind(NodeKind kind) const {
+  std::vector<NodeIndex> out;
+  for (NodeIndex i = 0; i < nodes_.size(); ++i) {
+    if (nodes_[i].kind == kind) out.push_back(i);
+  }
+  return out;
+}
+
+std::vector<Arc> Layout::arcs_from(NodeIndex n) const {
+  std::vector<Arc> out;
+  for (auto [it, end] = boost::out_edges(n, graph_); it != end; ++it) {
+    const auto& p = graph_[*it];
+    out.push_back({static_cast<NodeIndex>(boost::target(*it, graph_)), p.aisle, p.length_m,
+                   p.max_speed_mps});
+  }
+  return out;
+}
+
+std::vector<Arc> Layout::arcs_into(NodeIndex n) const {
+  std::vector<Arc> out;
+  for (auto [it, end] = boost::in_edges(n, graph_); it != end; ++it) {
+    const auto& p = graph_[*it];
+    out.push_back({static_cast<NodeIndex>(boost::source(*it, graph_)), p.aisle, p.length_m,
+                   p.max_speed_mps});
+  }
+  return out;
+}
+
+std::optional<Arc> Layout::arc_between(NodeIndex a, NodeIndex b) const {
+  std::optional<Arc> best;
+  for (const auto& arc : arcs_from(a)) {
+    if (arc.to == b && (!best || arc.length_m < best->length_m)) best = arc;
+  }
+  return best;
+}
+
+}  // namespace agvsim

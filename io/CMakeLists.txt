@@ -1,0 +1,1 @@
+agvsim_library(io DEPS agvsim::core SQLite::SQLite3 fmt::fmt)

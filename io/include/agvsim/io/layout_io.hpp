@@ -1,0 +1,26 @@
+// Layout folders (nodes.csv, edges.csv, optional obstacles.csv and layout.csv)
+// and MovingAI grid maps. See docs/formats.md for the columns.
+#pragma once
+
+#include "agvsim/graph/layout.hpp"
+
+#include <string>
+
+namespace agvsim {
+
+struct LayoutLimits {
+  std::size_t max_nodes = 2'000'000;
+  std::size_t max_aisles = 8'000'000;
+};
+
+// Reads a layout folder and validates it; throws InputError with every problem found.
+Layout load_layout_folder(const std::string& folder, const LayoutLimits& limits = {});
+// Reads a MovingAI octile .map as a 4-connected grid of waypoints 1 m apart.
+Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits = {});
+// A folder or a .map file, decided by the path.
+Layout load_layout(const std::string& path, const LayoutLimits& limits = {});
+
+// Writes a layout folder (used by the paper-layout generator and round-trip tests).
+void write_layout_folder(const Layout& layout, const std::string& folder);
+
+}  // namespace agvsim

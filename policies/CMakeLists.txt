@@ -1,0 +1,1 @@
+agvsim_library(policies DEPS agvsim::core fmt::fmt)

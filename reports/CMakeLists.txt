@@ -1,0 +1,1 @@
+agvsim_library(reports DEPS agvsim::core fmt::fmt)
