@@ -1,1 +1,1 @@
-agvsim_library(policies DEPS agvsim::core fmt::fmt)
+agvsim_library(policies DEPS agvsim::core Eigen3::Eigen fmt::fmt)

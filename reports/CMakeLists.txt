@@ -1,1 +1,1 @@
-agvsim_library(reports DEPS agvsim::core fmt::fmt)
+agvsim_library(reports DEPS agvsim::io agvsim::core fmt::fmt)

@@ -1,0 +1,1 @@
+# data/ holds shipped layouts; generators that write them are built here.

@@ -1,0 +1,16 @@
+# One test program per tests/*_test.cpp, linked against every library; each
+# GoogleTest case becomes its own ctest entry.
+include(GoogleTest)
+file(GLOB test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+foreach(source IN LISTS test_sources)
+  get_filename_component(name "${source}" NAME_WE)
+  add_executable(${name} "${source}")
+  target_link_libraries(${name} PRIVATE agvsim::reports agvsim::policies agvsim::io agvsim::core
+                        agvsim::graph GTest::gtest_main agvsim::warnings)
+  target_compile_definitions(${name} PRIVATE
+    AGVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    AGVSIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    AGVSIM_CLI_PATH="$<TARGET_FILE:agvsim>")
+  add_dependencies(${name} agvsim)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
