@@ -1,0 +1,100 @@
+// The one interface every routing policy implements (classical planners and
+// learners alike). The engine asks for a decision whenever an AGV stands at a
+// node with somewhere to go; learners also observe each finished transition.
+#pragma once
+
+#include "agvsim/core/energy_model.hpp"
+#include "agvsim/core/motion.hpp"
+#include "agvsim/core/records.hpp"
+#include "agvsim/graph/layout.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+namespace agvsim {
+
+enum class AgvActivity : std::uint8_t { idle, moving, waiting, halted, servicing };
+
+struct AgvSnapshot {
+  NodeIndex node = kNoNode;     // where it stands, or the node it left while moving
+  NodeIndex to_node = kNoNode;  // while moving: the node it drives to
+  double heading_rad = 0.0;
+  AgvActivity activity = AgvActivity::idle;
+  TaskPhase phase = TaskPhase::idle;
+  NodeIndex goal = kNoNode;
+};
+
+// Read-only facts about the world at decision time.
+class WorldView {
+ public:
+  virtual ~WorldView() = default;
+  virtual const Layout& layout() const = 0;
+  virtual const MotionConfig& motion() const = 0;
+  virtual const EnergyModel& energy() const = 0;
+  virtual double now_s() const = 0;
+  virtual std::size_t agv_count() const = 0;
+  virtual AgvSnapshot agv(std::size_t index) const = 0;
+  // The AGV holding a node (standing, arriving or still clearing it), if any.
+  virtual std::optional<std::size_t> node_holder(NodeIndex node) const = 0;
+  // Would the safety layer grant agv the move from its node to `to` right now?
+  virtual bool can_move(std::size_t agv, NodeIndex to) const = 0;
+};
+
+struct DecisionContext {
+  std::size_t agv = 0;
+  NodeIndex node = kNoNode;
+  double heading_rad = 0.0;
+  TaskPhase phase = TaskPhase::idle;
+  NodeIndex goal = kNoNode;
+  double payload_kg = 0.0;
+  // The move the safety layer just refused, so a planner may choose another
+  // way; kNoNode on an ordinary decision.
+  NodeIndex refused_to = kNoNode;
+  const WorldView* world = nullptr;  // non-owning; valid during the call
+};
+
+struct Decision {
+  Action action = Action::halt;
+  // Planners name the next node; the action then follows from the geometry.
+  NodeIndex next = kNoNode;
+  // With halt: stay until this time (a reservation plan's departure), instead
+  // of the motion config's halt duration. Ignored when not later than now.
+  std::optional<double> halt_until_s;
+
+  static Decision act(Action a) { return Decision{a, kNoNode, std::nullopt}; }
+  static Decision go_to(NodeIndex n) { return Decision{Action::forward, n, std::nullopt}; }
+  static Decision halt_until(double t_s) { return Decision{Action::halt, kNoNode, t_s}; }
+};
+
+// What one decision led to, reported when the AGV reaches its next decision
+// point (or its goal). Learners turn this into a reward.
+struct Transition {
+  std::size_t agv = 0;
+  NodeIndex from = kNoNode;
+  NodeIndex to = kNoNode;  // where it stands now
+  NodeIndex goal = kNoNode;
+  TaskPhase phase = TaskPhase::idle;
+  Action action = Action::halt;
+  double speed_mps = 0.0;  // signed: negative when driving in reverse
+  double turn_rad = 0.0;
+  double duration_s = 0.0;
+  double energy_j = 0.0;
+  double distance_m = 0.0;
+  bool refused = false;   // the safety layer refused the move (would have hit an AGV)
+  bool invalid = false;   // no edge in that direction (would have hit an obstacle)
+  bool reached_goal = false;
+  bool episode_done = false;
+};
+
+class RoutingPolicy {
+ public:
+  virtual ~RoutingPolicy() = default;
+  virtual std::string_view name() const = 0;
+  virtual void start_run(const WorldView& /*world*/) {}
+  virtual Decision decide(const DecisionContext& context) = 0;
+  virtual void observe(const Transition& /*transition*/) {}
+  virtual void end_run(const WorldView& /*world*/) {}
+};
+
+}  // namespace agvsim

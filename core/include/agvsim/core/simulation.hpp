@@ -1,0 +1,64 @@
+// The discrete-event engine: AGVs carry out tasks on a layout, a routing
+// policy decides each move at a node, the safety layer grants or refuses it,
+// deadlocks are found when they form and handed to a resolver.
+//
+// Dispatch here is the paper's: task i goes to AGV i (or the AGV the task
+// names), AGV i starts at the i-th park spot (by id) and returns there when
+// it has no more work.
+#pragma once
+
+#include "agvsim/core/deadlock.hpp"
+#include "agvsim/core/energy_model.hpp"
+#include "agvsim/core/motion.hpp"
+#include "agvsim/core/policy.hpp"
+#include "agvsim/core/records.hpp"
+#include "agvsim/core/task.hpp"
+#include "agvsim/core/trace.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace agvsim {
+
+struct SimulationConfig {
+  MotionConfig motion;
+  EnergyConfig energy;
+  std::uint64_t seed = 1;               // for policies and resolvers that draw
+  std::size_t agv_count = 0;            // 0: one AGV per task (the paper)
+  double max_sim_time_s = 8 * 3600.0;   // a run stops with status sim_time_limit
+  double max_wall_time_s = 600.0;       // ... or wall_time_limit
+  // Parked AGVs with no more work are switched off: the paper charges energy
+  // until an AGV is back at its park spot, not while it waits for the others.
+  bool charge_parked_after_last_task = false;
+};
+
+class SimulationEngine;
+
+class Simulation {
+ public:
+  // The layout must outlive the simulation; the policy too. Throws
+  // std::invalid_argument when the scenario cannot start (too few park spots,
+  // a task fixed to an AGV beyond the fleet, a task without endpoints).
+  Simulation(const Layout& layout, std::vector<Task> tasks, SimulationConfig config,
+             RoutingPolicy& policy, std::unique_ptr<DeadlockResolver> resolver = nullptr);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  void add_observer(SimulationObserver& observer);
+  // The park spots the AGVs start from and return to (AGV i -> home_nodes()[i]).
+  const std::vector<NodeIndex>& home_nodes() const;
+  // Runs to the end; call once.
+  RunResult run();
+
+ private:
+  std::unique_ptr<SimulationEngine> engine_;
+};
+
+// Park spots in id order, the first `count` of them; throws when there are fewer.
+std::vector<NodeIndex> default_home_nodes(const Layout& layout, std::size_t count);
+// Number of AGVs a task list needs with fixed dispatch.
+std::size_t fleet_size_for(const std::vector<Task>& tasks);
+
+}  // namespace agvsim

@@ -1,0 +1,45 @@
+#include "agvsim/core/simulation.hpp"
+
+#include "simulation_engine.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace agvsim {
+
+Simulation::Simulation(const Layout& layout, std::vector<Task> tasks, SimulationConfig config,
+                       RoutingPolicy& policy, std::unique_ptr<DeadlockResolver> resolver)
+    : engine_(std::make_unique<SimulationEngine>(layout, std::move(tasks), config, policy,
+                                                 std::move(resolver))) {}
+
+Simulation::~Simulation() = default;
+
+void Simulation::add_observer(SimulationObserver& observer) { engine_->add_observer(observer); }
+
+const std::vector<NodeIndex>& Simulation::home_nodes() const { return engine_->homes(); }
+
+RunResult Simulation::run() { return engine_->run(); }
+
+std::vector<NodeIndex> default_home_nodes(const Layout& layout, std::size_t count) {
+  auto parks = layout.nodes_of_kind(NodeKind::park);
+  if (parks.size() < count) {
+    throw std::invalid_argument("the fleet of " + std::to_string(count) + " AGVs needs as many park spots; the layout has " +
+                                std::to_string(parks.size()));
+  }
+  std::sort(parks.begin(), parks.end(), [&](NodeIndex a, NodeIndex b) {
+    return layout.node(a).id < layout.node(b).id;
+  });
+  parks.resize(count);
+  return parks;
+}
+
+std::size_t fleet_size_for(const std::vector<Task>& tasks) {
+  std::size_t n = tasks.size();
+  for (const Task& t : tasks) {
+    if (t.agv) n = std::max(n, *t.agv + 1);
+  }
+  return n;
+}
+
+}  // namespace agvsim
