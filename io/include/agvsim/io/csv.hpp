@@ -32,4 +32,9 @@ std::vector<CsvRow> read_csv_file(const std::string& path, const CsvLimits& limi
 std::optional<double> parse_double(std::string_view text);
 std::optional<long long> parse_integer(std::string_view text);
 
+// The field as a writer must put it so parse_csv reads it back unchanged:
+// quoted (inner quotes doubled) when it holds a comma, quote, line break, or
+// spaces at either end; otherwise as it is.
+std::string csv_quoted(std::string_view field);
+
 }  // namespace agvsim

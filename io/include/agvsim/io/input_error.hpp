@@ -14,19 +14,24 @@ struct Diagnostic {
   std::string message;
 };
 
-std::string format_diagnostic(const Diagnostic& d);  // "file:line: message"
+// "file:line: message"; "file: message" when line is 0; just the message when file is empty.
+std::string format_diagnostic(const Diagnostic& d);
 
 // Thrown at the io boundary; what() lists every diagnostic, one per line.
 class InputError : public std::runtime_error {
  public:
   explicit InputError(std::vector<Diagnostic> diagnostics);
+  // One problem, for the common case of a file that cannot be read at all.
+  InputError(std::string file, std::size_t line, std::string message);
   const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
 
  private:
   std::vector<Diagnostic> diagnostics_;
 };
 
-// Collects diagnostics up to a cap, then throws them all together.
+// Collects diagnostics up to a cap, then throws them all together. Past the
+// cap, problems are only counted; throw_if_any() then appends a last
+// diagnostic (empty file, line 0) saying how many more were dropped.
 class DiagnosticSink {
  public:
   static constexpr std::size_t kDefaultCap = 50;
@@ -34,6 +39,8 @@ class DiagnosticSink {
   void add(std::string file, std::size_t line, std::string message);
   bool empty() const { return diagnostics_.empty(); }
   bool full() const { return diagnostics_.size() >= cap_; }
+  // Every problem added so far, including the ones dropped past the cap.
+  std::size_t count() const { return diagnostics_.size() + dropped_; }
   // Throws InputError when anything was added.
   void throw_if_any();
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "agvsim/graph/layout.hpp"
+#include "agvsim/io/csv.hpp"
 
 #include <string>
 
@@ -11,6 +12,12 @@ namespace agvsim {
 struct LayoutLimits {
   std::size_t max_nodes = 2'000'000;
   std::size_t max_aisles = 8'000'000;
+  // MovingAI maps: height x width is refused above this before anything is allocated.
+  std::size_t max_grid_cells = 2'000'000;
+  std::size_t max_map_bytes = std::size_t{64} << 20;
+  // A written length_m may fall short of the straight line by this much (rounding).
+  double length_tolerance_m = 1e-3;
+  CsvLimits csv;
 };
 
 // Reads a layout folder and validates it; throws InputError with every problem found.
