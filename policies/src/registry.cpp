@@ -1,14 +1,26 @@
 #include "agvsim/policies/registry.hpp"
 
+#include "agvsim/policies/dstar_lite_policy.hpp"
+#include "agvsim/policies/shortest_policy.hpp"
+
 #include <stdexcept>
 
 namespace agvsim {
 
-std::vector<PolicyInfo> list_policies() { return {}; }
+std::vector<PolicyInfo> list_policies() {
+  return {
+      {"shortest", "A* on distance with a turn penalty; waits when blocked"},
+      {"dstar-lite", "D* Lite per AGV; replans incrementally around a blocked node (Koenig & Likhachev 2002)"},
+  };
+}
 
-std::unique_ptr<RoutingPolicy> make_policy(std::string_view name, const Layout& /*layout*/,
+std::unique_ptr<RoutingPolicy> make_policy(std::string_view name, const Layout& layout,
                                            std::uint64_t /*seed*/) {
-  throw std::invalid_argument("unknown policy '" + std::string(name) + "'");
+  if (name == "shortest") return std::make_unique<ShortestPolicy>(layout);
+  if (name == "dstar-lite") return std::make_unique<DStarLitePolicy>(layout);
+  std::string known;
+  for (const auto& p : list_policies()) known += (known.empty() ? "" : ", ") + p.name;
+  throw std::invalid_argument("unknown policy '" + std::string(name) + "' (known: " + known + ")");
 }
 
 }  // namespace agvsim

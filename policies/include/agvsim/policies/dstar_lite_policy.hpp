@@ -1,0 +1,43 @@
+// `dstar-lite`: each AGV keeps a D* Lite search (Koenig & Likhachev 2002)
+// towards its goal. When the safety layer refuses the next node, the AGV
+// raises the cost of that arc by the expected price of waiting and repairs its
+// plan incrementally: it takes a detour when one is cheaper, else it waits.
+// Raised costs fall back once the AGV has moved on.
+#pragma once
+
+#include "agvsim/core/policy.hpp"
+#include "agvsim/graph/dstar_lite.hpp"
+
+#include <memory>
+#include <utility>
+#include <vector>
+
+namespace agvsim {
+
+struct DStarLitePolicyConfig {
+  // Extra metres a blocked arc costs: a detour up to this much longer than
+  // the blocked route is taken instead of waiting (~15 s of waiting at 1 m/s).
+  double blocked_penalty_m = 15.0;
+};
+
+class DStarLitePolicy final : public RoutingPolicy {
+ public:
+  explicit DStarLitePolicy(const Layout& layout, DStarLitePolicyConfig config = {});
+  std::string_view name() const override { return "dstar-lite"; }
+  void start_run(const WorldView& world) override;
+  Decision decide(const DecisionContext& ctx) override;
+
+ private:
+  struct AgvSearch {
+    std::unique_ptr<DStarLite> search;
+    NodeIndex last_node = kNoNode;
+    std::vector<std::pair<NodeIndex, NodeIndex>> raised;  // arcs with a blocked penalty
+  };
+  void restore_costs(AgvSearch& s);
+
+  const Layout* layout_;
+  DStarLitePolicyConfig config_;
+  std::vector<AgvSearch> searches_;
+};
+
+}  // namespace agvsim

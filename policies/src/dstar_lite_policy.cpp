@@ -1,0 +1,40 @@
+#include "agvsim/policies/dstar_lite_policy.hpp"
+
+namespace agvsim {
+
+DStarLitePolicy::DStarLitePolicy(const Layout& layout, DStarLitePolicyConfig config)
+    : layout_(&layout), config_(config) {}
+
+void DStarLitePolicy::start_run(const WorldView& world) {
+  searches_.clear();
+  searches_.resize(world.agv_count());
+}
+
+void DStarLitePolicy::restore_costs(AgvSearch& s) {
+  for (const auto& [from, to] : s.raised) {
+    s.search->set_arc_cost(from, to, layout_->arc_between(from, to)->length_m);
+  }
+  s.raised.clear();
+}
+
+Decision DStarLitePolicy::decide(const DecisionContext& ctx) {
+  AgvSearch& s = searches_.at(ctx.agv);
+  if (!s.search || s.search->goal() != ctx.goal) {
+    s.search = std::make_unique<DStarLite>(*layout_, ctx.node, ctx.goal);
+    s.raised.clear();
+  } else if (ctx.node != s.last_node) {
+    restore_costs(s);
+    s.search->move_start(ctx.node);
+  }
+  s.last_node = ctx.node;
+  if (ctx.refused_to != kNoNode) {
+    const double base = s.search->arc_cost(ctx.node, ctx.refused_to);
+    s.search->set_arc_cost(ctx.node, ctx.refused_to, base + config_.blocked_penalty_m);
+    s.raised.emplace_back(ctx.node, ctx.refused_to);
+  }
+  const NodeIndex next = s.search->next_hop();
+  if (next == kNoNode) return Decision::act(Action::halt);
+  return Decision::go_to(next);
+}
+
+}  // namespace agvsim
