@@ -16,6 +16,11 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(AgvsimDependencies)
 include(AgvsimWarnings)
 
+# Before any add_subdirectory, so that examples/ and data/ may register tests too.
+if(AGVSIM_BUILD_TESTS)
+  enable_testing()
+endif()
+
 # Dependency direction: cli -> reports, policies, io -> core -> graph.
 add_subdirectory(graph)
 add_subdirectory(core)
@@ -29,7 +34,6 @@ if(AGVSIM_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 if(AGVSIM_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(AGVSIM_BUILD_BENCH)

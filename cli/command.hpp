@@ -1,0 +1,27 @@
+// How subcommands plug into the agvsim program: each registers its options on
+// the parser and leaves behind what to run when the user picked it, so main()
+// stays a dispatcher and a new subcommand is one new file plus one call.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <vector>
+
+namespace agvsim::cli {
+
+// Process exit codes, the same for every subcommand.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInvalidInput = 1;  // bad files, failed checks, write errors
+inline constexpr int kExitUsage = 2;         // wrong command line
+
+struct CommandAction {
+  const CLI::App* command = nullptr;  // owned by the parent CLI::App
+  std::function<int()> run;           // returns the exit code
+};
+using CommandActions = std::vector<CommandAction>;
+
+// `agvsim layout validate|render` (layout_command.cpp).
+void add_layout_commands(CLI::App& app, CommandActions& actions);
+
+}  // namespace agvsim::cli

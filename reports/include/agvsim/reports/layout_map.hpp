@@ -1,0 +1,34 @@
+// A map of a layout as SVG: outline, obstacles by kind, aisles (narrow, wide,
+// one-way), nodes coloured by kind with their ids, task endpoints, a legend.
+// North is up: layout y grows north, SVG y grows down, so y is flipped.
+#pragma once
+
+#include "agvsim/core/task.hpp"
+#include "agvsim/graph/layout.hpp"
+
+#include <cstddef>
+#include <span>
+#include <string>
+
+namespace agvsim {
+
+struct LayoutMapOptions {
+  double px_per_m = 12.0;          // 82 m wide paper warehouse -> ~1 000 px
+  double margin_px = 36.0;         // around the map, room for the metre ticks
+  double header_px = 44.0;         // title and summary line above the map
+  double legend_width_px = 200.0;  // column right of the map
+  double node_radius_m = 0.35;
+  double label_font_m = 0.42;      // node ids; slot pitch 1.5 m leaves room for one line
+  double tick_spacing_m = 10.0;    // metre ticks along the outline
+  bool label_waypoints = false;    // junction ids are mostly noise on a map
+  // Larger layouts (MovingAI grids) get no node labels: they would only be ink.
+  std::size_t max_labelled_nodes = 5000;
+  std::string title;  // empty: "agvsim layout"
+};
+
+// The whole SVG document. Task endpoints (every candidate of an alias such as
+// "Door") get a ring, load and unload in different colours, with the task id.
+std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks = {},
+                              const LayoutMapOptions& options = {});
+
+}  // namespace agvsim

@@ -1,0 +1,164 @@
+#include "agvsim/reports/svg.hpp"
+
+#include <fmt/format.h>
+
+#include <cassert>
+
+namespace agvsim {
+namespace {
+
+// Coordinates to 0.01 px: sub-pixel enough for any zoom, and stable text for diffs.
+std::string number(double value) {
+  std::string text = fmt::format("{:.2f}", value);
+  while (text.back() == '0') text.pop_back();
+  if (text.back() == '.') text.pop_back();
+  if (text == "-0") text = "0";
+  return text;
+}
+
+std::string attributes(const SvgStyle& s) {
+  std::string out;
+  if (!s.css_class.empty()) out += fmt::format(" class=\"{}\"", xml_escape(s.css_class));
+  if (!s.fill.empty()) out += fmt::format(" fill=\"{}\"", xml_escape(s.fill));
+  if (!s.stroke.empty()) out += fmt::format(" stroke=\"{}\"", xml_escape(s.stroke));
+  if (s.stroke_width_px > 0.0) out += fmt::format(" stroke-width=\"{}\"", number(s.stroke_width_px));
+  if (s.opacity < 1.0) out += fmt::format(" opacity=\"{}\"", number(s.opacity));
+  if (!s.dash_array.empty()) out += fmt::format(" stroke-dasharray=\"{}\"", xml_escape(s.dash_array));
+  if (!s.marker_mid.empty()) out += fmt::format(" marker-mid=\"url(#{})\"", xml_escape(s.marker_mid));
+  return out;
+}
+
+}  // namespace
+
+std::string xml_escape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+SvgStyle fill_style(std::string_view fill, std::string_view stroke, double stroke_width_px) {
+  SvgStyle style;
+  style.fill = fill;
+  style.stroke = stroke;
+  style.stroke_width_px = stroke_width_px;
+  return style;
+}
+
+SvgStyle stroke_style(std::string_view stroke, double stroke_width_px) {
+  SvgStyle style;
+  style.stroke = stroke;
+  style.stroke_width_px = stroke_width_px;
+  return style;
+}
+
+SvgTextStyle text_style(double font_size_px, std::string_view fill, std::string_view anchor,
+                        std::string_view font_weight) {
+  SvgTextStyle style;
+  style.font_size_px = font_size_px;
+  style.fill = fill;
+  style.anchor = anchor;
+  style.font_weight = font_weight;
+  return style;
+}
+
+SvgDocument::SvgDocument(double width_px, double height_px)
+    : width_px_(width_px), height_px_(height_px) {
+  head_ = fmt::format(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" "
+      "viewBox=\"0 0 {0} {1}\" font-family=\"DejaVu Sans, Arial, sans-serif\">\n",
+      number(width_px_), number(height_px_));
+}
+
+void SvgDocument::title(std::string_view text) {
+  head_ += fmt::format("<title>{}</title>\n", xml_escape(text));
+}
+
+void SvgDocument::arrow_marker(std::string_view id, std::string_view colour, double size_px) {
+  defs_ += fmt::format(
+      "<marker id=\"{0}\" viewBox=\"0 0 10 10\" refX=\"5\" refY=\"5\" markerUnits=\"userSpaceOnUse\" "
+      "markerWidth=\"{1}\" markerHeight=\"{1}\" orient=\"auto\">"
+      "<path d=\"M0,0 L10,5 L0,10 z\" fill=\"{2}\"/></marker>\n",
+      xml_escape(id), number(size_px), xml_escape(colour));
+}
+
+void SvgDocument::begin_group(const SvgStyle& style, std::string_view id) {
+  std::string id_attribute;
+  if (!id.empty()) id_attribute = fmt::format(" id=\"{}\"", xml_escape(id));
+  body_ += fmt::format("<g{}{}>\n", id_attribute, attributes(style));
+  ++open_groups_;
+}
+
+void SvgDocument::end_group() {
+  assert(open_groups_ > 0 && "end_group without begin_group");
+  body_ += "</g>\n";
+  --open_groups_;
+}
+
+void SvgDocument::rect(double x_px, double y_px, double width_px, double height_px,
+                       const SvgStyle& style) {
+  body_ += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"{}/>\n", number(x_px),
+                       number(y_px), number(width_px), number(height_px), attributes(style));
+}
+
+void SvgDocument::circle(double cx_px, double cy_px, double r_px, const SvgStyle& style) {
+  body_ += fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"{}\"{}/>\n", number(cx_px), number(cy_px),
+                       number(r_px), attributes(style));
+}
+
+void SvgDocument::line(SvgPoint a, SvgPoint b, const SvgStyle& style) {
+  body_ += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"{}/>\n", number(a.x_px),
+                       number(a.y_px), number(b.x_px), number(b.y_px), attributes(style));
+}
+
+void SvgDocument::polyline(std::span<const SvgPoint> points, const SvgStyle& style) {
+  std::string coordinates;
+  for (const auto& p : points) {
+    if (!coordinates.empty()) coordinates += ' ';
+    coordinates += number(p.x_px) + ',' + number(p.y_px);
+  }
+  body_ += fmt::format("<polyline points=\"{}\"{}/>\n", coordinates, attributes(style));
+}
+
+void SvgDocument::text(double x_px, double y_px, std::string_view content,
+                       const SvgTextStyle& style) {
+  std::string extra;
+  if (style.anchor != "start") extra += fmt::format(" text-anchor=\"{}\"", xml_escape(style.anchor));
+  if (!style.font_weight.empty()) {
+    extra += fmt::format(" font-weight=\"{}\"", xml_escape(style.font_weight));
+  }
+  if (!style.halo.empty()) {
+    // paint-order draws the outline under the glyphs, so it widens nothing.
+    constexpr double kHaloPerFontSize = 0.3;
+    extra += fmt::format(" stroke=\"{}\" stroke-width=\"{}\" paint-order=\"stroke\"",
+                         xml_escape(style.halo), number(style.font_size_px * kHaloPerFontSize));
+  }
+  if (style.rotate_deg != 0.0) {
+    extra += fmt::format(" transform=\"rotate({} {} {})\"", number(style.rotate_deg), number(x_px),
+                         number(y_px));
+  }
+  body_ += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\" fill=\"{}\"{}>{}</text>\n",
+                       number(x_px), number(y_px), number(style.font_size_px),
+                       xml_escape(style.fill), extra, xml_escape(content));
+}
+
+std::string SvgDocument::finish() {
+  while (open_groups_ > 0) end_group();
+  std::string out = head_;
+  if (!defs_.empty()) out += "<defs>\n" + defs_ + "</defs>\n";
+  out += body_;
+  out += "</svg>\n";
+  return out;
+}
+
+}  // namespace agvsim
