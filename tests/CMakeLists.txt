@@ -5,6 +5,7 @@ file(GLOB test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp
 foreach(source IN LISTS test_sources)
   get_filename_component(name "${source}" NAME_WE)
   add_executable(${name} "${source}")
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE agvsim::reports agvsim::policies agvsim::io agvsim::core
                         agvsim::graph GTest::gtest_main agvsim::warnings)
   target_compile_definitions(${name} PRIVATE

@@ -33,7 +33,7 @@ struct AgvRuntime {
   std::optional<Maneuver> move;
   NodeIndex move_from = kNoNode;
   double move_speed_mps = 0.0;
-  bool backing_off = false;
+  std::deque<NodeIndex> refuge_path;  // backing off a deadlock: nodes still to drive
   std::optional<std::size_t> deadlock;  // record to close when the back-off ends
   // Waiting for the safety layer.
   std::optional<std::size_t> waiting_for;  // blocker AGV
@@ -86,6 +86,8 @@ class SimulationEngine final : public WorldView {
   void wake(std::size_t agv);
   void wake_all(const std::vector<std::size_t>& agvs);
   void detect_deadlock(std::size_t agv);
+  // Drives the next node of a back-off; false when there is none or it is blocked.
+  bool continue_back_off(std::size_t agv);
   void finish_pending(std::size_t agv);
   void begin_pending(std::size_t agv, Action action);
   NodeIndex choose_endpoint(std::size_t agv, const std::vector<NodeIndex>& candidates) const;

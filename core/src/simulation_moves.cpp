@@ -1,11 +1,17 @@
 // Decisions, moves, waits and deadlocks of the engine (see simulation_engine.hpp).
 #include "simulation_engine.hpp"
 
+#include "agvsim/graph/geometry.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 
 namespace agvsim {
+namespace {
+// Headings closer than this count as the same direction of travel.
+constexpr double kSameWay_rad = 0.7853981633974483;  // pi / 4
+}  // namespace
 
 void SimulationEngine::begin_pending(std::size_t agv, Action action) {
   AgvRuntime& a = agvs_[agv];
@@ -124,6 +130,9 @@ ConflictKind SimulationEngine::classify(std::size_t agv, const Arc& arc,
   }
   // Standing there and wanting our node (or waiting for it): a swap.
   if (b.waiting_for == agv || b.goal == from) return ConflictKind::head_on;
+  // Standing there facing our way: we caught up with it from behind.
+  const double travel = heading_rad_of(*layout_, from, arc.to);
+  if (std::abs(turn_angle_rad(b.heading_rad, travel)) < kSameWay_rad) return ConflictKind::following;
   return ConflictKind::vertex;
 }
 
@@ -225,10 +234,9 @@ void SimulationEngine::on_arrive(std::size_t agv) {
   a.activity = AgvActivity::halted;
   a.since_s = now_s();
   emit(TraceKind::arrive, agv, a.node, kNoNode, m.arc.aisle);
-  if (a.backing_off) {
-    a.backing_off = false;
-    if (a.deadlock) result_.deadlocks[*a.deadlock].resolved_s = now_s();
-    a.deadlock.reset();
+  if (!a.refuge_path.empty() && a.refuge_path.front() == a.node) {
+    a.refuge_path.pop_front();
+    if (continue_back_off(agv)) return;
   }
   at_node(agv);
 }
@@ -262,8 +270,7 @@ void SimulationEngine::detect_deadlock(std::size_t agv) {
   result_.deadlocks.push_back(rec);
   for (auto* o : observers_) o->on_deadlock(rec);
   AgvRuntime& mover = agvs_[backoff->agv];
-  const auto m = maneuver_to(*layout_, mover.node, mover.heading_rad, backoff->to);
-  assert(m && !safety_.check(backoff->agv, mover.node, m->arc));
+  assert(!backoff->path.empty());
   // End the mover's wait without a decision: the resolver moves it.
   if (mover.open_conflict) {
     result_.conflicts[*mover.open_conflict].duration_s = now_s() - mover.since_s;
@@ -272,10 +279,31 @@ void SimulationEngine::detect_deadlock(std::size_t agv) {
   mover.waiting_for.reset();
   emit(TraceKind::wait_end, backoff->agv, mover.node);
   finish_pending(backoff->agv);
-  begin_pending(backoff->agv, m->reverse ? Action::backward : action_for_relative_angle(m->turn_rad));
-  mover.backing_off = true;
+  mover.refuge_path.assign(backoff->path.begin(), backoff->path.end());
   mover.deadlock = result_.deadlocks.size() - 1;
-  begin_maneuver(backoff->agv, *m);
+  const bool moving = continue_back_off(backoff->agv);
+  assert(moving && "the resolver offers only a move the safety layer grants");
+  static_cast<void>(moving);
+}
+
+bool SimulationEngine::continue_back_off(std::size_t agv) {
+  AgvRuntime& a = agvs_[agv];
+  const auto close = [&] {
+    if (a.deadlock) result_.deadlocks[*a.deadlock].resolved_s = now_s();
+    a.deadlock.reset();
+    a.refuge_path.clear();
+  };
+  if (a.refuge_path.empty()) {
+    close();
+    return false;
+  }
+  const auto m = maneuver_to(*layout_, a.node, a.heading_rad, a.refuge_path.front());
+  if (!m || safety_.check(agv, a.node, m->arc)) {  // the way on closed: decide from here
+    close();
+    return false;
+  }
+  begin_maneuver(agv, *m);
+  return true;
 }
 
 }  // namespace agvsim

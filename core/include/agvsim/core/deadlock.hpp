@@ -17,8 +17,8 @@ namespace agvsim {
 
 struct BackOff {
   std::size_t agv = 0;
-  NodeIndex to = kNoNode;
-  std::string why;  // recorded as the deadlock's resolution
+  std::vector<NodeIndex> path;  // the nodes to drive through, the refuge last
+  std::string why;              // recorded as the deadlock's resolution
 };
 
 class DeadlockResolver {
@@ -33,12 +33,15 @@ class DeadlockResolver {
 struct BackOffConfig {
   // Priority of AGV i is i: the AGV with the highest index in the cycle backs
   // off first (task i goes to AGV i, so earlier tasks keep going).
-  bool prefer_halt_bays = true;
+  // How far (in nodes) to look for a refuge: a halt bay or a park spot, where
+  // the AGV stands off the aisle and the others can pass.
+  std::size_t max_refuge_hops = 8;
 };
 
-// The default: the lowest-priority AGV of the cycle that has a free neighbour
-// (other than the node it waited for) drives there; a halt bay is preferred,
-// then the neighbour farthest from the rest of the cycle.
+// The default: the lowest-priority AGV of the cycle that can move away (not
+// into the node it waited for) drives through free nodes to the nearest
+// refuge; with none in reach it backs off one node, to the free neighbour
+// farthest from the rest of the cycle, and the next deadlock pushes it on.
 class BackOffResolver final : public DeadlockResolver {
  public:
   explicit BackOffResolver(BackOffConfig config = {}) : config_(config) {}

@@ -1,0 +1,106 @@
+#include "agvsim/core/trace_check.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+#include <map>
+
+namespace agvsim {
+namespace {
+
+struct Interval {
+  double begin_s;
+  double end_s;
+  std::size_t agv;
+  int direction = 0;  // aisles only: 0 = aisle.from -> aisle.to
+};
+
+constexpr double kOpenEnd = std::numeric_limits<double>::infinity();
+
+// Reports every pair of intervals of different AGVs that overlap (touching
+// ends are fine: one leaves as the other arrives). `clash` filters aisle pairs.
+template <typename Clash>
+void overlaps(std::vector<Interval>& list, const std::string& where, Clash clash,
+              std::vector<TraceViolation>& out) {
+  std::sort(list.begin(), list.end(),
+            [](const Interval& a, const Interval& b) { return a.begin_s < b.begin_s; });
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    for (std::size_t j = i + 1; j < list.size() && list[j].begin_s < list[i].end_s; ++j) {
+      if (list[i].agv == list[j].agv || !clash(list[i], list[j])) continue;
+      out.push_back({list[j].begin_s, list[i].agv, list[j].agv,
+                     fmt::format("AGV {} and AGV {} both {} at {:.3f} s", list[i].agv + 1,
+                                 list[j].agv + 1, where, list[j].begin_s)});
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<TraceViolation> validate(const Layout& layout, const std::vector<TraceEvent>& trace) {
+  std::vector<TraceViolation> out;
+  std::map<NodeIndex, std::vector<Interval>> at_node;
+  std::map<AisleIndex, std::vector<Interval>> on_aisle;
+  struct AgvState {
+    NodeIndex node = kNoNode;
+    double since_s = 0.0;
+    NodeIndex driving_to = kNoNode;
+    AisleIndex aisle = kNoAisle;
+    int direction = 0;
+  };
+  std::map<std::size_t, AgvState> agvs;
+
+  for (const TraceEvent& e : trace) {
+    AgvState& s = agvs[e.agv];
+    switch (e.kind) {
+      case TraceKind::place:
+        s.node = e.node;
+        s.since_s = e.time_s;
+        break;
+      case TraceKind::depart:
+        if (s.node != e.node || s.driving_to != kNoNode) {
+          out.push_back({e.time_s, e.agv, e.agv,
+                         fmt::format("AGV {} departs from a node it is not at", e.agv + 1)});
+        }
+        at_node[e.node].push_back({s.since_s, e.time_s, e.agv});
+        s.driving_to = e.to_node;
+        s.aisle = e.aisle;
+        s.direction = layout.aisle(e.aisle).from == e.node ? 0 : 1;
+        s.since_s = e.time_s;
+        break;
+      case TraceKind::arrive:
+        if (s.driving_to != e.node) {
+          out.push_back({e.time_s, e.agv, e.agv,
+                         fmt::format("AGV {} arrives where it was not driving", e.agv + 1)});
+        }
+        on_aisle[s.aisle].push_back({s.since_s, e.time_s, e.agv, s.direction});
+        s.node = e.node;
+        s.driving_to = kNoNode;
+        s.since_s = e.time_s;
+        break;
+      default: break;
+    }
+  }
+  for (const auto& [agv, s] : agvs) {
+    if (s.driving_to == kNoNode && s.node != kNoNode) {
+      at_node[s.node].push_back({s.since_s, kOpenEnd, agv});
+    }
+  }
+  for (auto& [node, list] : at_node) {
+    overlaps(list, "at node " + layout.node(node).id,
+             [](const Interval&, const Interval&) { return true; }, out);
+  }
+  for (auto& [aisle, list] : on_aisle) {
+    if (layout.aisle(aisle).lanes > 1) continue;
+    const Aisle& a = layout.aisle(aisle);
+    overlaps(list,
+             fmt::format("head-on on the one-lane aisle {}-{}", layout.node(a.from).id,
+                         layout.node(a.to).id),
+             [](const Interval& x, const Interval& y) { return x.direction != y.direction; }, out);
+  }
+  std::sort(out.begin(), out.end(),
+            [](const TraceViolation& a, const TraceViolation& b) { return a.time_s < b.time_s; });
+  return out;
+}
+
+}  // namespace agvsim
