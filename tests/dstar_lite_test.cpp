@@ -225,7 +225,8 @@ TEST_P(DStarLiteAgreesWithDijkstra, AfterRandomCostChangesBlocksAndMoves) {
   std::vector<ArcKey> arcs;
   for (const auto& entry : table) arcs.push_back(entry.first);
 
-  std::uniform_int_distribution<NodeIndex> any_node(0, static_cast<NodeIndex>(layout.node_count() - 1));
+  const auto last_node = static_cast<NodeIndex>(layout.node_count() - 1);
+  std::uniform_int_distribution<NodeIndex> any_node(0, last_node);
   std::uniform_int_distribution<std::size_t> any_arc(0, arcs.size() - 1);
   std::uniform_int_distribution<int> changes_per_round(1, 6);
   std::uniform_real_distribution<double> factor(1.0, 5.0);  // keeps Euclid admissible
@@ -243,9 +244,9 @@ TEST_P(DStarLiteAgreesWithDijkstra, AfterRandomCostChangesBlocksAndMoves) {
     for (int i = 0; i < changes; ++i) {
       const ArcKey arc = arcs[any_arc(rng)];
       const double draw = unit(rng);
-      const double cost = draw < 0.3   ? kUnreachable                           // block
-                          : draw < 0.6 ? lengths.at(arc)                         // unblock
-                                       : lengths.at(arc) * factor(rng);          // congestion
+      const double cost = draw < 0.3   ? kUnreachable                   // block
+                          : draw < 0.6 ? lengths.at(arc)                 // unblock
+                                       : lengths.at(arc) * factor(rng);  // congestion
       table[arc] = cost;
       planner.set_arc_cost(arc.first, arc.second, cost);
     }

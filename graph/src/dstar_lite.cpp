@@ -60,7 +60,8 @@ DStarLite::DStarLite(const Layout& layout, NodeIndex start, NodeIndex goal,
 
 double DStarLite::heuristic(NodeIndex a, NodeIndex b) const {
   if (heuristic_scale_ == 0.0) return 0.0;
-  return heuristic_scale_ * distance_m(layout_->node(a).position, layout_->node(b).position);
+  return heuristic_scale_ *
+         straight_line_m(layout_->node(a).position, layout_->node(b).position);
 }
 
 DStarLite::Key DStarLite::calculate_key(NodeIndex s) const {

@@ -93,7 +93,7 @@ Route TurnAwarePlanner::shortest_route_with_turns(NodeIndex from,
   const Point goal = layout_->node(to).position;
   const double scale = costs.heuristic_scale();
   const auto heuristic = [&](NodeIndex n) {
-    return scale * distance_m(layout_->node(n).position, goal);
+    return scale * straight_line_m(layout_->node(n).position, goal);
   };
   for (std::size_t i = out_begin_[from]; i < out_begin_[from + 1]; ++i) {
     const ArcSlot first = out_slots_[i];

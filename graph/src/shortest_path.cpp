@@ -51,7 +51,7 @@ struct EuclideanToNearestTarget {
     if (scale == 0.0) return 0.0;
     const Point p = layout->node(static_cast<NodeIndex>(v)).position;
     double nearest_m = kUnreachable;
-    for (const Point t : *targets) nearest_m = std::min(nearest_m, distance_m(p, t));
+    for (const Point t : *targets) nearest_m = std::min(nearest_m, straight_line_m(p, t));
     return scale * nearest_m;
   }
 };

@@ -14,6 +14,7 @@
 
 #include <boost/graph/properties.hpp>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -24,6 +25,14 @@
 namespace agvsim {
 
 inline constexpr double kUnreachable = std::numeric_limits<double>::infinity();
+
+// Euclidean distance for search heuristics: std::hypot (distance_m) guards
+// against overflow that warehouse coordinates never reach, and its cost showed
+// up as ~8 % of an A* query.
+inline double straight_line_m(Point a, Point b) {
+  const double dx = a.x_m - b.x_m, dy = a.y_m - b.y_m;
+  return std::sqrt(dx * dx + dy * dy);
+}
 
 // A directed arc named by its aisle and the way it is driven: slot 2a runs
 // aisle a from -> to, slot 2a+1 runs it to -> from (only for two-way aisles).
