@@ -1,0 +1,84 @@
+// The results store: every run's summary, tasks, AGVs, conflicts, deadlocks
+// and (on request) its trace in one SQLite file, so sweeps can be compared
+// with plain SQL. docs/sql.md lists every table and column with its unit.
+#pragma once
+
+#include "agvsim/core/records.hpp"
+#include "agvsim/core/task.hpp"
+#include "agvsim/core/trace.hpp"
+#include "agvsim/graph/layout.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace agvsim {
+
+// What the caller knows about a run beyond its RunResult.
+struct RunInfo {
+  std::string policy;         // e.g. "dstar-lite"
+  std::string layout;         // path as given
+  std::string tasks_file;     // path as given
+  std::uint64_t seed = 0;     // stored as SQLite INTEGER: at most 2^63 - 1
+  std::string energy_preset;  // "paper" | "physical"
+  std::vector<std::pair<std::string, std::string>> params;  // every parameter, key=value; keys unique
+  std::string scenario;       // free label, e.g. "paper"
+};
+
+// A store that cannot be opened, has an unknown schema, or refuses a value.
+// what() is "<file>: <problem>", with SQLite's own message when it has one.
+class StoreError : public std::runtime_error {
+ public:
+  StoreError(std::string file, const std::string& problem);
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+// One SQLite file. Not thread-safe: one store per thread; several processes
+// may write one file at once (WAL journal, writers wait up to busy_timeout_ms).
+class ResultStore {
+ public:
+  // PRAGMA user_version of the schema this build writes; older files are
+  // migrated on open, newer ones refused.
+  static constexpr std::int64_t kSchemaVersion = 1;
+  static constexpr int kBusyTimeoutMs = 10'000;
+
+  // Opens or creates the file: WAL journal, foreign keys on, schema created
+  // or migrated. Throws StoreError for a missing directory, a file that is
+  // not an agvsim store, or a schema newer than kSchemaVersion.
+  explicit ResultStore(const std::string& path);
+  ~ResultStore();
+  ResultStore(ResultStore&&) noexcept;
+  ResultStore& operator=(ResultStore&&) noexcept;
+
+  // Writes the run in one transaction and returns its run_id. Node indexes
+  // are written as the layout's node ids, AGVs 1-based. A NaN or infinite
+  // value, a node index outside the layout, a duplicate parameter key or
+  // task records that do not match `tasks` throw StoreError (naming table
+  // and column) and leave nothing of the run behind. Trace events are
+  // written only when `events` is given.
+  std::int64_t write_run(const RunInfo& info, const RunResult& result, const Layout& layout,
+                         const std::vector<Task>& tasks, const std::vector<TraceEvent>* events = nullptr);
+
+  // PRAGMA user_version of the open file.
+  std::int64_t schema_version() const;
+
+  // Runs one read-only statement with `params` bound as text to ?1, ?2, ...
+  // and returns its rows as text: NULL as "", REAL in the shortest form that
+  // reads back exactly. A statement that writes is refused.
+  std::vector<std::vector<std::string>> query(const std::string& sql,
+                                              const std::vector<std::string>& params = {}) const;
+
+  const std::string& path() const;
+
+ private:
+  struct Connection;
+  std::unique_ptr<Connection> connection_;
+};
+
+}  // namespace agvsim
