@@ -23,5 +23,7 @@ using CommandActions = std::vector<CommandAction>;
 
 // `agvsim layout validate|render` (layout_command.cpp).
 void add_layout_commands(CLI::App& app, CommandActions& actions);
+// `agvsim simulate` and `agvsim policies` (simulate_command.cpp).
+void add_simulate_commands(CLI::App& app, CommandActions& actions);
 
 }  // namespace agvsim::cli

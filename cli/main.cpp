@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
 
   agvsim::cli::CommandActions actions;
   agvsim::cli::add_layout_commands(app, actions);
+  agvsim::cli::add_simulate_commands(app, actions);
 
   try {
     app.parse(argc, argv);

@@ -1,5 +1,7 @@
 #include "simulation_engine.hpp"
 
+#include "agvsim/core/lower_bound.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -84,6 +86,8 @@ void SimulationEngine::add_energy(std::size_t agv, double energy_j) {
 
 RunResult SimulationEngine::run() {
   const auto wall_start = std::chrono::steady_clock::now();
+  result_.energy_lower_bound_j =
+      energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_);
   policy_->start_run(*this);
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
     AgvRuntime& a = agvs_[i];

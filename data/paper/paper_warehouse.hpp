@@ -62,6 +62,12 @@ struct PaperWarehouseConfig {
 
   int narrow_lanes = 1;
   int wide_lanes = 2;  // cross and main aisles: AGVs pass each other
+  // A node holds one AGV, so two AGVs meeting head-on on a single chain of
+  // nodes cannot pass even on a wide aisle. The main and cross aisles are
+  // therefore one-way, a circulation loop: south aisle eastbound, east strip
+  // northbound, north aisle westbound, first cross aisle eastbound, second
+  // westbound; the narrow rack aisles stay two-way and close the loop.
+  bool one_way_wide_aisles = true;
 
   // Halt bays ("halt positions such as A02 and B12"): pockets at these slots,
   // on the aisle's east side for 02 and 20 and on its west side for 12, so
@@ -115,8 +121,12 @@ struct PaperBuilder {
     assert(n && "the builder joins only nodes it has created");
     return *n;
   }
-  void join(NodeIndex a, NodeIndex b, int lanes) {
+  // Wide aisles are one-way when config.one_way_wide_aisles: a is where traffic enters.
+  void join(NodeIndex a, NodeIndex b, int lanes, bool dead_end = false) {
     Aisle aisle;
+    if (lanes == config.wide_lanes && config.one_way_wide_aisles && !dead_end) {
+      aisle.direction = AisleDirection::forward;
+    }
     aisle.from = a;
     aisle.to = b;
     aisle.length_m = distance_m(layout.node(a).position, layout.node(b).position);
@@ -142,14 +152,21 @@ struct PaperBuilder {
     }
     for (int i = 0; i < north_grid_count(); ++i) {
       node(fmt::format("north-{:02}", i), NodeKind::waypoint, {grid_x_m(i), config.north_aisle_y_m});
-      if (i > 0) join(id(fmt::format("north-{:02}", i - 1)), id(fmt::format("north-{:02}", i)), config.wide_lanes);
+      // East of the east strip the north aisle is a dead end to the last park spots: two-way.
+      if (i > 0) {
+        join(id(fmt::format("north-{:02}", i)), id(fmt::format("north-{:02}", i - 1)),
+             config.wide_lanes, i > east_grid_index());
+      }
     }
     for (int cross = 0; cross + 1 < config.racks_per_row; ++cross) {
       std::optional<NodeIndex> west;
       for (int i = 0; i <= east_grid_index(); i += 2) {
         const auto here = node(fmt::format("cross{}-{:02}", cross + 1, i), NodeKind::waypoint,
                                {grid_x_m(i), cross_y_m(cross)});
-        if (west) join(*west, here, config.wide_lanes);
+        if (west) {
+          if (cross % 2 == 0) join(*west, here, config.wide_lanes);
+          else join(here, *west, config.wide_lanes);
+        }
         west = here;
       }
     }

@@ -1,0 +1,122 @@
+// `agvsim simulate`: one run of a policy on a layout and its tasks, summarised
+// on the terminal and written to SQLite; `agvsim policies` lists the policies.
+#include "command.hpp"
+
+#include "agvsim/core/simulation.hpp"
+#include "agvsim/core/trace_check.hpp"
+#include "agvsim/io/layout_io.hpp"
+#include "agvsim/io/result_store.hpp"
+#include "agvsim/io/task_io.hpp"
+#include "agvsim/policies/registry.hpp"
+
+#include <fmt/format.h>
+
+#include <memory>
+#include <string>
+
+namespace agvsim::cli {
+namespace {
+
+inline constexpr int kExitRunIncomplete = 3;  // the run ended without finishing every task
+
+struct SimulateArguments {
+  std::string layout = std::string(AGVSIM_DEFAULT_DATA_DIR) + "/paper";
+  std::string tasks = std::string(AGVSIM_DEFAULT_DATA_DIR) + "/paper/tasks.csv";
+  std::string policy = "dstar-lite";
+  std::uint64_t seed = 1;
+  std::string db;
+  std::string energy = "paper";
+  bool trace = false;
+  bool check = true;
+  double max_sim_time_s = SimulationConfig{}.max_sim_time_s;
+  double max_wall_time_s = SimulationConfig{}.max_wall_time_s;
+};
+
+void print_run_summary(const SimulateArguments& args, const RunResult& r, std::size_t task_count) {
+  fmt::print("policy {} | seed {} | energy model {}\n", args.policy, args.seed, args.energy);
+  fmt::print("status           {}\n", to_string(r.status));
+  fmt::print("tasks done       {} / {}\n", r.tasks_completed, task_count);
+  fmt::print("makespan         {:.1f} s (last AGV parked at {:.1f} s)\n", r.makespan_s, r.end_s);
+  const double ratio = r.energy_lower_bound_j > 0 ? r.total_energy_j / r.energy_lower_bound_j : 0.0;
+  fmt::print("total energy     {:.1f} kJ ({:.3f} x the lower bound of {:.1f} kJ)\n",
+             r.total_energy_j / 1e3, ratio, r.energy_lower_bound_j / 1e3);
+  fmt::print("conflicts        {} (vertex {}, head-on {}, following {})\n", r.conflict_count(),
+             r.conflicts_by_kind[0], r.conflicts_by_kind[1], r.conflicts_by_kind[2]);
+  fmt::print("deadlocks        {}\n", r.deadlocks.size());
+  fmt::print("waiting          {:.1f} AGV-seconds\n", r.wait_s);
+  fmt::print("events           {} in {:.1f} ms\n", r.events, r.wall_s * 1e3);
+}
+
+int run_simulate(const SimulateArguments& args) {
+  const Layout layout = load_layout(args.layout);
+  const std::vector<Task> tasks = load_tasks(args.tasks, layout);
+  SimulationConfig config;
+  config.seed = args.seed;
+  config.max_sim_time_s = args.max_sim_time_s;
+  config.max_wall_time_s = args.max_wall_time_s;
+  config.energy.preset = *parse_energy_preset(args.energy);
+  // Open the store first: a bad --db path fails before the run, not after.
+  std::unique_ptr<ResultStore> store;
+  if (!args.db.empty()) store = std::make_unique<ResultStore>(args.db);
+
+  auto policy = make_policy(args.policy, layout, args.seed);
+  Simulation sim(layout, tasks, config, *policy);
+  TraceRecorder trace;
+  if (args.trace || args.check) sim.add_observer(trace);
+  const RunResult result = sim.run();
+  print_run_summary(args, result, tasks.size());
+
+  if (args.check) {
+    const auto violations = validate(layout, trace.events);
+    for (const auto& v : violations) fmt::print(stderr, "collision: {}\n", v.what);
+    if (!violations.empty()) return kExitInvalidInput;
+    fmt::print("checker          no collisions in {} trace events\n", trace.events.size());
+  }
+  if (store) {
+    RunInfo info;
+    info.policy = args.policy;
+    info.layout = args.layout;
+    info.tasks_file = args.tasks;
+    info.seed = args.seed;
+    info.energy_preset = args.energy;
+    info.scenario = "single";
+    info.params = {{"energy", args.energy},
+                   {"max_speed_mps", fmt::format("{}", config.motion.max_speed_mps)},
+                   {"max_turn_rate_radps", fmt::format("{}", config.motion.max_turn_rate_radps)},
+                   {"load_duration_s", fmt::format("{}", config.motion.load_duration_s)},
+                   {"unload_duration_s", fmt::format("{}", config.motion.unload_duration_s)},
+                   {"following_gap_m", fmt::format("{}", config.motion.following_gap_m)}};
+    const auto run_id = store->write_run(info, result, layout, tasks, args.trace ? &trace.events : nullptr);
+    fmt::print("stored           run {} in {}\n", run_id, args.db);
+  }
+  return result.status == RunStatus::completed ? kExitOk : kExitRunIncomplete;
+}
+
+}  // namespace
+
+void add_simulate_commands(CLI::App& app, CommandActions& actions) {
+  auto args = std::make_shared<SimulateArguments>();
+  CLI::App* sim = app.add_subcommand("simulate", "Run one routing policy on a layout and its tasks");
+  sim->add_option("--layout", args->layout, "Layout folder or MovingAI .map")->capture_default_str();
+  sim->add_option("--tasks", args->tasks, "tasks.csv")->capture_default_str();
+  sim->add_option("--policy", args->policy, "Routing policy (see `agvsim policies`)")->capture_default_str();
+  sim->add_option("--seed", args->seed, "Seed of every random stream of the run")->capture_default_str();
+  sim->add_option("--db", args->db, "SQLite file to append the run to");
+  sim->add_option("--energy", args->energy, "Energy model")
+      ->check(CLI::IsMember({"paper", "physical"}))
+      ->capture_default_str();
+  sim->add_flag("--trace", args->trace, "Also store every event in the events table");
+  sim->add_flag("!--no-check", args->check, "Skip the independent collision checker");
+  sim->add_option("--max-sim-time", args->max_sim_time_s, "Simulated-time limit, s")->capture_default_str();
+  sim->add_option("--max-wall-time", args->max_wall_time_s, "Wall-time limit, s")->capture_default_str();
+  sim->footer("Exit codes: 0 all tasks done, 1 bad input or a collision, 2 usage, 3 run incomplete.");
+  actions.push_back({sim, [args] { return run_simulate(*args); }});
+
+  CLI::App* list = app.add_subcommand("policies", "List the routing policies");
+  actions.push_back({list, [] {
+                       for (const auto& p : list_policies()) fmt::print("{:<14} {}\n", p.name, p.summary);
+                       return kExitOk;
+                     }});
+}
+
+}  // namespace agvsim::cli

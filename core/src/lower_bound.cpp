@@ -1,0 +1,92 @@
+#include "agvsim/core/lower_bound.hpp"
+
+#include "agvsim/graph/shortest_path.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <numeric>
+
+namespace agvsim {
+namespace {
+
+// Energy-cheapest cost from every node to each target, cached per payload.
+class LegCosts {
+ public:
+  LegCosts(const Layout& layout, const MotionConfig& motion, const EnergyModel& energy)
+      : layout_(&layout), motion_(&motion), energy_(&energy), planner_(layout) {}
+
+  double cost(NodeIndex from, NodeIndex to, double payload_kg) {
+    auto& table = tables_[{to, payload_kg}];
+    if (table.empty()) table = planner_.costs_to(to, costs_for(payload_kg));
+    return table[from];
+  }
+
+ private:
+  const ArcCosts& costs_for(double payload_kg) {
+    auto it = arc_costs_.find(payload_kg);
+    if (it == arc_costs_.end()) {
+      const bool accelerate = motion_->acceleration_mps2 > 0.0;
+      it = arc_costs_
+               .emplace(payload_kg, ArcCosts::from_function(*layout_, [&](NodeIndex, const Arc& arc) {
+                 const double v = cruise_speed_mps(*motion_, arc, false);
+                 return energy_->drive_j(arc.length_m, v, payload_kg, accelerate);
+               }))
+               .first;
+    }
+    return it->second;
+  }
+
+  const Layout* layout_;
+  const MotionConfig* motion_;
+  const EnergyModel* energy_;
+  RoutePlanner planner_;
+  std::map<double, ArcCosts> arc_costs_;
+  std::map<std::pair<NodeIndex, double>, std::vector<double>> tables_;
+};
+
+}  // namespace
+
+double energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
+                            const std::vector<NodeIndex>& homes, const MotionConfig& motion,
+                            const EnergyModel& energy) {
+  if (homes.empty()) return 0.0;
+  LegCosts legs(layout, motion, energy);
+  std::vector<std::vector<std::size_t>> by_agv(homes.size());
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    by_agv[tasks[t].agv.value_or(t % homes.size()) % homes.size()].push_back(t);
+  }
+  const double service_j =
+      energy.stationary_j(motion.load_duration_s) + energy.stationary_j(motion.unload_duration_s);
+  double total_j = 0.0;
+  for (std::size_t agv = 0; agv < homes.size(); ++agv) {
+    auto& list = by_agv[agv];
+    if (list.empty()) continue;
+    std::stable_sort(list.begin(), list.end(), [&](std::size_t a, std::size_t b) {
+      return tasks[a].release_s < tasks[b].release_s;
+    });
+    // Dynamic programme over the candidate end nodes of each task.
+    std::map<NodeIndex, double> at{{homes[agv], 0.0}};
+    for (std::size_t t : list) {
+      const Task& task = tasks[t];
+      const double payload = task.payload_kg.value_or(energy.config().default_payload_kg);
+      std::map<NodeIndex, double> next;
+      for (NodeIndex load : task.load_nodes) {
+        double to_load = std::numeric_limits<double>::infinity();
+        for (const auto& [from, so_far] : at) to_load = std::min(to_load, so_far + legs.cost(from, load, 0.0));
+        for (NodeIndex unload : task.unload_nodes) {
+          const double c = to_load + legs.cost(load, unload, payload) + service_j;
+          auto [it, inserted] = next.emplace(unload, c);
+          if (!inserted) it->second = std::min(it->second, c);
+        }
+      }
+      at = std::move(next);
+    }
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [from, so_far] : at) best = std::min(best, so_far + legs.cost(from, homes[agv], 0.0));
+    total_j += best;
+  }
+  return total_j;
+}
+
+}  // namespace agvsim
