@@ -28,6 +28,9 @@ Database::Database(std::string path) : path_(std::move(path)) {
     throw StoreError(path_, fmt::format("cannot create the database: directory '{}' does not exist",
                                         parent.string()));
   }
+  if (std::filesystem::is_directory(path_, error)) {
+    throw StoreError(path_, "cannot open the database: the path is a directory");
+  }
   sqlite3* raw = nullptr;
   const int rc = sqlite3_open_v2(path_.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
   db_.reset(raw);  // owned even on failure: sqlite3_open_v2 may allocate a handle anyway

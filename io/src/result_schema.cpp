@@ -1,0 +1,190 @@
+// The results store's schema and its versions (PRAGMA user_version).
+#include "result_schema.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <string_view>
+
+namespace agvsim {
+
+namespace {
+
+// Schema version 1; docs/sql.md describes every column. Child tables key on
+// (run_id, position): the index of that primary key serves every lookup by
+// run_id and the ON DELETE CASCADE from runs, so they need no second index.
+// STRICT makes SQLite refuse a value of the wrong type instead of keeping it.
+constexpr std::string_view kSchemaV1 = R"sql(
+CREATE TABLE runs (
+  run_id INTEGER PRIMARY KEY,
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  policy TEXT NOT NULL,
+  scenario TEXT NOT NULL,
+  seed INTEGER NOT NULL,
+  layout TEXT NOT NULL,
+  tasks_file TEXT NOT NULL,
+  energy_preset TEXT NOT NULL,
+  agvs INTEGER NOT NULL,
+  tasks INTEGER NOT NULL,
+  tasks_completed INTEGER NOT NULL,
+  makespan_s REAL NOT NULL,
+  end_s REAL NOT NULL,
+  total_energy_j REAL NOT NULL,
+  energy_lower_bound_j REAL NOT NULL,
+  conflicts INTEGER NOT NULL,
+  conflicts_vertex INTEGER NOT NULL,
+  conflicts_head_on INTEGER NOT NULL,
+  conflicts_following INTEGER NOT NULL,
+  deadlocks INTEGER NOT NULL,
+  wait_s REAL NOT NULL,
+  events INTEGER NOT NULL,
+  status TEXT NOT NULL,
+  wall_s REAL NOT NULL
+) STRICT;
+CREATE TABLE run_params (
+  run_id INTEGER NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  key TEXT NOT NULL,
+  value TEXT NOT NULL,
+  PRIMARY KEY (run_id, key)
+) STRICT;
+CREATE TABLE tasks (
+  run_id INTEGER NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  task_index INTEGER NOT NULL,
+  task_id TEXT NOT NULL,
+  agv INTEGER,
+  type TEXT NOT NULL,
+  load_name TEXT NOT NULL,
+  unload_name TEXT NOT NULL,
+  load TEXT,
+  unload TEXT,
+  payload_kg REAL,
+  release_s REAL NOT NULL,
+  start_s REAL,
+  pickup_s REAL,
+  complete_s REAL,
+  distance_m REAL NOT NULL,
+  energy_j REAL NOT NULL,
+  wait_s REAL NOT NULL,
+  PRIMARY KEY (run_id, task_index)
+) STRICT;
+CREATE TABLE agvs (
+  run_id INTEGER NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  agv INTEGER NOT NULL,
+  home_node TEXT,
+  distance_m REAL NOT NULL,
+  energy_j REAL NOT NULL,
+  energy_to_load_j REAL NOT NULL,
+  energy_loaded_j REAL NOT NULL,
+  energy_returning_j REAL NOT NULL,
+  energy_idle_j REAL NOT NULL,
+  moving_s REAL NOT NULL,
+  idle_s REAL NOT NULL,
+  wait_s REAL NOT NULL,
+  halt_s REAL NOT NULL,
+  service_s REAL NOT NULL,
+  tasks_done INTEGER NOT NULL,
+  decisions INTEGER NOT NULL,
+  invalid_moves INTEGER NOT NULL,
+  refused_moves INTEGER NOT NULL,
+  finished_s REAL,
+  PRIMARY KEY (run_id, agv)
+) STRICT;
+CREATE TABLE conflicts (
+  run_id INTEGER NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  conflict_index INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  kind TEXT NOT NULL,
+  agv INTEGER NOT NULL,
+  blocker INTEGER NOT NULL,
+  node TEXT,
+  aisle INTEGER,
+  duration_s REAL NOT NULL,
+  PRIMARY KEY (run_id, conflict_index)
+) STRICT;
+CREATE TABLE deadlocks (
+  run_id INTEGER NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  deadlock_index INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  agvs TEXT NOT NULL,
+  node TEXT,
+  resolved_s REAL,
+  mover INTEGER,
+  resolution TEXT NOT NULL,
+  PRIMARY KEY (run_id, deadlock_index)
+) STRICT;
+CREATE TABLE events (
+  run_id INTEGER NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  seq INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  kind TEXT NOT NULL,
+  agv INTEGER NOT NULL,
+  node TEXT,
+  to_node TEXT,
+  aisle INTEGER,
+  value REAL NOT NULL,
+  PRIMARY KEY (run_id, seq)
+) STRICT;
+)sql";
+
+// kMigrations[v] brings a file at schema version v to v + 1 (version 0 = empty file).
+constexpr std::array<std::string_view, ResultStore::kSchemaVersion> kMigrations{kSchemaV1};
+
+std::int64_t count_schema_objects(const sqlite::Database& db) {
+  sqlite::Statement statement(db, "SELECT count(*) FROM sqlite_schema");
+  if (!statement.step("cannot read the schema")) db.fail("cannot read the schema");
+  return statement.column_integer(0);
+}
+
+// Refuses what this build cannot write: a newer schema or another program's file.
+void check_schema_version(const sqlite::Database& db, std::int64_t version) {
+  if (version > ResultStore::kSchemaVersion) {
+    throw StoreError(db.path(), fmt::format("schema version {} is newer than this agvsim understands (version {}); "
+                                            "use a newer agvsim or another file",
+                                            version, ResultStore::kSchemaVersion));
+  }
+  if (version < 0) throw StoreError(db.path(), fmt::format("unknown schema version {}", version));
+  if (version == 0 && count_schema_objects(db) > 0) {
+    throw StoreError(db.path(), "not an agvsim results store: it holds tables but no schema version "
+                                "(PRAGMA user_version is 0)");
+  }
+}
+
+void migrate(const sqlite::Database& db) {
+  if (const std::int64_t version = read_schema_version(db); version >= ResultStore::kSchemaVersion) {
+    check_schema_version(db, version);
+    return;
+  }
+  sqlite::ImmediateTransaction transaction(db);
+  // Read again under the write lock: another process may have migrated meanwhile.
+  const std::int64_t version = read_schema_version(db);
+  check_schema_version(db, version);
+  for (std::int64_t v = version; v < ResultStore::kSchemaVersion; ++v) {
+    db.execute(kMigrations[static_cast<std::size_t>(v)],
+               fmt::format("cannot migrate the schema from version {} to {}", v, v + 1));
+  }
+  db.execute(fmt::format("PRAGMA user_version = {}", ResultStore::kSchemaVersion),
+             "cannot set the schema version");
+  transaction.commit();
+}
+
+}  // namespace
+
+std::int64_t read_schema_version(const sqlite::Database& db) {
+  sqlite::Statement statement(db, "PRAGMA user_version");
+  if (!statement.step("cannot read the schema version")) db.fail("cannot read the schema version");
+  return statement.column_integer(0);
+}
+
+sqlite::Database open_result_store(const std::string& path) {
+  sqlite::Database db(path);
+  sqlite3_busy_timeout(db.get(), ResultStore::kBusyTimeoutMs);
+  // Check before changing anything, so a refused file is left as it was.
+  check_schema_version(db, read_schema_version(db));
+  // WAL lets readers (reports) run while a sweep writes; the mode is stored in the file.
+  sqlite::Statement(db, "PRAGMA journal_mode = WAL").step("cannot switch to the WAL journal");
+  db.execute("PRAGMA foreign_keys = ON", "cannot enable foreign keys");
+  migrate(db);
+  return db;
+}
+
+}  // namespace agvsim
