@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -100,7 +101,9 @@ void add_simulate_commands(CLI::App& app, CommandActions& actions) {
   sim->add_option("--layout", args->layout, "Layout folder or MovingAI .map")->capture_default_str();
   sim->add_option("--tasks", args->tasks, "tasks.csv")->capture_default_str();
   sim->add_option("--policy", args->policy, "Routing policy (see `agvsim policies`)")->capture_default_str();
-  sim->add_option("--seed", args->seed, "Seed of every random stream of the run")->capture_default_str();
+  sim->add_option("--seed", args->seed, "Seed of every random stream of the run")
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}))  // SQLite integers are signed
+      ->capture_default_str();
   sim->add_option("--db", args->db, "SQLite file to append the run to");
   sim->add_option("--energy", args->energy, "Energy model")
       ->check(CLI::IsMember({"paper", "physical"}))
