@@ -13,3 +13,8 @@ if(AGVSIM_BUILD_TESTS AND TARGET example_route)
   set_tests_properties(example_route PROPERTIES
     PASS_REGULAR_EXPRESSION "route Door -> A24: [0-9]+ nodes, [0-9.]+ m")
 endif()
+if(AGVSIM_BUILD_TESTS AND TARGET example_custom_policy)
+  add_test(NAME example_custom_policy COMMAND example_custom_policy)
+  set_tests_properties(example_custom_policy PROPERTIES
+    PASS_REGULAR_EXPRESSION "polite-shortest: 30 of 30 tasks")
+endif()
