@@ -183,18 +183,17 @@ void draw_aisles(SvgDocument& svg, const Layout& layout, const MapFrame& frame) 
       if ((aisle.lanes > 1) != wide) continue;
       const auto a = frame.at(layout.node(aisle.from).position);
       const auto b = frame.at(layout.node(aisle.to).position);
-      auto style = wide ? stroke_style(kWideAisleColour, wide_px)
-                        : stroke_style(kNarrowAisleColour, narrow_px);
+      const auto style = wide ? stroke_style(kWideAisleColour, wide_px)
+                              : stroke_style(kNarrowAisleColour, narrow_px);
+      if (wide || aisle.direction != AisleDirection::forward) svg.line(a, b, style);
       if (aisle.direction == AisleDirection::forward) {
-        // marker-mid puts the arrow half-way, where it does not hide a node.
-        style.stroke = std::string(kOneWayColour);
-        style.stroke_width_px = std::max(narrow_px, 1.5);
-        style.marker_mid = "one-way";
+        // A thin directed line on top; marker-mid puts the arrow half-way,
+        // where it does not hide a node.
+        auto arrow = stroke_style(kOneWayColour, std::max(narrow_px, 1.5));
+        arrow.marker_mid = "one-way";
         const std::array<SvgPoint, 3> points = {
             a, SvgPoint{(a.x_px + b.x_px) / 2.0, (a.y_px + b.y_px) / 2.0}, b};
-        svg.polyline(points, style);
-      } else {
-        svg.line(a, b, style);
+        svg.polyline(points, arrow);
       }
     }
   }
@@ -290,7 +289,7 @@ void draw_legend(SvgDocument& svg, const Layout& layout, double x_px, double y_p
     y_px += kRow;
   };
   swatch(stroke_style(kNarrowAisleColour, 1.5), "narrow (1 lane)");
-  swatch(stroke_style(kWideAisleColour, 6.0), "wide (passing)");
+  swatch(stroke_style(kWideAisleColour, 6.0), "wide (2+ lanes)");
   auto one_way = stroke_style(kOneWayColour, 1.5);
   one_way.marker_mid = "one-way";
   swatch(one_way, "one-way");
