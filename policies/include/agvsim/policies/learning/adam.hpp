@@ -1,0 +1,40 @@
+// Adam optimiser with per-parameter first and second moment estimates.
+//
+// D. P. Kingma, J. Ba, "Adam: A Method for Stochastic Optimization", ICLR 2015
+// (Algorithm 1, with bias-corrected moments). R. Lowe et al., NeurIPS 2017
+// (MADDPG trains actors and critics with Adam, learning rate 1e-2).
+#pragma once
+
+#include "agvsim/policies/learning/parameters.hpp"
+
+#include <cstdint>
+
+namespace agvsim::learning {
+
+struct AdamConfig {
+  double learning_rate = 1e-2;  // MADDPG reference value
+  double beta1 = 0.9;           // decay of the first moment (mean)
+  double beta2 = 0.999;         // decay of the second moment (uncentred variance)
+  double epsilon = 1e-8;        // keeps the step finite where the variance is ~0
+};
+
+class Adam {
+ public:
+  // Moments start at zero, shaped like `parameters`.
+  Adam(const AdamConfig& config, const ParameterList& parameters);
+
+  // One update theta <- theta - lr * m_hat / (sqrt(v_hat) + eps), gradients
+  // being of the loss to minimise, in the layout of `parameters`.
+  void step(ParameterList& parameters, const ParameterList& gradients);
+
+  const AdamConfig& config() const { return config_; }
+  std::int64_t step_count() const { return step_count_; }
+
+ private:
+  AdamConfig config_;
+  ParameterList first_moment_;
+  ParameterList second_moment_;
+  std::int64_t step_count_ = 0;
+};
+
+}  // namespace agvsim::learning
