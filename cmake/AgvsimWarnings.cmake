@@ -1,10 +1,12 @@
 # Warnings and optimisation flags as INTERFACE targets: every agvsim target
 # links agvsim::warnings, so no target sets flags of its own.
+# (-Wnull-dereference is left out: at -O2 GCC 12 reports false positives
+# inside libstdc++ strings inlined from CLI11.)
 add_library(agvsim_warnings INTERFACE)
 add_library(agvsim::warnings ALIAS agvsim_warnings)
 target_compile_options(agvsim_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-  -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference
+  -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual
   -Wimplicit-fallthrough)
 
 add_library(agvsim_options INTERFACE)

@@ -47,8 +47,8 @@ TEST_P(PaperScenarioWithPolicy, CompletesAllThirtyTasksWithoutCollision) {
 
 INSTANTIATE_TEST_SUITE_P(Classical, PaperScenarioWithPolicy,
                          ::testing::Values("shortest", "dstar-lite"),
-                         [](const auto& info) {
-                           std::string n = info.param;
+                         [](const auto& param_info) {
+                           std::string n = param_info.param;
                            for (char& c : n) if (c == '-') c = '_';
                            return n;
                          });
