@@ -169,5 +169,20 @@ TEST(ReservationTable, EmptyIntervalReservesNothing) {
   EXPECT_EQ(table.reservation_count(), 0u);
 }
 
+TEST(ReservationTable, StandingAgvOverridesBrokenReservations) {
+  const Corridor k = corridor();
+  ReservationTable table(k.layout);
+  ASSERT_TRUE(table.reserve_node(1, k.b, {0.0, kForever_s}));  // a plan that cannot come true
+  ASSERT_TRUE(table.reserve_node(2, k.a, {2.0, 4.0}));
+  ASSERT_TRUE(table.reserve_node(2, k.a, {6.0, 7.0}));
+  // Standing at a from 3 s: the reservation already begun does not count,
+  // the next one does.
+  EXPECT_EQ(table.standing_interval(k.a, 3.0, 0), (TimeInterval{3.0, 6.0}));
+  EXPECT_EQ(table.standing_interval(k.b, 3.0, 0), (TimeInterval{3.0, kForever_s}));
+  table.reserve_standing(0, k.b, {3.0, 5.0});
+  EXPECT_EQ(table.node_reservations(k.b).size(), 2u);
+  EXPECT_TRUE(table.node_conflict(2, k.b, {4.0, 4.5}).has_value());
+}
+
 }  // namespace
 }  // namespace agvsim

@@ -84,6 +84,12 @@ bool ReservationTable::reserve_aisle(std::size_t agv, AisleIndex aisle, NodeInde
   return true;
 }
 
+void ReservationTable::reserve_standing(std::size_t agv, NodeIndex node, TimeInterval during) {
+  if (during.empty()) return;
+  insert_sorted(nodes_.at(node), Reservation{during, agv});
+  note_owner(agv, node, kNoAisle);
+}
+
 std::optional<Reservation> ReservationTable::node_conflict(std::size_t agv, NodeIndex node,
                                                            TimeInterval during) const {
   if (during.empty()) return std::nullopt;
@@ -113,6 +119,14 @@ std::vector<TimeInterval> ReservationTable::safe_intervals(NodeIndex node, doubl
   }
   gaps.push_back({free_from, kForever_s});
   return gaps;
+}
+
+TimeInterval ReservationTable::standing_interval(NodeIndex node, double t_s,
+                                                std::size_t agv) const {
+  for (const Reservation& r : nodes_.at(node)) {
+    if (r.agv != agv && r.during.begin_s > t_s) return {t_s, r.during.begin_s};
+  }
+  return {t_s, kForever_s};
 }
 
 void ReservationTable::release(std::size_t agv) { release_from(agv, -kForever_s); }

@@ -53,6 +53,9 @@ class ReservationTable {
   // same way may share it (following is the node reservations' business). A
   // wider aisle carries both directions and needs no reservation: succeeds.
   bool reserve_aisle(std::size_t agv, AisleIndex aisle, NodeIndex from, TimeInterval during);
+  // Reserves the node an AGV stands on even over other AGVs' reservations: no
+  // other AGV can be there while it is, whatever their (broken) plans say.
+  void reserve_standing(std::size_t agv, NodeIndex node, TimeInterval during);
 
   // The earliest-beginning reservation of another AGV that overlaps `during`.
   std::optional<Reservation> node_conflict(std::size_t agv, NodeIndex node,
@@ -65,6 +68,9 @@ class ReservationTable {
   // time order; the last one ends at kForever_s unless a reservation does.
   std::vector<TimeInterval> safe_intervals(NodeIndex node, double from_s,
                                            std::size_t agv) const;
+  // For an AGV standing on the node at t_s: from t_s until another AGV's
+  // reservation begins, ignoring those already begun (see reserve_standing).
+  TimeInterval standing_interval(NodeIndex node, double t_s, std::size_t agv) const;
 
   // Drops every reservation of the AGV.
   void release(std::size_t agv);

@@ -1,0 +1,114 @@
+// Earliest-arrival route through a reservation table: A* over (node, safe
+// interval, heading) states, with the engine's own move timing.
+//
+// M. Phillips, M. Likhachev, "SIPP: Safe Interval Path Planning for Dynamic
+// Environments", ICRA 2011: a state is a node with one of its safe intervals
+// (the gaps between other AGVs' reservations), reached as early as possible;
+// waiting inside the interval is free, so the earliest arrival dominates.
+// D. Silver, "Cooperative Pathfinding", AIIDE 2005: prioritised planning, each
+// AGV against the reservations of those planned before it.
+//
+// Timing of a move u -> v decided at t_d, as the engine executes it
+// (core/src/simulation_moves.cpp): the AGV holds v from t_d, turns on the spot
+// for turn_duration_s, then drives for drive_duration_s, arriving at
+// t_a = (t_d + turn) + drive; it keeps holding u until it is following_gap_m
+// away, at (t_d + turn) + min(gap time, drive); a one-lane aisle carries it
+// from t_d to t_a. Every hold and passage is padded by the safety margin.
+#pragma once
+
+#include "agvsim/core/motion.hpp"
+#include "agvsim/graph/shortest_path.hpp"
+#include "agvsim/policies/reservation_table.hpp"
+
+#include <cstddef>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+namespace agvsim {
+
+struct SafeIntervalConfig {
+  // Search states popped before giving up with "no plan". A dead-end search
+  // (the goal held forever by another AGV) stops here instead of sweeping
+  // every state of a large map.
+  std::size_t max_expansions = 20000;
+  // Padding on both ends of every node hold and aisle passage, so that a
+  // rounding difference in the engine's clock can never make two AGVs'
+  // reservations touch. Two AGVs keep at least twice this apart.
+  double safety_margin_s = 0.05;
+  // Reverse-Dijkstra heuristic tables kept for this many goals before the
+  // cache is cleared (a warehouse has few distinct goals).
+  std::size_t heuristic_cache_goals = 64;
+};
+
+// One node of a timed plan. The first step's arrive_s is the plan's start;
+// the last step (the goal) has depart_s = cleared_s = kForever_s.
+struct PlanStep {
+  NodeIndex node = kNoNode;
+  double arrive_s = 0.0;
+  double depart_s = kForever_s;   // the move to the next node starts (turn, then drive)
+  double cleared_s = kForever_s;  // the node is released: a following gap away from it
+};
+
+struct TimedPlan {
+  std::vector<PlanStep> steps;
+  NodeIndex goal() const { return steps.empty() ? kNoNode : steps.back().node; }
+  double arrival_s() const { return steps.empty() ? kForever_s : steps.back().arrive_s; }
+};
+
+struct PlanRequest {
+  std::size_t agv = 0;  // whose own reservations do not count as obstacles
+  NodeIndex start = kNoNode;
+  double heading_rad = 0.0;  // at the start node
+  double start_s = 0.0;
+  NodeIndex goal = kNoNode;
+};
+
+// The move from `at` (with a heading) to the neighbour `to`, timed as the
+// engine times it, relative to the decision time.
+struct TimedMove {
+  Maneuver maneuver;
+  double turn_s = 0.0;   // on the spot, before driving
+  double drive_s = 0.0;
+  double clear_s = 0.0;  // after the turn, until the origin is released
+};
+std::optional<TimedMove> timed_move(const Layout& layout, const MotionConfig& motion,
+                                    NodeIndex at, double heading_rad, NodeIndex to);
+
+class SafeIntervalPlanner {
+ public:
+  // Keeps a reference: the layout must outlive the planner and stay unchanged.
+  SafeIntervalPlanner(const Layout& layout, MotionConfig motion, SafeIntervalConfig config = {});
+
+  // The earliest-arrival plan that reaches the goal in a safe interval lasting
+  // forever (the AGV stays there) and never enters a node or one-lane aisle
+  // during another AGV's reservation; nullopt when there is none within
+  // max_expansions. Reservations of the start node already begun at start_s
+  // are not obstacles: the AGV stands there, so theirs are broken plans that
+  // the safety layer will refuse.
+  std::optional<TimedPlan> plan(const PlanRequest& request, const ReservationTable& table);
+
+  std::size_t last_expansions() const { return expansions_; }
+  const SafeIntervalConfig& config() const { return config_; }
+  const MotionConfig& motion() const { return motion_; }
+
+ private:
+  const std::vector<double>& distances_to(NodeIndex goal);
+
+  const Layout* layout_;  // not owned
+  MotionConfig motion_;
+  SafeIntervalConfig config_;
+  RoutePlanner routes_;
+  std::unordered_map<NodeIndex, std::vector<double>> distance_cache_;
+  std::size_t expansions_ = 0;
+};
+
+// Reserves everything the plan uses for agv, with the margin padding both
+// ends: each node from the decision that heads for it until it is cleared
+// (the start from the plan's start, over any broken reservation: see
+// ReservationTable::reserve_standing), the goal forever, each one-lane aisle
+// while driven. False when something was refused; whatever was reserved stays.
+bool reserve_plan(ReservationTable& table, const Layout& layout, const TimedPlan& plan,
+                  std::size_t agv, double margin_s);
+
+}  // namespace agvsim

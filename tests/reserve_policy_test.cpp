@@ -1,0 +1,146 @@
+// Specification of the `reserve` policy inside the engine: routes planned
+// against the reservation table are executed as planned, so crossing AGVs
+// give way by halting instead of being refused by the safety layer.
+#include "support/scenario_builder.hpp"
+
+#include "agvsim/policies/reserve_policy.hpp"
+#include "agvsim/policies/shortest_policy.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+namespace agvsim {
+namespace {
+
+using testing::ScenarioBuilder;
+using testing::run_scenario;
+
+// A 3 x 3 grid of one-lane aisles, 3 m apart, with a park spot as a spur in
+// the middle of each side: P1 west, P2 east, P3 south, P4 north.
+ScenarioBuilder grid_with_parks() {
+  ScenarioBuilder s;
+  for (int x = 0; x < 3; ++x) {
+    for (int y = 0; y < 3; ++y) s.node("g" + std::to_string(x) + std::to_string(y), 3.0 * x, 3.0 * y);
+  }
+  for (int x = 0; x < 3; ++x) {
+    for (int y = 0; y < 3; ++y) {
+      const std::string here = "g" + std::to_string(x) + std::to_string(y);
+      if (x + 1 < 3) s.edge(here, "g" + std::to_string(x + 1) + std::to_string(y));
+      if (y + 1 < 3) s.edge(here, "g" + std::to_string(x) + std::to_string(y + 1));
+    }
+  }
+  s.park("P1", -3.0, 3.0).park("P2", 9.0, 3.0).park("P3", 3.0, -3.0).park("P4", 3.0, 9.0);
+  s.edge("P1", "g01").edge("P2", "g21").edge("P3", "g10").edge("P4", "g12");
+  return s;
+}
+
+double first_time(const std::vector<TraceEvent>& trace, TraceKind kind, std::size_t agv) {
+  const auto it = std::find_if(trace.begin(), trace.end(), [&](const TraceEvent& e) {
+    return e.kind == kind && e.agv == agv;
+  });
+  return it == trace.end() ? -1.0 : it->time_s;
+}
+
+TEST(ReservePolicy, PlannedArrivalIsTheEnginesArrival) {
+  ScenarioBuilder s = grid_with_parks();
+  s.task("g22", "g20");  // one AGV, from P1: turns and a long way round
+  SimulationConfig config;
+  config.motion.acceleration_mps2 = 0.5;
+  config.motion.max_turn_rate_radps = 0.8;
+  ReservePolicy policy(s.layout);
+  const auto out = run_scenario(s, policy, config);
+  ASSERT_EQ(out.result.status, RunStatus::completed);
+
+  // The same plan made outside the engine, from P1 facing the way out.
+  SafeIntervalPlanner planner(s.layout, config.motion);
+  const ReservationTable empty(s.layout);
+  const NodeIndex p1 = s.at("P1");
+  const double heading = heading_rad_of(s.layout, p1, s.at("g01"));
+  const auto plan = planner.plan({0, p1, heading, 0.0, s.at("g22")}, empty);
+  ASSERT_TRUE(plan.has_value());
+  EXPECT_DOUBLE_EQ(first_time(out.trace, TraceKind::load_begin, 0), plan->arrival_s());
+  EXPECT_EQ(policy.stats().replans, 0u);
+  EXPECT_EQ(policy.stats().fallbacks, 0u);
+}
+
+TEST(ReservePolicy, CrossingAgvsGiveWayWithoutConflicts) {
+  // Two AGVs cross the grid's centre at the same time; the shortest-route
+  // policy makes one of them be refused there, the reservations do not.
+  const auto scenario = [] {
+    ScenarioBuilder s = grid_with_parks();
+    s.task("g21", "g20");  // AGV 0 from the west, straight through g11
+    s.task("g01", "g00");  // AGV 1 from the east, straight through g11
+    s.task("g12", "g02");  // AGV 2 from the south, straight through g11
+    return s;
+  };
+  ScenarioBuilder baseline = scenario();
+  ShortestPolicy shortest(baseline.layout);
+  const auto crowded = run_scenario(baseline, shortest);
+  ASSERT_EQ(crowded.result.status, RunStatus::completed);
+  ASSERT_GT(crowded.result.conflict_count(), 0u) << "the scenario must make routes meet";
+
+  ScenarioBuilder s = scenario();
+  ReservePolicy policy(s.layout);
+  const auto out = run_scenario(s, policy);
+  EXPECT_EQ(out.result.status, RunStatus::completed);
+  EXPECT_EQ(out.result.tasks_completed, 3u);
+  EXPECT_EQ(out.result.conflict_count(), 0u);
+  EXPECT_TRUE(out.result.deadlocks.empty());
+  EXPECT_EQ(policy.stats().fallbacks, 0u);
+  EXPECT_EQ(policy.stats().replans, 0u);
+  // Somebody gave way by halting on its plan.
+  const bool halted = std::any_of(out.trace.begin(), out.trace.end(), [](const TraceEvent& e) {
+    return e.kind == TraceKind::halt;
+  });
+  EXPECT_TRUE(halted);
+}
+
+TEST(ReservePolicy, FourAgvsWithCrossingRoutesCompleteEveryTask) {
+  ScenarioBuilder s = grid_with_parks();
+  s.task("g21", "g02");  // P1 (west) -> east -> north-west corner
+  s.task("g01", "g20");  // P2 (east) -> west -> south-east corner
+  s.task("g12", "g00");  // P3 (south) -> north -> south-west corner
+  s.task("g10", "g22");  // P4 (north) -> south -> north-east corner
+  ReservePolicy policy(s.layout);
+  const auto out = run_scenario(s, policy);
+  EXPECT_EQ(out.result.status, RunStatus::completed);
+  EXPECT_EQ(out.result.tasks_completed, 4u);
+  EXPECT_LE(out.result.conflict_count(), 2u);
+  EXPECT_GE(policy.stats().plans, 12u);  // to load, to unload, home: for each AGV
+}
+
+TEST(ReservePolicy, AgvsWaitingForEachOthersGoalsCompleteEveryTask) {
+  // Each unload node is another AGV's load node: whoever is still loading
+  // holds it until it plans again, so the next AGV finds no plan for a while.
+  ScenarioBuilder s = grid_with_parks();
+  s.task("g21", "g12");
+  s.task("g01", "g10");
+  s.task("g12", "g01");
+  s.task("g10", "g21");
+  ReservePolicy policy(s.layout);
+  const auto out = run_scenario(s, policy);
+  EXPECT_EQ(out.result.status, RunStatus::completed);
+  EXPECT_EQ(out.result.tasks_completed, 4u);
+  EXPECT_GT(policy.stats().unplanned_halts + policy.stats().fallbacks, 0u);
+}
+
+TEST(ReservePolicy, SharedLoadNodeStillCompletesEveryTask) {
+  // AGVs 2 and 3 load at the same node: the later one cannot plan while the
+  // first stands there, waits, falls back on the shortest route and replans
+  // when the safety layer refuses it; nothing stalls.
+  ScenarioBuilder s = grid_with_parks();
+  s.task("g21", "g20");
+  s.task("g01", "g00");
+  s.task("g11", "g12");
+  s.task("g11", "g10");
+  ReservePolicy policy(s.layout);
+  const auto out = run_scenario(s, policy);
+  EXPECT_EQ(out.result.status, RunStatus::completed);
+  EXPECT_EQ(out.result.tasks_completed, 4u);
+  EXPECT_GT(policy.stats().unplanned_halts + policy.stats().fallbacks, 0u);
+}
+
+}  // namespace
+}  // namespace agvsim
