@@ -1,0 +1,63 @@
+// Episodic training of a learning routing policy on the real engine: every
+// episode is a fresh agvsim::Simulation on the same layout and tasks, driven
+// by the same policy object, so what it learnt carries over (the paper's
+// training loop, Algorithm 1, minus the networks).
+#pragma once
+
+#include "agvsim/core/policy.hpp"
+#include "agvsim/core/records.hpp"
+#include "agvsim/core/simulation.hpp"
+#include "agvsim/core/task.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace agvsim {
+
+// A routing policy that learns from Transitions and can be switched between
+// exploring-and-learning and greedy evaluation.
+class LearningPolicy : public RoutingPolicy {
+ public:
+  virtual void set_training(bool training) = 0;
+  virtual bool training() const = 0;
+  // Sum of every AGV's rewards since the last start_run.
+  virtual double episode_reward() const = 0;
+  // Exploration probability used in the current (or last) episode.
+  virtual double exploration_rate() const = 0;
+};
+
+struct TrainingConfig {
+  std::size_t episodes = 100;
+  double max_sim_time_s = 3600.0;  // per episode; a greedy policy may loop forever
+  // Episode e runs with SimulationConfig::seed = seed + e (for resolvers that
+  // draw); the policy's own stream is seeded by the policy's config.
+  std::uint64_t seed = 1;
+};
+
+struct EpisodeStats {
+  std::size_t episode = 0;
+  double total_reward = 0.0;
+  std::size_t tasks_completed = 0;
+  double total_energy_j = 0.0;
+  double makespan_s = 0.0;
+  RunStatus status = RunStatus::completed;
+  std::size_t decisions = 0;  // over all AGVs
+  double exploration_rate = 0.0;
+};
+
+using EpisodeProgressFn = std::function<void(const EpisodeStats&)>;
+
+// Runs config.episodes episodes with the policy learning (set_training(true)).
+std::vector<EpisodeStats> train(const Layout& layout, const std::vector<Task>& tasks,
+                                const SimulationConfig& simulation, LearningPolicy& policy,
+                                const TrainingConfig& config,
+                                const EpisodeProgressFn& progress = {});
+// The same, greedy and without learning (set_training(false)); the policy's
+// training flag is restored afterwards.
+std::vector<EpisodeStats> evaluate(const Layout& layout, const std::vector<Task>& tasks,
+                                   const SimulationConfig& simulation, LearningPolicy& policy,
+                                   const TrainingConfig& config,
+                                   const EpisodeProgressFn& progress = {});
+
+}  // namespace agvsim

@@ -1,0 +1,141 @@
+// Tabular Q-learning (Watkins & Dayan 1992) with the paper's reward; see
+// q_learning_policy.hpp for the state and docs/learning.md for the schedule.
+#include "agvsim/policies/q_learning_policy.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <numbers>
+
+namespace agvsim {
+namespace {
+
+constexpr std::array<Action, 4> kMoveActions = {Action::forward, Action::backward, Action::left,
+                                                Action::right};
+
+// Heading rounded to the nearest of E, N, W, S (0..3).
+int heading_sector(double heading_rad) {
+  const double quarter = std::numbers::pi / 2.0;
+  const auto sector = static_cast<long>(std::lround(heading_rad / quarter));
+  return static_cast<int>(((sector % 4) + 4) % 4);
+}
+
+}  // namespace
+
+QLearningPolicy::QLearningPolicy(const Layout& layout, QLearningConfig config)
+    : layout_(&layout), config_(config), rng_(config.seed), planner_(layout) {}
+
+QLearningPolicy::StateKey QLearningPolicy::state_key(NodeIndex node, TaskPhase phase,
+                                                     int heading_sector_index,
+                                                     unsigned free_mask) {
+  assert(heading_sector_index >= 0 && heading_sector_index < 4 && free_mask < 16);
+  return (static_cast<StateKey>(node) << 8) | (static_cast<StateKey>(phase) << 6) |
+         (static_cast<StateKey>(heading_sector_index) << 4) | free_mask;
+}
+
+void QLearningPolicy::start_run(const WorldView& world) {
+  energy_ = world.energy();
+  motion_ = world.motion();
+  if (tables_.size() < world.agv_count()) tables_.resize(world.agv_count());
+  steps_.assign(world.agv_count(), AgentStep{});
+  last_rewards_.assign(world.agv_count(), RewardTerms{});
+  episode_reward_ = 0.0;
+  if (training_) {
+    epsilon_ = std::max(config_.epsilon_min,
+                        config_.epsilon_start *
+                            std::pow(config_.epsilon_decay_per_episode,
+                                     static_cast<double>(training_episodes_)));
+  } else {
+    epsilon_ = 0.0;
+  }
+}
+
+void QLearningPolicy::end_run(const WorldView& /*world*/) {
+  // A run cut short leaves decisions without a successor state; they carry no
+  // terminal meaning (the task was not finished), so they are dropped.
+  for (AgentStep& step : steps_) step = AgentStep{};
+  if (training_) ++training_episodes_;
+}
+
+QLearningPolicy::StateKey QLearningPolicy::observe_state(const DecisionContext& ctx) const {
+  unsigned mask = 0;
+  for (std::size_t i = 0; i < kMoveActions.size(); ++i) {
+    const auto m = resolve_action(*layout_, ctx.node, ctx.heading_rad, kMoveActions[i]);
+    if (m && ctx.world->can_move(ctx.agv, m->arc.to)) mask |= 1U << i;
+  }
+  return state_key(ctx.node, ctx.phase, heading_sector(ctx.heading_rad), mask);
+}
+
+QLearningPolicy::ActionValues& QLearningPolicy::values(std::size_t agv, StateKey state) {
+  auto [it, inserted] = tables_.at(agv).try_emplace(state);
+  if (inserted) it->second.fill(config_.initial_q);
+  return it->second;
+}
+
+void QLearningPolicy::update(std::size_t agv, const AgentStep& step, double target) {
+  double& q = values(agv, step.state)[static_cast<std::size_t>(step.action)];
+  q += config_.learning_rate * (target - q);
+}
+
+int QLearningPolicy::choose_action(const ActionValues& q) {
+  if (epsilon_ > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < epsilon_) {
+    return std::uniform_int_distribution<int>(0, kActionCount - 1)(rng_);
+  }
+  // Ties go to the first action, so greedy play is deterministic.
+  return static_cast<int>(std::max_element(q.begin(), q.end()) - q.begin());
+}
+
+Decision QLearningPolicy::decide(const DecisionContext& ctx) {
+  assert(ctx.world != nullptr && ctx.agv < steps_.size());
+  const StateKey state = observe_state(ctx);
+  AgentStep& step = steps_[ctx.agv];
+  if (training_ && step.open && step.observed) {
+    const ActionValues& next = values(ctx.agv, state);
+    update(ctx.agv, step,
+           step.reward + config_.discount * *std::max_element(next.begin(), next.end()));
+  }
+  const int action = choose_action(values(ctx.agv, state));
+  step = AgentStep{true, false, state, action, 0.0, ctx.payload_kg};
+  return Decision::act(kAllActions[static_cast<std::size_t>(action)]);
+}
+
+const std::vector<double>& QLearningPolicy::route_distances_m(NodeIndex goal) {
+  auto it = route_to_goal_m_.find(goal);
+  if (it == route_to_goal_m_.end()) {
+    it = route_to_goal_m_.emplace(goal, planner_.distances_to(goal)).first;
+  }
+  return it->second;
+}
+
+void QLearningPolicy::observe(const Transition& t) {
+  if (t.agv >= steps_.size()) return;
+  AgentStep& step = steps_[t.agv];
+  if (!step.open || t.goal == kNoNode) return;
+  const std::vector<double>& route_m = route_distances_m(t.goal);
+  RewardContext context;
+  context.from_position = layout_->node(t.from).position;
+  context.to_position = layout_->node(t.to).position;
+  context.goal_position = layout_->node(t.goal).position;
+  context.route_from_m = route_m[t.from];
+  context.route_to_m = route_m[t.to];
+  context.route_speed_mps = motion_.max_speed_mps;
+  context.payload_kg = step.payload_kg;
+  context.accelerate = motion_.acceleration_mps2 > 0.0;
+  context.energy = &energy_;
+  const RewardTerms terms = compute_reward(config_.reward, t, context);
+  last_rewards_[t.agv] = terms;
+  episode_reward_ += terms.total;
+
+  // Back at the park spot after the last task: nothing follows (the engine
+  // sends an AGV home only when it has no more work).
+  const bool terminal = t.episode_done || (t.reached_goal && t.phase == TaskPhase::returning);
+  if (terminal) {
+    if (training_) update(t.agv, step, terms.total);
+    step = AgentStep{};
+    return;
+  }
+  step.observed = true;
+  step.reward = terms.total;
+}
+
+}  // namespace agvsim
