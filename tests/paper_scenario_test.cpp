@@ -46,7 +46,7 @@ TEST_P(PaperScenarioWithPolicy, CompletesAllThirtyTasksWithoutCollision) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Classical, PaperScenarioWithPolicy,
-                         ::testing::Values("shortest", "dstar-lite"),
+                         ::testing::Values("shortest", "dstar-lite", "reserve"),
                          [](const auto& param_info) {
                            std::string n = param_info.param;
                            for (char& c : n) if (c == '-') c = '_';

@@ -1,6 +1,7 @@
 #include "agvsim/policies/registry.hpp"
 
 #include "agvsim/policies/dstar_lite_policy.hpp"
+#include "agvsim/policies/reserve_policy.hpp"
 #include "agvsim/policies/shortest_policy.hpp"
 
 #include <stdexcept>
@@ -11,6 +12,7 @@ std::vector<PolicyInfo> list_policies() {
   return {
       {"shortest", "A* on distance with a turn penalty; waits when blocked"},
       {"dstar-lite", "D* Lite per AGV; replans incrementally around a blocked node (Koenig & Likhachev 2002)"},
+      {"reserve", "prioritised planning in a space-time reservation table with safe intervals (Silver 2005; Phillips & Likhachev 2011)"},
   };
 }
 
@@ -18,6 +20,7 @@ std::unique_ptr<RoutingPolicy> make_policy(std::string_view name, const Layout& 
                                            std::uint64_t /*seed*/) {
   if (name == "shortest") return std::make_unique<ShortestPolicy>(layout);
   if (name == "dstar-lite") return std::make_unique<DStarLitePolicy>(layout);
+  if (name == "reserve") return std::make_unique<ReservePolicy>(layout);
   std::string known;
   for (const auto& p : list_policies()) known += (known.empty() ? "" : ", ") + p.name;
   throw std::invalid_argument("unknown policy '" + std::string(name) + "' (known: " + known + ")");
