@@ -67,6 +67,24 @@ TEST(QLearningPolicy, GreedyPolicyAfterTrainingFinishesTheTaskInFewerDecisions) 
   EXPECT_LE(greedy.front().total_energy_j, 1.1 * planned.result.total_energy_j);
 }
 
+TEST(QLearningPolicy, TwoAgvsLearnToFinishBothTasksWithoutMoreEnergyThanThePlanner) {
+  // A second AGV parked off g20 crosses the first one's way (g00 -> g02), so
+  // the learners meet refusals while exploring.
+  ScenarioBuilder s = grid_scenario();
+  s.park("Q", 6.0, -2.0);
+  s.edge("Q", "g20");
+  s.task("g00", "g02");
+  QLearningPolicy policy(s.layout, fast_schedule(2));
+  const auto trained = train(s.layout, s.tasks, SimulationConfig{}, policy, episodes(400));
+  const auto greedy = evaluate(s.layout, s.tasks, SimulationConfig{}, policy, episodes(1));
+  EXPECT_EQ(greedy.front().status, RunStatus::completed);
+  EXPECT_EQ(greedy.front().tasks_completed, 2U);
+  EXPECT_LT(greedy.front().decisions, trained.front().decisions);
+  ShortestPolicy shortest(s.layout);
+  const auto planned = testing::run_scenario(s, shortest);
+  EXPECT_LE(greedy.front().total_energy_j, 1.1 * planned.result.total_energy_j);
+}
+
 TEST(QLearningPolicy, UntrainedGreedyPolicyDoesNotFinish) {
   // What the training test above gains against: all-zero Q values pick
   // "forward" everywhere, which soon runs into a wall for good.
