@@ -1,0 +1,102 @@
+// Cost of the MADDPG network machinery at the sizes of the paper's warehouse:
+// 30 AGVs, observations of about 40 values, 5 discrete actions, minibatches
+// of 1024 (R. Lowe et al., NeurIPS 2017, reference hyper-parameters;
+// D. P. Kingma, J. Ba, ICLR 2015 for the optimiser).
+#include "agvsim/policies/learning/adam.hpp"
+#include "agvsim/policies/learning/gumbel_softmax.hpp"
+#include "agvsim/policies/learning/mlp.hpp"
+#include "agvsim/policies/learning/parameters.hpp"
+#include "agvsim/policies/learning/replay_buffer.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+namespace {
+
+using namespace agvsim::learning;
+
+constexpr Eigen::Index kObservationDim = 40;
+constexpr Eigen::Index kActionCount = 5;
+constexpr Eigen::Index kAgentCount = 30;
+constexpr Eigen::Index kBatchSize = 1024;
+constexpr Eigen::Index kCriticInputDim = kAgentCount * (kObservationDim + kActionCount);
+constexpr double kMaddpgGradientClip = 0.5;
+
+Eigen::MatrixXd random_batch(Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng) {
+  std::normal_distribution<double> draw(0.0, 1.0);
+  return Eigen::MatrixXd::NullaryExpr(rows, cols, [&] { return draw(rng); });
+}
+
+void BM_ActorForward(benchmark::State& state) {
+  std::mt19937_64 rng(1);
+  Mlp actor(MlpConfig{.input_dim = kObservationDim, .output_dim = kActionCount}, rng);
+  const Eigen::MatrixXd observations = random_batch(kObservationDim, kBatchSize, rng);
+  for (auto _ : state) benchmark::DoNotOptimize(actor.predict(observations));
+  state.SetItemsProcessed(state.iterations() * kBatchSize);
+}
+BENCHMARK(BM_ActorForward)->Unit(benchmark::kMicrosecond);
+
+void BM_ActorGumbelSoftmax(benchmark::State& state) {
+  std::mt19937_64 rng(2);
+  const Eigen::MatrixXd logits = random_batch(kActionCount, kBatchSize, rng);
+  for (auto _ : state) benchmark::DoNotOptimize(gumbel_softmax(logits, 1.0, rng));
+  state.SetItemsProcessed(state.iterations() * kBatchSize);
+}
+BENCHMARK(BM_ActorGumbelSoftmax)->Unit(benchmark::kMicrosecond);
+
+void BM_CriticForwardBackward(benchmark::State& state) {
+  std::mt19937_64 rng(3);
+  Mlp critic(MlpConfig{.input_dim = kCriticInputDim, .output_dim = 1}, rng);
+  const Eigen::MatrixXd joint_input = random_batch(kCriticInputDim, kBatchSize, rng);
+  const Eigen::MatrixXd d_q = Eigen::MatrixXd::Constant(1, kBatchSize, 1.0 / kBatchSize);
+  for (auto _ : state) {
+    critic.forward(joint_input);
+    benchmark::DoNotOptimize(critic.backward(d_q));
+  }
+  state.SetItemsProcessed(state.iterations() * kBatchSize);
+}
+BENCHMARK(BM_CriticForwardBackward)->Unit(benchmark::kMicrosecond);
+
+void BM_CriticClipAndAdamStep(benchmark::State& state) {
+  std::mt19937_64 rng(4);
+  Mlp critic(MlpConfig{.input_dim = kCriticInputDim, .output_dim = 1}, rng);
+  ParameterList gradients;
+  for (const Eigen::MatrixXd& block : critic.parameters()) {
+    gradients.push_back(random_batch(block.rows(), block.cols(), rng));
+  }
+  Adam adam(AdamConfig{}, critic.parameters());
+  for (auto _ : state) {
+    ParameterList clipped = gradients;
+    clip_by_global_norm(clipped, kMaddpgGradientClip);
+    adam.step(critic.parameters(), clipped);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_CriticClipAndAdamStep)->Unit(benchmark::kMicrosecond);
+
+void BM_ReplaySample(benchmark::State& state) {
+  // Large enough that samples miss the cache, small enough for a shared machine
+  // (30 agents x 87 values x 8 bytes per transition, about 85 MB).
+  constexpr std::size_t kCapacity = 4096;
+  std::mt19937_64 rng(5);
+  ReplayBufferConfig config{.capacity = kCapacity, .agents = {}};
+  config.agents.assign(kAgentCount, AgentSpaceDims{.observation_dim = kObservationDim,
+                                                   .action_dim = kActionCount});
+  agvsim::learning::ReplayBuffer buffer(config);
+  std::vector<AgentTransition> joint(kAgentCount,
+                                     AgentTransition{.observation = Eigen::VectorXd::Ones(kObservationDim),
+                                                     .action = Eigen::VectorXd::Ones(kActionCount),
+                                                     .reward = 1.0,
+                                                     .next_observation = Eigen::VectorXd::Ones(kObservationDim),
+                                                     .done = false});
+  for (std::size_t i = 0; i < kCapacity; ++i) buffer.add(joint);
+  for (auto _ : state) benchmark::DoNotOptimize(buffer.sample(kBatchSize, rng));
+  state.SetItemsProcessed(state.iterations() * kBatchSize);
+}
+BENCHMARK(BM_ReplaySample)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
