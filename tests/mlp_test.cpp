@@ -113,6 +113,17 @@ TEST(Mlp, SameSeedGivesSameInitialWeights) {
   EXPECT_NE(a.parameters()[0], c.parameters()[0]);
 }
 
+TEST(Mlp, CopyIsIndependentOfTheOriginal) {
+  std::mt19937_64 rng(4);
+  Mlp original(MlpConfig{.input_dim = 3, .output_dim = 2, .hidden_dims = {4}}, rng);
+  const Mlp copy = original;
+  const Eigen::MatrixXd input = random_matrix(3, 5, rng);
+  const Eigen::MatrixXd before = copy.predict(input);
+  original.parameters()[0].array() += 1.0;
+  EXPECT_EQ(copy.predict(input), before);
+  EXPECT_NE(original.predict(input), before);
+}
+
 TEST(Mlp, SoftUpdateWithTauOneCopiesAndTauZeroKeeps) {
   std::mt19937_64 rng(5);
   const MlpConfig config{.input_dim = 3, .output_dim = 2, .hidden_dims = {4}};
