@@ -51,7 +51,7 @@ class QLearningPolicy final : public LearningPolicy {
   using QTable = std::unordered_map<StateKey, ActionValues>;
 
   explicit QLearningPolicy(const Layout& layout, QLearningConfig config = {});
-  std::string_view name() const override { return "q-learning"; }
+  std::string_view name() const override { return "qlearning"; }
   void start_run(const WorldView& world) override;
   Decision decide(const DecisionContext& ctx) override;
   void observe(const Transition& transition) override;
@@ -61,6 +61,10 @@ class QLearningPolicy final : public LearningPolicy {
   bool training() const override { return training_; }
   double episode_reward() const override { return episode_reward_; }
   double exploration_rate() const override { return epsilon_; }
+  std::size_t agent_count() const override { return tables_.size(); }
+  // Text: a header line, then per AGV its table sorted by state key.
+  void save(std::ostream& out) const override;
+  void load(std::istream& in) override;
 
   const QLearningConfig& config() const { return config_; }
   // One table per AGV, kept across runs.

@@ -4,6 +4,8 @@
 // training loop, Algorithm 1, minus the networks).
 #pragma once
 
+#include "agvsim/policies/learning_policy.hpp"
+
 #include "agvsim/core/policy.hpp"
 #include "agvsim/core/records.hpp"
 #include "agvsim/core/simulation.hpp"
@@ -15,17 +17,6 @@
 
 namespace agvsim {
 
-// A routing policy that learns from Transitions and can be switched between
-// exploring-and-learning and greedy evaluation.
-class LearningPolicy : public RoutingPolicy {
- public:
-  virtual void set_training(bool training) = 0;
-  virtual bool training() const = 0;
-  // Sum of every AGV's rewards since the last start_run.
-  virtual double episode_reward() const = 0;
-  // Exploration probability used in the current (or last) episode.
-  virtual double exploration_rate() const = 0;
-};
 
 struct TrainingConfig {
   std::size_t episodes = 100;

@@ -1,0 +1,43 @@
+// Trained-model files: a versioned header that says which policy, layout and
+// fleet the parameters are for, then the policy's own payload. Loading checks
+// the header, so a model for another layout or agent count is a clear error
+// rather than garbage actions.
+#pragma once
+
+#include "agvsim/graph/layout.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace agvsim {
+
+inline constexpr std::int64_t kModelFormatVersion = 1;
+
+struct ModelHeader {
+  std::string policy;                 // e.g. "maddpg"
+  std::uint64_t layout_fingerprint = 0;
+  std::size_t agents = 0;
+  std::int64_t format_version = kModelFormatVersion;
+};
+
+// A hash of the layout's node ids, kinds, positions and aisles: equal layouts
+// give equal fingerprints on every machine (no std::hash).
+std::uint64_t layout_fingerprint(const Layout& layout);
+
+// Writes header + payload to a temporary file in the same folder, then
+// renames it over `path`, so a failure never leaves half a model behind.
+// Throws InputError (file name and reason) when it cannot.
+void write_model_file(const std::string& path, const ModelHeader& header, const std::string& payload);
+
+struct ModelFile {
+  ModelHeader header;
+  std::string payload;
+};
+// Throws InputError naming the file for a missing/unreadable file, a file that
+// is not an agvsim model, or a newer format version.
+ModelFile read_model_file(const std::string& path);
+// Throws InputError unless the model was trained for this policy, layout and fleet.
+void check_model_fits(const ModelFile& model, const std::string& path, const std::string& policy,
+                      const Layout& layout, std::size_t agents);
+
+}  // namespace agvsim
