@@ -88,7 +88,6 @@ RunResult SimulationEngine::run() {
   const auto wall_start = std::chrono::steady_clock::now();
   result_.energy_lower_bound_j =
       energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_);
-  policy_->start_run(*this);
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
     AgvRuntime& a = agvs_[i];
     a.node = homes_[i];
@@ -104,6 +103,7 @@ RunResult SimulationEngine::run() {
       result_.agvs[i].finished_s = 0.0;
     }
   }
+  policy_->start_run(*this);  // after placing the AGVs, so the policy sees where they are
   for (std::size_t t = 0; t < tasks_.size(); ++t) {
     schedule(tasks_[t].release_s, EventKind::release, 0, static_cast<std::uint32_t>(t));
   }

@@ -95,25 +95,40 @@ Eigen::MatrixXd Mlp::predict(const Eigen::MatrixXd& input) const {
 }
 
 MlpGradients Mlp::backward(const Eigen::MatrixXd& d_output) const {
-  assert(activations_.size() == layer_count() + 1 && "backward() needs a forward() first");
-  assert(d_output.rows() == output_dim() && d_output.cols() == activations_.back().cols());
   MlpGradients grads;
-  grads.parameters.resize(parameters_.size());
+  grads.parameters = parameter_gradients(d_output);
+  grads.input = input_gradient_rows(d_output, 0, input_dim());
+  return grads;
+}
+
+ParameterList Mlp::parameter_gradients(const Eigen::MatrixXd& d_output) const {
+  assert(activations_.size() == layer_count() + 1 && "backward needs a forward() first");
+  assert(d_output.rows() == output_dim() && d_output.cols() == activations_.back().cols());
+  ParameterList grads(parameters_.size());
   // delta: dLoss/d(pre-activation) of the current layer.
   Eigen::MatrixXd delta = d_output;
   for (std::size_t l = layer_count(); l-- > 0;) {
     const Eigen::MatrixXd& layer_input = activations_[l];
-    grads.parameters[2 * l].noalias() = delta * layer_input.transpose();
-    grads.parameters[2 * l + 1] = delta.rowwise().sum();
-    Eigen::MatrixXd d_layer_input = parameters_[2 * l].transpose() * delta;
-    if (l == 0) {
-      grads.input = std::move(d_layer_input);
-    } else {
-      // ReLU passes gradient only where its output was positive.
-      delta = (layer_input.array() > 0.0).select(d_layer_input, 0.0);
-    }
+    grads[2 * l].noalias() = delta * layer_input.transpose();
+    grads[2 * l + 1] = delta.rowwise().sum();
+    if (l == 0) break;
+    // ReLU passes gradient only where its output was positive.
+    const Eigen::MatrixXd d_layer_input = parameters_[2 * l].transpose() * delta;
+    delta = (layer_input.array() > 0.0).select(d_layer_input, 0.0);
   }
   return grads;
+}
+
+Eigen::MatrixXd Mlp::input_gradient_rows(const Eigen::MatrixXd& d_output, Eigen::Index first_row,
+                                         Eigen::Index rows) const {
+  assert(activations_.size() == layer_count() + 1 && "backward needs a forward() first");
+  assert(first_row >= 0 && rows >= 0 && first_row + rows <= input_dim());
+  Eigen::MatrixXd delta = d_output;
+  for (std::size_t l = layer_count(); l-- > 1;) {
+    const Eigen::MatrixXd d_layer_input = parameters_[2 * l].transpose() * delta;
+    delta = (activations_[l].array() > 0.0).select(d_layer_input, 0.0);
+  }
+  return parameters_[0].middleCols(first_row, rows).transpose() * delta;
 }
 
 void Mlp::write(std::ostream& out) const {

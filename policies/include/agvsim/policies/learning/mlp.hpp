@@ -57,6 +57,14 @@ class Mlp {
   // Backpropagates dLoss/dOutput (output_dim x batch) through the batch of
   // the last forward() call.
   MlpGradients backward(const Eigen::MatrixXd& d_output) const;
+  // Only the parameter gradients (MlpGradients::input left empty): a critic
+  // update needs no gradient w.r.t. its joint input, the largest product.
+  ParameterList parameter_gradients(const Eigen::MatrixXd& d_output) const;
+  // Only dLoss/dInput for input rows [first_row, first_row + rows), without
+  // parameter gradients: the MADDPG actor update needs the critic's gradient
+  // w.r.t. one agent's action block of the joint input, nothing else.
+  Eigen::MatrixXd input_gradient_rows(const Eigen::MatrixXd& d_output, Eigen::Index first_row,
+                                      Eigen::Index rows) const;
 
   // Blocks in order W0, b0, W1, b1, ...; W_l is out x in, b_l is out x 1.
   const ParameterList& parameters() const { return parameters_; }

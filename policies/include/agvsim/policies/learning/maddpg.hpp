@@ -1,0 +1,90 @@
+// MADDPG: R. Lowe, Y. Wu, A. Tamar, J. Harb, P. Abbeel, I. Mordatch,
+// "Multi-Agent Actor-Critic for Mixed Cooperative-Competitive Environments",
+// NeurIPS 2017 — the algorithm the paper adapts (its Eqs. 1–3, Algorithm 1).
+//
+// Per agent i: an actor mu_i(o_i) -> logits over the 5 actions, a centralised
+// critic Q_i(x, a_1..a_N) over the joint observation and joint action, target
+// copies of both moved by soft updates (tau), Adam, and gradient clipping by
+// global norm, as the reference implementation (openai/maddpg) does.
+// Discrete actions go through the Gumbel-softmax relaxation so the critic's
+// gradient reaches the actor. With share_parameters the fleet, being
+// homogeneous, shares one actor and one critic; the agent's index (one-hot)
+// is appended to their inputs so they can still tell agents apart.
+#pragma once
+
+#include "agvsim/policies/learning/adam.hpp"
+#include "agvsim/policies/learning/joint_experience.hpp"
+#include "agvsim/policies/learning/mlp.hpp"
+
+#include <Eigen/Core>
+
+#include <iosfwd>
+#include <random>
+#include <vector>
+
+namespace agvsim::learning {
+
+struct MaddpgConfig {
+  double actor_learning_rate = 0.01;   // the paper's alpha (Table 2)
+  double critic_learning_rate = 0.01;  // the paper's beta (Table 2)
+  double discount = 0.95;              // the paper's gamma (Table 2)
+  double tau = 0.01;                   // the paper's tau (Table 2)
+  std::size_t batch_size = 1024;       // reference default
+  std::vector<Eigen::Index> hidden_dims = {64, 64};  // reference default
+  double gradient_clip_norm = 0.5;     // reference default
+  double gumbel_temperature = 1.0;
+  double actor_logit_penalty = 1e-3;   // reference: 1e-3 * mean(logits^2)
+  bool share_parameters = false;
+};
+
+struct MaddpgUpdateStats {
+  double critic_loss = 0.0;
+  double actor_loss = 0.0;
+};
+
+class MaddpgLearner {
+ public:
+  MaddpgLearner(std::size_t agents, Eigen::Index observation_dim, Eigen::Index action_dim,
+                const MaddpgConfig& config, std::mt19937_64& rng);
+
+  std::size_t agent_count() const { return agents_; }
+  Eigen::Index observation_dim() const { return observation_dim_; }
+  Eigen::Index action_dim() const { return action_dim_; }
+  const MaddpgConfig& config() const { return config_; }
+
+  // Logits of agent i's actor (online network) for observations (obs_dim x B).
+  Eigen::MatrixXd actor_logits(std::size_t agent, const Eigen::MatrixXd& observations) const;
+  // Q_i of the online critic for a joint batch.
+  Eigen::RowVectorXd critic_value(std::size_t agent, const Eigen::MatrixXd& joint_observations,
+                                  const Eigen::MatrixXd& joint_actions) const;
+  // The TD targets y = r + gamma * (1 - done) * Q'_i(x', a'), a'_j a Gumbel-
+  // softmax sample of target actor j at o'_j (noise from rng).
+  Eigen::RowVectorXd td_targets(std::size_t agent, const JointBatch& batch, std::mt19937_64& rng) const;
+  // One critic step towards the TD targets and one actor step up the critic's
+  // gradient (Eqs. 2 and 3), then soft updates of both targets.
+  MaddpgUpdateStats update(std::size_t agent, const JointBatch& batch, std::mt19937_64& rng);
+
+  void write(std::ostream& out) const;
+  // Throws MlpFormatError when the stream does not fit these sizes.
+  void read(std::istream& in);
+
+ private:
+  struct Networks {
+    Mlp actor, critic, target_actor, target_critic;
+    Adam actor_optimizer, critic_optimizer;
+  };
+  Networks& nets(std::size_t agent) { return nets_[config_.share_parameters ? 0 : agent]; }
+  const Networks& nets(std::size_t agent) const { return nets_[config_.share_parameters ? 0 : agent]; }
+  // Appends the agent's one-hot index when parameters are shared.
+  Eigen::MatrixXd with_identity(std::size_t agent, const Eigen::MatrixXd& input) const;
+  Eigen::MatrixXd critic_input(std::size_t agent, const Eigen::MatrixXd& joint_observations,
+                               const Eigen::MatrixXd& joint_actions) const;
+
+  std::size_t agents_;
+  Eigen::Index observation_dim_;
+  Eigen::Index action_dim_;
+  MaddpgConfig config_;
+  std::vector<Networks> nets_;
+};
+
+}  // namespace agvsim::learning

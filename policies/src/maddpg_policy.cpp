@@ -1,0 +1,148 @@
+#include "agvsim/policies/maddpg_policy.hpp"
+
+#include "agvsim/policies/learning/gumbel_softmax.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+
+namespace agvsim {
+
+MaddpgPolicy::MaddpgPolicy(const Layout& layout, MaddpgPolicyConfig config, std::string name)
+    : layout_(&layout),
+      config_(std::move(config)),
+      name_(std::move(name)),
+      rng_(config_.seed),
+      observations_(layout, config_.observation) {}
+
+MaddpgPolicy::~MaddpgPolicy() = default;
+
+void MaddpgPolicy::ensure_learner(std::size_t agents) {
+  if (learner_ && learner_->agent_count() == agents) return;
+  if (learner_) {
+    throw std::invalid_argument("this " + name_ + " policy was trained for " +
+                                std::to_string(learner_->agent_count()) + " AGVs, not " +
+                                std::to_string(agents));
+  }
+  learner_ = std::make_unique<learning::MaddpgLearner>(agents, observations_.dim(), kActionCount,
+                                                       config_.maddpg, rng_);
+}
+
+void MaddpgPolicy::start_run(const WorldView& world) {
+  world_ = &world;
+  energy_ = world.energy();
+  const std::size_t n = world.agv_count();
+  ensure_learner(n);
+  if (training_ && !experience_) {
+    experience_ = std::make_unique<learning::JointExperience>(learning::JointExperienceConfig{
+        n, observations_.dim(), kActionCount, config_.snapshot_capacity});
+  }
+  agents_.assign(n, AgentState{});
+  joint_observation_.setZero(observations_.dim(), static_cast<Eigen::Index>(n));
+  joint_action_.setZero(kActionCount, static_cast<Eigen::Index>(n));
+  joint_action_.row(static_cast<Eigen::Index>(Action::halt)).setOnes();
+  for (std::size_t j = 0; j < n; ++j) refresh_observation(j);
+  episode_reward_ = 0.0;
+}
+
+void MaddpgPolicy::refresh_observation(std::size_t agent) {
+  observations_.build(*world_, agent, agents_[agent].last_speed_mps,
+                      joint_observation_.col(static_cast<Eigen::Index>(agent)));
+}
+
+Decision MaddpgPolicy::decide(const DecisionContext& ctx) {
+  const auto i = static_cast<Eigen::Index>(ctx.agv);
+  refresh_observation(ctx.agv);
+  const Eigen::MatrixXd logits = learner_->actor_logits(ctx.agv, joint_observation_.col(i));
+  Eigen::Index choice = 0;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  if (training_ && config_.epsilon > 0.0 && unit(rng_) < config_.epsilon) {
+    std::uniform_int_distribution<int> any(0, kActionCount - 1);
+    choice = any(rng_);
+  } else if (training_) {
+    learning::gumbel_softmax(logits, config_.maddpg.gumbel_temperature, rng_).col(0).maxCoeff(&choice);
+  } else {
+    logits.col(0).maxCoeff(&choice);
+  }
+  joint_action_.col(i).setZero();
+  joint_action_(choice, i) = 1.0;
+  if (training_) {
+    const auto snapshot = experience_->add_snapshot(joint_observation_, joint_action_);
+    AgentState& me = agents_[ctx.agv];
+    if (me.from && me.reward) {
+      experience_->add_transition(ctx.agv, *me.from, snapshot, *me.reward, false);
+      ++transitions_since_update_;
+    }
+    me.from = snapshot;
+    me.reward.reset();
+    if (transitions_since_update_ >= config_.update_every) train_round();
+  }
+  return Decision::act(kAllActions[static_cast<std::size_t>(choice)]);
+}
+
+void MaddpgPolicy::observe(const Transition& t) {
+  AgentState& me = agents_.at(t.agv);
+  me.last_speed_mps = t.speed_mps;
+  RewardContext rc;
+  rc.from_position = layout_->node(t.from).position;
+  rc.to_position = layout_->node(t.to).position;
+  const NodeIndex goal = t.goal != kNoNode ? t.goal : t.to;
+  rc.goal_position = layout_->node(goal).position;
+  const auto& to_goal = observations_.distances_to(goal);
+  rc.route_from_m = to_goal[t.from];
+  rc.route_to_m = to_goal[t.to];
+  rc.route_speed_mps = world_->motion().max_speed_mps;
+  rc.payload_kg = t.phase == TaskPhase::loaded ? energy_.config().default_payload_kg : 0.0;
+  rc.accelerate = world_->motion().acceleration_mps2 > 0.0;
+  rc.energy = &energy_;
+  const double r = compute_reward(config_.reward, t, rc).total;
+  episode_reward_ += r;
+  me.reward = me.reward.value_or(0.0) + r;
+  if (t.episode_done) close_transition(t.agv, true);
+}
+
+void MaddpgPolicy::close_transition(std::size_t agent, bool done) {
+  AgentState& me = agents_[agent];
+  if (!training_ || !me.from || !me.reward) return;
+  refresh_observation(agent);
+  const auto snapshot = experience_->add_snapshot(joint_observation_, joint_action_);
+  experience_->add_transition(agent, *me.from, snapshot, *me.reward, done);
+  ++transitions_since_update_;
+  me.from.reset();
+  me.reward.reset();
+}
+
+void MaddpgPolicy::train_round() {
+  transitions_since_update_ = 0;
+  for (std::size_t j = 0; j < agents_.size(); ++j) {
+    if (experience_->transition_count(j) < config_.min_transitions) continue;
+    const auto batch = experience_->sample(j, config_.maddpg.batch_size, rng_);
+    last_update_ = learner_->update(j, batch, rng_);
+    ++updates_;
+  }
+}
+
+void MaddpgPolicy::end_run(const WorldView& /*world*/) {
+  for (std::size_t j = 0; j < agents_.size(); ++j) close_transition(j, true);
+  world_ = nullptr;
+}
+
+void MaddpgPolicy::save(std::ostream& out) const {
+  if (!learner_) throw std::logic_error("nothing to save: the policy has not run yet");
+  learner_->write(out);
+}
+
+void MaddpgPolicy::load(std::istream& in) {
+  std::string magic;
+  std::size_t agents = 0;
+  const auto start = in.tellg();
+  int version = 0;
+  if (!(in >> magic >> version >> agents)) throw std::runtime_error("not a MADDPG model");
+  in.seekg(start);
+  ensure_learner(agents);
+  learner_->read(in);
+}
+
+}  // namespace agvsim

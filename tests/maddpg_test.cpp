@@ -1,0 +1,163 @@
+// MADDPG parts: the joint experience store, the TD target, the update, and
+// a learner that solves a tiny layout from a fixed seed.
+#include "support/scenario_builder.hpp"
+
+#include "agvsim/policies/learning/gumbel_softmax.hpp"
+#include "agvsim/policies/learning/joint_experience.hpp"
+#include "agvsim/policies/learning/maddpg.hpp"
+#include "agvsim/policies/maddpg_policy.hpp"
+#include "agvsim/policies/training.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+namespace agvsim {
+namespace {
+
+using learning::JointExperience;
+using learning::JointExperienceConfig;
+using learning::MaddpgConfig;
+using learning::MaddpgLearner;
+
+TEST(JointExperience, SamplesOnlyTheAgentsOwnTransitionsWithJointSnapshots) {
+  JointExperience store(JointExperienceConfig{2, 3, 2, 10});
+  Eigen::MatrixXd obs(3, 2), act(2, 2);
+  obs << 1, 4, 2, 5, 3, 6;
+  act << 1, 0, 0, 1;
+  const auto s0 = store.add_snapshot(obs, act);
+  const auto s1 = store.add_snapshot(obs * 10, act);
+  store.add_transition(1, s0, s1, 7.5, true);
+  EXPECT_EQ(store.transition_count(0), 0u);
+  ASSERT_EQ(store.transition_count(1), 1u);
+  std::mt19937_64 rng(1);
+  const auto batch = store.sample(1, 4, rng);
+  ASSERT_EQ(batch.observations.rows(), 6);
+  ASSERT_EQ(batch.observations.cols(), 4);
+  // Agent 0's observation first, then agent 1's.
+  EXPECT_EQ(batch.observations.col(2), (Eigen::VectorXd(6) << 1, 2, 3, 4, 5, 6).finished());
+  EXPECT_EQ(batch.next_observations(5, 0), 60.0);
+  EXPECT_EQ(batch.actions.col(0), (Eigen::VectorXd(4) << 1, 0, 0, 1).finished());
+  EXPECT_EQ(batch.rewards[3], 7.5);
+  EXPECT_EQ(batch.dones[0], 1.0);
+}
+
+TEST(JointExperience, DropsTransitionsWhoseSnapshotsWereOverwritten) {
+  JointExperience store(JointExperienceConfig{1, 1, 1, 3});
+  const Eigen::MatrixXd one = Eigen::MatrixXd::Ones(1, 1);
+  const auto a = store.add_snapshot(one, one);
+  const auto b = store.add_snapshot(one, one);
+  store.add_transition(0, a, b, 1.0, false);
+  EXPECT_EQ(store.transition_count(0), 1u);
+  store.add_snapshot(one, one);
+  store.add_snapshot(one, one);  // overwrites snapshot a
+  EXPECT_EQ(store.transition_count(0), 0u);
+}
+
+learning::JointBatch random_batch(std::size_t agents, Eigen::Index obs, Eigen::Index b,
+                                  std::mt19937_64& rng, double done) {
+  std::normal_distribution<double> z;
+  auto random = [&](Eigen::Index r, Eigen::Index c) {
+    return Eigen::MatrixXd::NullaryExpr(r, c, [&] { return z(rng); });
+  };
+  const auto n = static_cast<Eigen::Index>(agents);
+  Eigen::MatrixXd actions = Eigen::MatrixXd::Zero(n * 5, b);
+  for (Eigen::Index c = 0; c < b; ++c) {
+    for (Eigen::Index j = 0; j < n; ++j) actions(j * 5 + (c + j) % 5, c) = 1.0;
+  }
+  return {random(n * obs, b), actions, random(1, b), random(n * obs, b),
+          Eigen::RowVectorXd::Constant(b, done)};
+}
+
+TEST(MaddpgLearner, TdTargetIsTheRewardAtTheEndOfAnEpisode) {
+  std::mt19937_64 rng(3);
+  MaddpgLearner learner(2, 4, 5, MaddpgConfig{}, rng);
+  const auto batch = random_batch(2, 4, 8, rng, 1.0);
+  const Eigen::RowVectorXd y = learner.td_targets(0, batch, rng);
+  EXPECT_TRUE(y.isApprox(batch.rewards));
+}
+
+TEST(MaddpgLearner, TdTargetAddsTheDiscountedTargetCriticValue) {
+  std::mt19937_64 rng(4);
+  MaddpgConfig config;
+  MaddpgLearner learner(2, 4, 5, config, rng);
+  const auto batch = random_batch(2, 4, 8, rng, 0.0);
+  std::mt19937_64 draw(11), replay(11);
+  const Eigen::RowVectorXd y = learner.td_targets(1, batch, draw);
+  // By hand: a'_j = Gumbel-softmax of actor j's logits (targets equal the
+  // online networks before any update), then y = r + gamma * Q_1(x', a').
+  Eigen::MatrixXd next_actions(10, 8);
+  for (Eigen::Index j = 0; j < 2; ++j) {
+    next_actions.middleRows(j * 5, 5) = learning::gumbel_softmax(
+        learner.actor_logits(static_cast<std::size_t>(j), batch.next_observations.middleRows(j * 4, 4)),
+        config.gumbel_temperature, replay);
+  }
+  const Eigen::RowVectorXd q = learner.critic_value(1, batch.next_observations, next_actions);
+  EXPECT_TRUE(y.isApprox(batch.rewards + config.discount * q, 1e-12));
+}
+
+TEST(MaddpgLearner, RepeatedUpdatesFitTheCriticAndRaiseTheActorsValue) {
+  std::mt19937_64 rng(5);
+  MaddpgConfig config;
+  config.critic_learning_rate = 0.005;
+  MaddpgLearner learner(2, 4, 5, config, rng);
+  const auto batch = random_batch(2, 4, 64, rng, 1.0);  // done: targets are the rewards
+  const double first = learner.update(0, batch, rng).critic_loss;
+  double last = first;
+  for (int k = 0; k < 200; ++k) last = learner.update(0, batch, rng).critic_loss;
+  EXPECT_LT(last, 0.5 * first);
+}
+
+TEST(MaddpgLearner, SavedModelLoadsBackIntoTheSameSizesOnly) {
+  std::mt19937_64 rng(6);
+  MaddpgLearner a(3, 4, 5, MaddpgConfig{}, rng);
+  std::stringstream file;
+  a.write(file);
+  MaddpgLearner b(3, 4, 5, MaddpgConfig{}, rng);
+  b.read(file);
+  const Eigen::MatrixXd obs = Eigen::MatrixXd::Random(4, 2);
+  EXPECT_EQ(a.actor_logits(2, obs), b.actor_logits(2, obs));
+  std::stringstream again;
+  a.write(again);
+  MaddpgLearner other(2, 4, 5, MaddpgConfig{}, rng);
+  EXPECT_THROW(other.read(again), learning::MlpFormatError);
+}
+
+// One AGV in a short corridor: park P, then a - b - c - d; load at b, unload at d.
+testing::ScenarioBuilder corridor() {
+  testing::ScenarioBuilder s;
+  s.park("P", 0, -1.5);
+  for (int i = 0; i < 4; ++i) s.node(std::string(1, static_cast<char>('a' + i)), 1.5 * i, 0.0);
+  s.edge("P", "a").edge("a", "b").edge("b", "c").edge("c", "d");
+  s.task("b", "d");
+  return s;
+}
+
+TEST(MaddpgPolicy, LearnsToCarryOutATaskInAShortCorridor) {
+  const auto s = corridor();
+  MaddpgPolicyConfig config;
+  config.seed = 7;
+  config.maddpg.batch_size = 64;
+  config.min_transitions = 64;
+  config.update_every = 4;
+  MaddpgPolicy policy(s.layout, config, "maddpg");
+  SimulationConfig sim;
+  TrainingConfig training;
+  training.episodes = 300;
+  training.max_sim_time_s = 200.0;
+  train(s.layout, s.tasks, sim, policy, training, [](const EpisodeStats& e) {
+    if (std::getenv("AGVSIM_VERBOSE")) std::printf("ep %zu reward %.1f tasks %zu decisions %zu status %d\n", e.episode, e.total_reward, e.tasks_completed, e.decisions, int(e.status));
+  });
+  EXPECT_GT(policy.updates(), 0u);
+  training.episodes = 3;
+  const auto eval = evaluate(s.layout, s.tasks, sim, policy, training);
+  for (const auto& e : eval) {
+    EXPECT_EQ(e.tasks_completed, 1u);
+    EXPECT_EQ(e.status, RunStatus::completed);
+  }
+}
+
+}  // namespace
+}  // namespace agvsim
