@@ -112,8 +112,9 @@ TEST(ReservePolicy, FourAgvsWithCrossingRoutesCompleteEveryTask) {
 }
 
 TEST(ReservePolicy, AgvsWaitingForEachOthersGoalsCompleteEveryTask) {
-  // Each unload node is another AGV's load node: whoever is still loading
-  // holds it until it plans again, so the next AGV finds no plan for a while.
+  // Each unload node is another AGV's load node. A goal is reserved for the
+  // service and the way out, not until its AGV plans again, so everybody
+  // plans around everybody else's service and nobody is refused.
   ScenarioBuilder s = grid_with_parks();
   s.task("g21", "g12");
   s.task("g01", "g10");
@@ -123,13 +124,14 @@ TEST(ReservePolicy, AgvsWaitingForEachOthersGoalsCompleteEveryTask) {
   const auto out = run_scenario(s, policy);
   EXPECT_EQ(out.result.status, RunStatus::completed);
   EXPECT_EQ(out.result.tasks_completed, 4u);
-  EXPECT_GT(policy.stats().unplanned_halts + policy.stats().fallbacks, 0u);
+  EXPECT_EQ(out.result.conflict_count(), 0u);
+  EXPECT_EQ(policy.stats().fallbacks, 0u);
+  EXPECT_EQ(policy.stats().unplanned_halts, 0u);
 }
 
-TEST(ReservePolicy, SharedLoadNodeStillCompletesEveryTask) {
-  // AGVs 2 and 3 load at the same node: the later one cannot plan while the
-  // first stands there, waits, falls back on the shortest route and replans
-  // when the safety layer refuses it; nothing stalls.
+TEST(ReservePolicy, SharedLoadNodeIsServedInTurn) {
+  // AGVs 2 and 3 load at the same node: the later one plans to arrive once
+  // the first has loaded and left, instead of finding no plan.
   ScenarioBuilder s = grid_with_parks();
   s.task("g21", "g20");
   s.task("g01", "g00");
@@ -139,7 +141,63 @@ TEST(ReservePolicy, SharedLoadNodeStillCompletesEveryTask) {
   const auto out = run_scenario(s, policy);
   EXPECT_EQ(out.result.status, RunStatus::completed);
   EXPECT_EQ(out.result.tasks_completed, 4u);
-  EXPECT_GT(policy.stats().unplanned_halts + policy.stats().fallbacks, 0u);
+  EXPECT_EQ(out.result.conflict_count(), 0u);
+  EXPECT_EQ(policy.stats().fallbacks, 0u);
+  const double first_leaves_s = first_time(out.trace, TraceKind::load_end, 2);
+  const double second_loads_s = first_time(out.trace, TraceKind::load_begin, 3);
+  ASSERT_GT(first_leaves_s, 0.0);
+  EXPECT_GT(second_loads_s, first_leaves_s);
+}
+
+// A one-lane corridor w - a - l - b - e with park spurs at both ends: AGV 0
+// loads at l, in the middle of the corridor; AGV 1 drives the corridor from
+// end to end, through l.
+ScenarioBuilder corridor_through_a_load_node() {
+  ScenarioBuilder s;
+  s.node("w", 0.0, 0.0).node("a", 3.0, 0.0).node("l", 6.0, 0.0).node("b", 9.0, 0.0);
+  s.node("e", 12.0, 0.0);
+  s.park("P1", 0.0, 3.0).park("P2", 12.0, -3.0).park("Q", 12.0, 3.0);
+  s.edge("w", "a").edge("a", "l").edge("l", "b").edge("b", "e");
+  s.edge("P1", "w").edge("P2", "e").edge("Q", "e");
+  return s;
+}
+
+TEST(ReservePolicy, RouteThroughAnotherAgvsLoadNodeIsPlanned) {
+  ScenarioBuilder s = corridor_through_a_load_node();
+  s.task("l", "a");  // AGV 0 from P1 (west): loads at l, unloads at a
+  s.task("e", "w");  // AGV 1 from P2 (east): passes l on its way west
+  ReservePolicy policy(s.layout);
+  const auto out = run_scenario(s, policy);
+  ASSERT_EQ(out.result.status, RunStatus::completed);
+  EXPECT_EQ(out.result.tasks_completed, 2u);
+  EXPECT_EQ(out.result.conflict_count(), 0u);
+  EXPECT_TRUE(out.result.deadlocks.empty());
+  EXPECT_EQ(policy.stats().fallbacks, 0u);
+  EXPECT_EQ(policy.stats().unplanned_halts, 0u);
+  EXPECT_GE(policy.stats().plans, 6u);  // three legs each
+  // AGV 1 really went through l, so it gave way to AGV 0's service there.
+  const bool passed_l = std::any_of(out.trace.begin(), out.trace.end(), [&](const TraceEvent& e) {
+    return e.kind == TraceKind::arrive && e.agv == 1 && e.node == s.at("l");
+  });
+  EXPECT_TRUE(passed_l);
+}
+
+TEST(ReservePolicy, ParkedAgvKeepsItsSpotForever) {
+  ScenarioBuilder s = corridor_through_a_load_node();
+  s.task("a", "b");
+  ReservePolicy policy(s.layout);
+  const auto out = run_scenario(s, policy);
+  ASSERT_EQ(out.result.status, RunStatus::completed);
+  const auto at_home = policy.table().node_reservations(s.at("P1"));
+  ASSERT_FALSE(at_home.empty());
+  EXPECT_EQ(at_home.back().agv, 0u);
+  EXPECT_EQ(at_home.back().during.end_s, kForever_s);
+  // Its load and unload nodes were held for a while only.
+  for (const char* node : {"a", "b"}) {
+    for (const Reservation& r : policy.table().node_reservations(s.at(node))) {
+      EXPECT_LT(r.during.end_s, kForever_s) << node;
+    }
+  }
 }
 
 }  // namespace

@@ -108,6 +108,13 @@ std::optional<Reservation> ReservationTable::aisle_conflict(std::size_t agv, Ais
 std::vector<TimeInterval> ReservationTable::safe_intervals(NodeIndex node, double from_s,
                                                            std::size_t agv) const {
   std::vector<TimeInterval> gaps;
+  safe_intervals(node, from_s, agv, gaps);
+  return gaps;
+}
+
+void ReservationTable::safe_intervals(NodeIndex node, double from_s, std::size_t agv,
+                                      std::vector<TimeInterval>& gaps) const {
+  gaps.clear();
   double free_from = from_s;  // everything before has been accounted for
   for (const Reservation& r : nodes_.at(node)) {
     if (r.agv == agv || r.during.end_s <= free_from) continue;
@@ -115,10 +122,9 @@ std::vector<TimeInterval> ReservationTable::safe_intervals(NodeIndex node, doubl
     // another AGV's reservation may still stretch further (own ones may overlap).
     if (r.during.begin_s > free_from) gaps.push_back({free_from, r.during.begin_s});
     free_from = r.during.end_s;
-    if (free_from == kForever_s) return gaps;
+    if (free_from == kForever_s) return;
   }
   gaps.push_back({free_from, kForever_s});
-  return gaps;
 }
 
 TimeInterval ReservationTable::standing_interval(NodeIndex node, double t_s,

@@ -1,7 +1,11 @@
 // Prioritised planning (Silver 2005) with SIPP (Phillips & Likhachev 2011).
 #include "agvsim/policies/reserve_policy.hpp"
 
+#include <algorithm>
 #include <cassert>
+#include <functional>
+#include <queue>
+#include <utility>
 
 namespace agvsim {
 
@@ -12,6 +16,7 @@ void ReservePolicy::start_run(const WorldView& world) {
   table_ = ReservationTable(*layout_);
   planner_ = std::make_unique<SafeIntervalPlanner>(*layout_, world.motion(), config_.planner);
   plans_.assign(world.agv_count(), AgvPlan{});
+  exit_nodes_.assign(layout_->node_count(), std::nullopt);
   fleet_registered_ = false;
   last_forget_s_ = world.now_s();
   stats_ = ReserveStats{};
@@ -30,7 +35,7 @@ void ReservePolicy::register_fleet(const WorldView& world) {
 }
 
 bool ReservePolicy::follows_plan(AgvPlan& p, const DecisionContext& ctx, double now_s) const {
-  if (!p.plan || p.goal != ctx.goal || ctx.refused_to != kNoNode) return false;
+  if (!p.plan || p.broken || p.goal != ctx.goal || ctx.refused_to != kNoNode) return false;
   const auto& steps = p.plan->steps;
   if (p.at + 1 < steps.size() && steps[p.at + 1].node == ctx.node) ++p.at;
   if (steps[p.at].node != ctx.node || p.at + 1 >= steps.size()) return false;
@@ -40,13 +45,81 @@ bool ReservePolicy::follows_plan(AgvPlan& p, const DecisionContext& ctx, double 
          now_s + tolerance_s >= steps[p.at].arrive_s;
 }
 
+double ReservePolicy::service_s(TaskPhase phase) const {
+  const MotionConfig& motion = planner_->motion();
+  switch (phase) {
+    case TaskPhase::to_load: return motion.load_duration_s;
+    case TaskPhase::loaded: return motion.unload_duration_s;
+    case TaskPhase::returning:
+    case TaskPhase::idle: break;
+  }
+  return kForever_s;  // home: it parks there
+}
+
+NodeIndex ReservePolicy::exit_node(NodeIndex from) {
+  std::optional<NodeIndex>& known = exit_nodes_.at(from);
+  if (known) return *known;
+  // Dijkstra from `from` over (node, got onto a wide aisle yet); the first
+  // node settled after driving a wide aisle wins.
+  const std::size_t n_nodes = layout_->node_count();
+  std::vector<double> dist(2 * n_nodes, kUnreachable);
+  using Entry = std::pair<double, std::size_t>;  // state = node + n_nodes * on_wide
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  dist[from] = 0.0;
+  open.push({0.0, from});
+  known = from;  // no wide aisle in reach: stay
+  while (!open.empty()) {
+    const auto [d, state] = open.top();
+    open.pop();
+    if (d > dist[state]) continue;
+    const auto node = static_cast<NodeIndex>(state % n_nodes);
+    const bool on_wide = state >= n_nodes;
+    if (on_wide) {
+      known = node;
+      break;
+    }
+    for (const Arc& arc : layout_->arcs_from(node)) {
+      const std::size_t next = arc.to + (table_.is_one_lane(arc.aisle) ? 0 : n_nodes);
+      if (d + arc.length_m < dist[next]) {
+        dist[next] = d + arc.length_m;
+        open.push({dist[next], next});
+      }
+    }
+  }
+  return *known;
+}
+
+void ReservePolicy::reserve_exit(std::size_t agv, const TimedPlan& plan, double service_s) {
+  const NodeIndex exit = exit_node(plan.goal());
+  if (exit == plan.goal()) return;
+  // Passing through: the next leg, planned at the exit's start, takes over.
+  const PlanRequest request{agv, plan.goal(), plan.goal_heading_rad,
+                            plan.arrival_s() + service_s, exit, 0.0};
+  const auto way_out = planner_->plan(request, table_);
+  if (!way_out) return;  // the departure window alone then
+  const bool reserved =
+      reserve_plan(table_, *layout_, *way_out, agv, config_.planner.safety_margin_s);
+  assert(reserved && "the planner only returns plans that fit the table");
+  static_cast<void>(reserved);
+  ++stats_.exits;
+}
+
 void ReservePolicy::make_plan(const DecisionContext& ctx, double now_s) {
   table_.release(ctx.agv);
   AgvPlan& p = plans_[ctx.agv];
   const std::size_t halts = p.goal == ctx.goal ? p.unplanned_halts : 0;
   p = AgvPlan{ctx.goal, std::nullopt, 0, halts};
-  const PlanRequest request{ctx.agv, ctx.node, ctx.heading_rad, now_s, ctx.goal};
+  const double service = service_s(ctx.phase);
+  const double hold_s = service == kForever_s ? kForever_s : service + config_.departure_window_s;
+  const PlanRequest request{ctx.agv, ctx.node, ctx.heading_rad, now_s, ctx.goal, hold_s};
   auto plan = planner_->plan(request, table_);
+  bool over_later_plans = false;
+  if (!plan && config_.stand_over_later_plans) {
+    PlanRequest standing = request;
+    standing.stand_until_leaving = true;
+    plan = planner_->plan(standing, table_);
+    over_later_plans = plan.has_value();
+  }
   if (!plan) return;
   const bool reserved =
       reserve_plan(table_, *layout_, *plan, ctx.agv, config_.planner.safety_margin_s);
@@ -55,9 +128,24 @@ void ReservePolicy::make_plan(const DecisionContext& ctx, double now_s) {
     table_.release(ctx.agv);
     return;
   }
+  if (over_later_plans) {
+    ++stats_.stood_over;
+    break_plans_at(ctx.agv, ctx.node, {now_s, plan->steps.front().cleared_s});
+  }
+  if (config_.reserve_exit && service != kForever_s) reserve_exit(ctx.agv, *plan, service);
   p.plan = std::move(plan);
   p.unplanned_halts = 0;
   ++stats_.plans;
+}
+
+void ReservePolicy::break_plans_at(std::size_t agv, NodeIndex node, TimeInterval during) {
+  const double margin_s = config_.planner.safety_margin_s;
+  const TimeInterval padded{during.begin_s - margin_s, during.end_s + margin_s};
+  for (const Reservation& r : table_.node_reservations(node)) {
+    if (r.agv != agv && r.agv < plans_.size() && r.during.overlaps(padded)) {
+      plans_[r.agv].broken = true;
+    }
+  }
 }
 
 Decision ReservePolicy::fallback(const DecisionContext& ctx, double now_s) {

@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <functional>
 #include <numbers>
-#include <queue>
 
 namespace agvsim {
 namespace {
@@ -21,47 +20,10 @@ std::int64_t heading_key(double heading_rad) {
   return std::llround(std::remainder(heading_rad, 2 * std::numbers::pi) * kHeadingKeysPerRad);
 }
 
-struct StateKey {
-  NodeIndex node;
-  std::uint32_t interval;
-  std::int64_t heading;
-  friend bool operator==(const StateKey&, const StateKey&) = default;
-};
-
-struct StateKeyHash {
-  std::size_t operator()(const StateKey& k) const {
-    std::size_t h = std::hash<std::uint64_t>{}((std::uint64_t{k.node} << 32) | k.interval);
-    return h ^ (std::hash<std::int64_t>{}(k.heading) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2));
-  }
-};
-
 constexpr std::uint32_t kNoState = UINT32_MAX;
 
 // The start is in an interval of its own (see ReservationTable::standing_interval).
 constexpr std::uint32_t kStandingInterval = UINT32_MAX;
-
-struct SearchState {
-  NodeIndex node = kNoNode;
-  std::uint32_t interval = 0;  // index into the node's safe intervals
-  TimeInterval span;           // that interval
-  double heading_rad = 0.0;
-  double arrive_s = 0.0;
-  std::uint32_t parent = kNoState;
-  double parent_depart_s = 0.0;   // decision time of the move parent -> this
-  double parent_cleared_s = 0.0;  // the parent's node released by that move
-  bool closed = false;
-};
-
-struct OpenEntry {
-  double estimate_s;  // f = arrival + heuristic
-  double arrive_s;
-  std::uint32_t state;
-  // Lowest estimate first; among equals the later arrival (nearer the goal).
-  friend bool operator>(const OpenEntry& a, const OpenEntry& b) {
-    if (a.estimate_s != b.estimate_s) return a.estimate_s > b.estimate_s;
-    return a.arrive_s < b.arrive_s;
-  }
-};
 
 // Earliest decision time >= t_d at which a passage padded by margin_s,
 // [t_d - margin, t_d + duration + margin), meets no opposite traffic.
@@ -75,25 +37,79 @@ double earliest_passage_s(std::span<const Reservation> opposite, std::size_t agv
   return t_d;
 }
 
-std::optional<TimedPlan> trace_plan(const std::vector<SearchState>& states, std::uint32_t last) {
-  std::vector<std::uint32_t> chain;
-  for (std::uint32_t s = last; s != kNoState; s = states[s].parent) chain.push_back(s);
-  std::reverse(chain.begin(), chain.end());
-  TimedPlan plan;
-  plan.steps.reserve(chain.size());
-  for (std::size_t i = 0; i < chain.size(); ++i) {
-    const SearchState& s = states[chain[i]];
-    PlanStep step{s.node, s.arrive_s, kForever_s, kForever_s};
-    if (i + 1 < chain.size()) {
-      step.depart_s = states[chain[i + 1]].parent_depart_s;
-      step.cleared_s = states[chain[i + 1]].parent_cleared_s;
-    }
-    plan.steps.push_back(step);
-  }
-  return plan;
-}
-
 }  // namespace
+
+struct SafeIntervalPlanner::Search {
+  struct State {
+    NodeIndex node = kNoNode;
+    std::uint32_t interval = 0;  // index into the node's safe intervals
+    std::int64_t heading_key = 0;
+    TimeInterval span;           // that interval
+    double heading_rad = 0.0;
+    double arrive_s = 0.0;
+    std::uint32_t parent = kNoState;
+    double parent_depart_s = 0.0;   // decision time of the move parent -> this
+    double parent_cleared_s = 0.0;  // the parent's node released by that move
+    bool closed = false;
+  };
+  struct OpenEntry {
+    double estimate_s;  // f = arrival + heuristic
+    double arrive_s;
+    std::uint32_t state;
+    // Lowest estimate first; among equals the later arrival (nearer the goal).
+    friend bool operator>(const OpenEntry& a, const OpenEntry& b) {
+      if (a.estimate_s != b.estimate_s) return a.estimate_s > b.estimate_s;
+      return a.arrive_s < b.arrive_s;
+    }
+  };
+
+  explicit Search(std::size_t node_count)
+      : stamp(node_count, 0), intervals(node_count), node_states(node_count) {}
+
+  // Starts a search: per-node data of earlier searches becomes stale.
+  void begin() {
+    states.clear();
+    open.clear();
+    if (++current == 0) {  // wrapped: no stamp may look current by accident
+      std::fill(stamp.begin(), stamp.end(), 0);
+      current = 1;
+    }
+  }
+  // First touch of a node in this search: its safe intervals, no states yet.
+  void touch(NodeIndex n, const ReservationTable& table, std::size_t agv) {
+    if (stamp[n] == current) return;
+    stamp[n] = current;
+    // From the beginning of time, so a node free before the request is not cut at its start.
+    table.safe_intervals(n, -kForever_s, agv, intervals[n]);
+    node_states[n].clear();
+  }
+
+  // The plan that ends in state `last`, following the parents back.
+  TimedPlan trace(std::uint32_t last) const {
+    std::vector<std::uint32_t> chain;
+    for (std::uint32_t s = last; s != kNoState; s = states[s].parent) chain.push_back(s);
+    std::reverse(chain.begin(), chain.end());
+    TimedPlan plan;
+    plan.steps.reserve(chain.size());
+    for (std::size_t i = 0; i < chain.size(); ++i) {
+      const State& s = states[chain[i]];
+      PlanStep step{s.node, s.arrive_s, kForever_s, kForever_s};
+      if (i + 1 < chain.size()) {
+        step.depart_s = states[chain[i + 1]].parent_depart_s;
+        step.cleared_s = states[chain[i + 1]].parent_cleared_s;
+      }
+      plan.steps.push_back(step);
+    }
+    return plan;
+  }
+
+  std::vector<State> states;
+  std::vector<OpenEntry> open;  // a binary heap, lowest estimate on top
+  std::vector<std::uint32_t> stamp;  // per node: the search that last touched it
+  std::vector<std::vector<TimeInterval>> intervals;   // per node, valid when stamped
+  std::vector<std::vector<std::uint32_t>> node_states;  // per node, valid when stamped
+  std::uint32_t current = 0;
+};
 
 std::optional<TimedMove> timed_move(const Layout& layout, const MotionConfig& motion,
                                     NodeIndex at, double heading_rad, NodeIndex to) {
@@ -112,7 +128,15 @@ std::optional<TimedMove> timed_move(const Layout& layout, const MotionConfig& mo
 
 SafeIntervalPlanner::SafeIntervalPlanner(const Layout& layout, MotionConfig motion,
                                          SafeIntervalConfig config)
-    : layout_(&layout), motion_(motion), config_(config), routes_(layout) {}
+    : layout_(&layout),
+      motion_(motion),
+      config_(config),
+      routes_(layout),
+      search_(std::make_unique<Search>(layout.node_count())) {}
+
+SafeIntervalPlanner::~SafeIntervalPlanner() = default;
+SafeIntervalPlanner::SafeIntervalPlanner(SafeIntervalPlanner&&) noexcept = default;
+SafeIntervalPlanner& SafeIntervalPlanner::operator=(SafeIntervalPlanner&&) noexcept = default;
 
 const std::vector<double>& SafeIntervalPlanner::distances_to(NodeIndex goal) {
   if (const auto it = distance_cache_.find(goal); it != distance_cache_.end()) return it->second;
@@ -131,60 +155,77 @@ std::optional<TimedPlan> SafeIntervalPlanner::plan(const PlanRequest& request,
   const double top_speed_mps = std::max(motion_.max_speed_mps, motion_.max_reverse_speed_mps);
   const auto heuristic_s = [&](NodeIndex n) { return distance_m[n] / top_speed_mps; };
 
-  // Safe intervals per node, computed on first use. From the beginning of
-  // time, so a node free before the request is not cut at start_s.
-  std::unordered_map<NodeIndex, std::vector<TimeInterval>> intervals;
-  const auto intervals_of = [&](NodeIndex n) -> const std::vector<TimeInterval>& {
-    auto it = intervals.find(n);
-    if (it == intervals.end()) it = intervals.emplace(n, table.safe_intervals(n, -kForever_s, agv)).first;
-    return it->second;
+  Search& search = *search_;
+  using State = Search::State;
+  search.begin();
+  const auto push_open = [&](std::uint32_t id) {
+    const State& st = search.states[id];
+    search.open.push_back({st.arrive_s + heuristic_s(st.node), st.arrive_s, id});
+    std::push_heap(search.open.begin(), search.open.end(), std::greater<>{});
   };
-
-  std::vector<SearchState> states;
-  std::unordered_map<StateKey, std::uint32_t, StateKeyHash> index;
-  std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<>> open;
-  const auto offer = [&](SearchState s) {
-    const StateKey key{s.node, s.interval, heading_key(s.heading_rad)};
-    const auto [it, inserted] = index.try_emplace(key, static_cast<std::uint32_t>(states.size()));
-    if (inserted) {
-      states.push_back(s);
-    } else {
-      SearchState& known = states[it->second];
+  const auto offer = [&](const State& s) {
+    // One state per (node, interval, heading); the earliest arrival wins.
+    auto& here = search.node_states[s.node];
+    for (const std::uint32_t id : here) {
+      State& known = search.states[id];
+      if (known.interval != s.interval || known.heading_key != s.heading_key) continue;
       if (known.closed || known.arrive_s <= s.arrive_s) return;
       known = s;
+      push_open(id);
+      return;
     }
-    open.push({s.arrive_s + heuristic_s(s.node), s.arrive_s, it->second});
+    const auto id = static_cast<std::uint32_t>(search.states.size());
+    search.states.push_back(s);
+    here.push_back(id);
+    push_open(id);
   };
 
-  SearchState start;
+  search.touch(request.start, table, agv);
+  State start;
   start.node = request.start;
   start.interval = kStandingInterval;
-  start.span = table.standing_interval(request.start, request.start_s, agv);
+  start.heading_key = heading_key(request.heading_rad);
+  start.span = request.stand_until_leaving
+                   ? TimeInterval{request.start_s, kForever_s}
+                   : table.standing_interval(request.start, request.start_s, agv);
   start.heading_rad = request.heading_rad;
   start.arrive_s = request.start_s;
   offer(start);
 
-  while (!open.empty()) {
-    const OpenEntry top = open.top();
-    open.pop();
-    if (states[top.state].closed || top.arrive_s != states[top.state].arrive_s) continue;
+  while (!search.open.empty()) {
+    std::pop_heap(search.open.begin(), search.open.end(), std::greater<>{});
+    const Search::OpenEntry top = search.open.back();
+    search.open.pop_back();
+    if (search.states[top.state].closed || top.arrive_s != search.states[top.state].arrive_s) {
+      continue;
+    }
     if (expansions_ >= config_.max_expansions) return std::nullopt;
     ++expansions_;
-    states[top.state].closed = true;
-    const SearchState s = states[top.state];
+    search.states[top.state].closed = true;
+    const State s = search.states[top.state];
     const TimeInterval here = s.span;
-    if (s.node == request.goal && here.end_s == kForever_s) return trace_plan(states, top.state);
+    // The goal must stay free for the hold (forever: kForever_s + x is kForever_s).
+    if (s.node == request.goal) {
+      if (here.end_s >= s.arrive_s + request.goal_hold_s + margin) {
+        TimedPlan plan = search.trace(top.state);
+        plan.goal_held_until_s = s.arrive_s + request.goal_hold_s;
+        plan.goal_heading_rad = s.heading_rad;
+        return plan;
+      }
+      continue;  // the engine starts the service on arrival: no passing through
+    }
 
     for (const Arc& arc : layout_->arcs_from(s.node)) {
+      if (distance_m[arc.to] == kUnreachable) continue;
       const auto move = timed_move(*layout_, motion_, s.node, s.heading_rad, arc.to);
       // Parallel aisles: the engine always takes the one maneuver_to picks.
       if (!move || move->maneuver.arc.aisle != arc.aisle) continue;
-      if (distance_m[arc.to] == kUnreachable) continue;
       const bool one_lane = table.is_one_lane(arc.aisle);
       const auto opposite = one_lane ? table.aisle_passages(arc.aisle, arc.to)
                                      : std::span<const Reservation>{};
       const double move_s = move->turn_s + move->drive_s;
-      const auto& there = intervals_of(arc.to);
+      search.touch(arc.to, table, agv);
+      const std::vector<TimeInterval>& there = search.intervals[arc.to];
       for (std::uint32_t j = 0; j < there.size(); ++j) {
         const TimeInterval iv = there[j];
         if (iv.end_s <= s.arrive_s + margin) continue;  // over before we could be there
@@ -197,9 +238,10 @@ std::optional<TimedPlan> SafeIntervalPlanner::plan(const PlanRequest& request,
         // Later intervals of the target only allow later departures.
         if (cleared_s + margin > here.end_s) break;
         if (depart_s - margin < iv.begin_s || arrive_s + margin > iv.end_s) continue;
-        SearchState next;
+        State next;
         next.node = arc.to;
         next.interval = j;
+        next.heading_key = heading_key(move->maneuver.new_heading_rad);
         next.span = iv;
         next.heading_rad = move->maneuver.new_heading_rad;
         next.arrive_s = arrive_s;
@@ -218,13 +260,15 @@ bool reserve_plan(ReservationTable& table, const Layout& layout, const TimedPlan
   bool all = true;
   for (std::size_t k = 0; k < plan.steps.size(); ++k) {
     const PlanStep& step = plan.steps[k];
+    const bool goal = k + 1 == plan.steps.size();
+    const double released_s = goal ? plan.goal_held_until_s : step.cleared_s;
     if (k == 0) {
-      table.reserve_standing(agv, step.node, {step.arrive_s, step.cleared_s + margin_s});
+      table.reserve_standing(agv, step.node, {step.arrive_s, released_s + margin_s});
     } else {
-      const TimeInterval held{plan.steps[k - 1].depart_s - margin_s, step.cleared_s + margin_s};
+      const TimeInterval held{plan.steps[k - 1].depart_s - margin_s, released_s + margin_s};
       all = table.reserve_node(agv, step.node, held) && all;
     }
-    if (k + 1 == plan.steps.size()) break;
+    if (goal) break;
     const PlanStep& next = plan.steps[k + 1];
     const auto arc = layout.arc_between(step.node, next.node);
     assert(arc && "consecutive plan steps are joined by an aisle");

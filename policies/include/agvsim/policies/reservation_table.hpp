@@ -68,6 +68,10 @@ class ReservationTable {
   // time order; the last one ends at kForever_s unless a reservation does.
   std::vector<TimeInterval> safe_intervals(NodeIndex node, double from_s,
                                            std::size_t agv) const;
+  // The same gaps written into `out` (cleared first), so that a planner asking
+  // for thousands of nodes per search reuses one buffer's memory.
+  void safe_intervals(NodeIndex node, double from_s, std::size_t agv,
+                      std::vector<TimeInterval>& out) const;
   // For an AGV standing on the node at t_s: from t_s until another AGV's
   // reservation begins, ignoring those already begun (see reserve_standing).
   TimeInterval standing_interval(NodeIndex node, double t_s, std::size_t agv) const;

@@ -3,13 +3,20 @@
 // Safe Interval Path Planning (M. Phillips, M. Likhachev, ICRA 2011).
 //
 // The first time an AGV asks with a new goal it plans against the reservation
-// table (earlier requests win) and reserves its whole timed path; the goal
-// stays reserved until the AGV plans again, since it stands there to load,
-// unload or park. At each decision it drives on when the plan's departure
-// time has come and halts until then otherwise. When reality leaves the plan
-// (the safety layer refused a move, the AGV is elsewhere or late) it releases
-// its reservations and plans again; with no plan it takes the shortest
-// route's next hop and lets the safety layer keep it safe.
+// table (earlier requests win) and reserves its whole timed path. A load or
+// unload goal is reserved for the service (MotionConfig's load/unload
+// duration) plus a departure window, together with the way out of the narrow
+// aisle after it (the engine names the next goal only when the service ends,
+// so the next leg is planned then, along that way); others may plan to pass
+// the node after that. The park spot at the end of the last leg is reserved
+// forever (parks are spurs: nobody passes). A plan never passes its goal:
+// the engine starts the service wherever the AGV first reaches it.
+// At each decision it drives on when the plan's departure time has come and
+// halts until then otherwise. When reality leaves the plan (the safety layer
+// refused a move, the AGV is elsewhere or late, or an AGV standing in its way
+// planned over it) it releases its reservations and plans again; with no
+// plan it takes the shortest route's next hop and lets the safety layer keep
+// it safe.
 #pragma once
 
 #include "agvsim/core/policy.hpp"
@@ -27,6 +34,20 @@ namespace agvsim {
 struct ReservePolicyConfig {
   // Search bound, safety margin around every reservation, heuristic cache.
   SafeIntervalConfig planner;
+  // After a load or unload the goal stays reserved this long, so the AGV can
+  // leave: turn (at most 3/4 pi, 2.4 s at the paper's 1 rad/s) and drive the
+  // following gap (1 s at 1 m/s) off the node, with slack for a short wait.
+  double departure_window_s = 5.0;
+  // With a leg to a load or unload node, also plan and reserve the way out
+  // after the service: to the nearest node reached over a wide aisle (see
+  // exit_node). The next leg (planned when the service ends, when the engine
+  // names its goal) finds that way free, and AGVs planned later do not queue
+  // into the aisle it must leave by.
+  bool reserve_exit = true;
+  // When no plan leaves the node before another AGV's reservation of it
+  // begins, plan as if the node stayed ours until we leave (it does: we stand
+  // on it) and make the AGVs whose plans pass it plan again.
+  bool stand_over_later_plans = true;
   // An AGV this much later than its plan's departure has left the plan (it
   // was held up by an AGV outside the table) and plans again. 0: the
   // planner's safety margin, the slack the reservations keep anyway.
@@ -35,9 +56,9 @@ struct ReservePolicyConfig {
   // conflict with a plan starting now) at most once per this much simulated
   // time: dropping scans the whole table.
   double forget_every_s = 60.0;
-  // With no plan (every way to the goal passes an AGV standing at its own
-  // goal, reserved until it plans again) an AGV that nobody planned to pass
-  // halts this many times (the motion config's halt duration each) and tries
+  // With no plan (the search ran out of expansions, or every way to the goal
+  // passes an AGV that stands outside its plan) an AGV that nobody planned to
+  // pass halts this many times (the motion config's halt duration each) and tries
   // again, since the blocker usually leaves after its service. Then it takes
   // the shortest route's next hop and leaves the rest to the safety layer,
   // so two AGVs waiting for each other cannot halt forever.
@@ -50,6 +71,8 @@ struct ReserveStats {
   std::size_t replans = 0;    // of those, made because reality left a plan
   std::size_t fallbacks = 0;  // decisions taken on the shortest route, unplanned
   std::size_t unplanned_halts = 0;  // halts without a plan, waiting for one
+  std::size_t exits = 0;      // ways out of a service node reserved with a leg
+  std::size_t stood_over = 0;  // plans over later plans of the node it stands on
 };
 
 class ReservePolicy final : public RoutingPolicy {
@@ -69,10 +92,21 @@ class ReservePolicy final : public RoutingPolicy {
     std::optional<TimedPlan> plan;
     std::size_t at = 0;  // index of the step the AGV stands at
     std::size_t unplanned_halts = 0;  // in a row, for this goal
+    bool broken = false;  // an AGV standing in its way planned over it
   };
+  // Marks the plans of the AGVs that reserved `node` during `during` broken,
+  // so that they plan again at their next decision.
+  void break_plans_at(std::size_t agv, NodeIndex node, TimeInterval during);
   void register_fleet(const WorldView& world);
   bool follows_plan(AgvPlan& p, const DecisionContext& ctx, double now_s) const;
   void make_plan(const DecisionContext& ctx, double now_s);
+  // How long the AGV serves at the goal of this leg; kForever_s: it parks.
+  double service_s(TaskPhase phase) const;
+  // Reserves the way out of the goal of a plan, after a service of service_s.
+  void reserve_exit(std::size_t agv, const TimedPlan& plan, double service_s);
+  // The nearest node, by route length, reached over a wide aisle: the AGV is
+  // out of the narrow aisles there and blocks nobody's way into them.
+  NodeIndex exit_node(NodeIndex from);
   Decision fallback(const DecisionContext& ctx, double now_s);
 
   const Layout* layout_;  // not owned
@@ -81,6 +115,7 @@ class ReservePolicy final : public RoutingPolicy {
   RoutePlanner routes_;
   std::unique_ptr<SafeIntervalPlanner> planner_;  // made at start_run: needs the motion config
   std::vector<AgvPlan> plans_;
+  std::vector<std::optional<NodeIndex>> exit_nodes_;  // per node, found on first use
   bool fleet_registered_ = false;
   double last_forget_s_ = 0.0;
   ReserveStats stats_;

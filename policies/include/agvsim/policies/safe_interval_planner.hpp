@@ -21,6 +21,7 @@
 #include "agvsim/policies/reservation_table.hpp"
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <unordered_map>
 #include <vector>
@@ -52,6 +53,10 @@ struct PlanStep {
 
 struct TimedPlan {
   std::vector<PlanStep> steps;
+  // The AGV stays at the goal until then (it serves there, then leaves);
+  // kForever_s when it parks there.
+  double goal_held_until_s = kForever_s;
+  double goal_heading_rad = 0.0;  // on arrival at the goal
   NodeIndex goal() const { return steps.empty() ? kNoNode : steps.back().node; }
   double arrival_s() const { return steps.empty() ? kForever_s : steps.back().arrive_s; }
 };
@@ -62,6 +67,13 @@ struct PlanRequest {
   double heading_rad = 0.0;  // at the start node
   double start_s = 0.0;
   NodeIndex goal = kNoNode;
+  // How long after arriving the AGV stays at the goal: the goal's safe
+  // interval must last that long (plus the margin). Forever: it parks there.
+  double goal_hold_s = kForever_s;
+  // The start node is the AGV's until it leaves, even over later reservations
+  // of other AGVs: it stands there, so theirs cannot come true (see
+  // ReservationTable::reserve_standing); false keeps to them.
+  bool stand_until_leaving = false;
 };
 
 // The move from `at` (with a heading) to the neighbour `to`, timed as the
@@ -79,9 +91,12 @@ class SafeIntervalPlanner {
  public:
   // Keeps a reference: the layout must outlive the planner and stay unchanged.
   SafeIntervalPlanner(const Layout& layout, MotionConfig motion, SafeIntervalConfig config = {});
+  ~SafeIntervalPlanner();
+  SafeIntervalPlanner(SafeIntervalPlanner&&) noexcept;
+  SafeIntervalPlanner& operator=(SafeIntervalPlanner&&) noexcept;
 
   // The earliest-arrival plan that reaches the goal in a safe interval lasting
-  // forever (the AGV stays there) and never enters a node or one-lane aisle
+  // the request's goal_hold_s (forever: the AGV stays there) and never enters a node or one-lane aisle
   // during another AGV's reservation; nullopt when there is none within
   // max_expansions. Reservations of the start node already begun at start_s
   // are not obstacles: the AGV stands there, so theirs are broken plans that
@@ -94,19 +109,23 @@ class SafeIntervalPlanner {
 
  private:
   const std::vector<double>& distances_to(NodeIndex goal);
+  // The search's buffers, kept between calls so that a search allocates
+  // nothing once they have grown to the map's size.
+  struct Search;
 
   const Layout* layout_;  // not owned
   MotionConfig motion_;
   SafeIntervalConfig config_;
   RoutePlanner routes_;
   std::unordered_map<NodeIndex, std::vector<double>> distance_cache_;
+  std::unique_ptr<Search> search_;
   std::size_t expansions_ = 0;
 };
 
 // Reserves everything the plan uses for agv, with the margin padding both
 // ends: each node from the decision that heads for it until it is cleared
 // (the start from the plan's start, over any broken reservation: see
-// ReservationTable::reserve_standing), the goal forever, each one-lane aisle
+// ReservationTable::reserve_standing), the goal until goal_held_until_s, each one-lane aisle
 // while driven. False when something was refused; whatever was reserved stays.
 bool reserve_plan(ReservationTable& table, const Layout& layout, const TimedPlan& plan,
                   std::size_t agv, double margin_s);
