@@ -46,6 +46,7 @@ void BM_PaperScenario(benchmark::State& state, const char* policy_name) {
 }
 BENCHMARK_CAPTURE(BM_PaperScenario, shortest, "shortest")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PaperScenario, dstar_lite, "dstar-lite")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PaperScenario, reserve, "reserve")->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
