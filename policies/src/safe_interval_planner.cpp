@@ -132,7 +132,31 @@ SafeIntervalPlanner::SafeIntervalPlanner(const Layout& layout, MotionConfig moti
       motion_(motion),
       config_(config),
       routes_(layout),
-      search_(std::make_unique<Search>(layout.node_count())) {}
+      moves_(layout.node_count()),
+      search_(std::make_unique<Search>(layout.node_count())) {
+  arcs_.reserve(layout.node_count());
+  for (NodeIndex n = 0; n < layout.node_count(); ++n) arcs_.push_back(layout.arcs_from(n));
+}
+
+const SafeIntervalPlanner::MovesFrom& SafeIntervalPlanner::moves_from(NodeIndex node,
+                                                                      double heading_rad,
+                                                                      std::int64_t key) {
+  std::vector<MovesFrom>& known = moves_[node];
+  for (const MovesFrom& m : known) {
+    if (m.heading_key == key) return m;
+  }
+  MovesFrom m;
+  m.heading_key = key;
+  for (const Arc& arc : arcs_[node]) {
+    auto move = timed_move(*layout_, motion_, node, heading_rad, arc.to);
+    // Parallel aisles: the engine always takes the one maneuver_to picks.
+    if (move && move->maneuver.arc.aisle != arc.aisle) move.reset();
+    m.new_heading_keys.push_back(move ? heading_key(move->maneuver.new_heading_rad) : 0);
+    m.moves.push_back(move);
+  }
+  known.push_back(std::move(m));
+  return known.back();
+}
 
 SafeIntervalPlanner::~SafeIntervalPlanner() = default;
 SafeIntervalPlanner::SafeIntervalPlanner(SafeIntervalPlanner&&) noexcept = default;
@@ -215,11 +239,12 @@ std::optional<TimedPlan> SafeIntervalPlanner::plan(const PlanRequest& request,
       continue;  // the engine starts the service on arrival: no passing through
     }
 
-    for (const Arc& arc : layout_->arcs_from(s.node)) {
-      if (distance_m[arc.to] == kUnreachable) continue;
-      const auto move = timed_move(*layout_, motion_, s.node, s.heading_rad, arc.to);
-      // Parallel aisles: the engine always takes the one maneuver_to picks.
-      if (!move || move->maneuver.arc.aisle != arc.aisle) continue;
+    const MovesFrom& out = moves_from(s.node, s.heading_rad, s.heading_key);
+    const std::vector<Arc>& arcs = arcs_[s.node];
+    for (std::size_t a = 0; a < arcs.size(); ++a) {
+      const Arc& arc = arcs[a];
+      const auto& move = out.moves[a];
+      if (!move || distance_m[arc.to] == kUnreachable) continue;
       const bool one_lane = table.is_one_lane(arc.aisle);
       const auto opposite = one_lane ? table.aisle_passages(arc.aisle, arc.to)
                                      : std::span<const Reservation>{};
@@ -241,7 +266,7 @@ std::optional<TimedPlan> SafeIntervalPlanner::plan(const PlanRequest& request,
         State next;
         next.node = arc.to;
         next.interval = j;
-        next.heading_key = heading_key(move->maneuver.new_heading_rad);
+        next.heading_key = out.new_heading_keys[a];
         next.span = iv;
         next.heading_rad = move->maneuver.new_heading_rad;
         next.arrive_s = arrive_s;

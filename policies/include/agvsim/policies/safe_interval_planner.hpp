@@ -21,6 +21,7 @@
 #include "agvsim/policies/reservation_table.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <unordered_map>
@@ -38,8 +39,10 @@ struct SafeIntervalConfig {
   // reservations touch. Two AGVs keep at least twice this apart.
   double safety_margin_s = 0.05;
   // Reverse-Dijkstra heuristic tables kept for this many goals before the
-  // cache is cleared (a warehouse has few distinct goals).
-  std::size_t heuristic_cache_goals = 64;
+  // cache is cleared. The paper's run has about 130 distinct goals (load and
+  // unload nodes, the ways out of them, park spots); a table is one double
+  // per node (4 kB on the paper map).
+  std::size_t heuristic_cache_goals = 256;
 };
 
 // One node of a timed plan. The first step's arrive_s is the plan's start;
@@ -112,12 +115,23 @@ class SafeIntervalPlanner {
   // The search's buffers, kept between calls so that a search allocates
   // nothing once they have grown to the map's size.
   struct Search;
+  // The timed moves out of a node for one arrival heading, one per arc of
+  // arcs_[node] (none where the engine would take a parallel aisle instead).
+  // Layout and motion never change, so they are worked out once.
+  struct MovesFrom {
+    std::int64_t heading_key = 0;
+    std::vector<std::optional<TimedMove>> moves;
+    std::vector<std::int64_t> new_heading_keys;
+  };
+  const MovesFrom& moves_from(NodeIndex node, double heading_rad, std::int64_t heading_key);
 
   const Layout* layout_;  // not owned
   MotionConfig motion_;
   SafeIntervalConfig config_;
   RoutePlanner routes_;
   std::unordered_map<NodeIndex, std::vector<double>> distance_cache_;
+  std::vector<std::vector<Arc>> arcs_;              // per node, as Layout::arcs_from
+  std::vector<std::vector<MovesFrom>> moves_;       // per node, per heading seen
   std::unique_ptr<Search> search_;
   std::size_t expansions_ = 0;
 };
