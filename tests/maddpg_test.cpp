@@ -40,6 +40,7 @@ TEST(JointExperience, SamplesOnlyTheAgentsOwnTransitionsWithJointSnapshots) {
   EXPECT_EQ(batch.observations.col(2), (Eigen::VectorXd(6) << 1, 2, 3, 4, 5, 6).finished());
   EXPECT_EQ(batch.next_observations(5, 0), 60.0);
   EXPECT_EQ(batch.actions.col(0), (Eigen::VectorXd(4) << 1, 0, 0, 1).finished());
+  EXPECT_EQ(batch.next_actions.col(0), batch.actions.col(0));
   EXPECT_EQ(batch.rewards[3], 7.5);
   EXPECT_EQ(batch.dones[0], 1.0);
 }
@@ -67,7 +68,7 @@ learning::JointBatch random_batch(std::size_t agents, Eigen::Index obs, Eigen::I
   for (Eigen::Index c = 0; c < b; ++c) {
     for (Eigen::Index j = 0; j < n; ++j) actions(j * 5 + (c + j) % 5, c) = 1.0;
   }
-  return {random(n * obs, b), actions, random(1, b), random(n * obs, b),
+  return {random(n * obs, b), actions, random(1, b), random(n * obs, b), actions.reverse(),
           Eigen::RowVectorXd::Constant(b, done)};
 }
 
@@ -86,14 +87,13 @@ TEST(MaddpgLearner, TdTargetAddsTheDiscountedTargetCriticValue) {
   const auto batch = random_batch(2, 4, 8, rng, 0.0);
   std::mt19937_64 draw(11), replay(11);
   const Eigen::RowVectorXd y = learner.td_targets(1, batch, draw);
-  // By hand: a'_j = Gumbel-softmax of actor j's logits (targets equal the
-  // online networks before any update), then y = r + gamma * Q_1(x', a').
-  Eigen::MatrixXd next_actions(10, 8);
-  for (Eigen::Index j = 0; j < 2; ++j) {
-    next_actions.middleRows(j * 5, 5) = learning::gumbel_softmax(
-        learner.actor_logits(static_cast<std::size_t>(j), batch.next_observations.middleRows(j * 4, 4)),
-        config.gumbel_temperature, replay);
-  }
+  // By hand: the others' stored next actions, agent 1's own from a Gumbel-
+  // softmax of its actor (targets equal the online networks before any
+  // update), then y = r + gamma * Q_1(x', a').
+  Eigen::MatrixXd next_actions = batch.next_actions;
+  next_actions.middleRows(5, 5) = learning::gumbel_softmax(
+      learner.actor_logits(1, batch.next_observations.middleRows(4, 4)), config.gumbel_temperature,
+      replay);
   const Eigen::RowVectorXd q = learner.critic_value(1, batch.next_observations, next_actions);
   EXPECT_TRUE(y.isApprox(batch.rewards + config.discount * q, 1e-12));
 }

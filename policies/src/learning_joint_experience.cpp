@@ -51,12 +51,13 @@ JointBatch JointExperience::sample(std::size_t agent, std::size_t batch, std::mt
   const auto b = static_cast<Eigen::Index>(batch);
   JointBatch out{Eigen::MatrixXd(observations_.rows(), b), Eigen::MatrixXd(actions_.rows(), b),
                  Eigen::RowVectorXd(b), Eigen::MatrixXd(observations_.rows(), b),
-                 Eigen::RowVectorXd(b)};
+                 Eigen::MatrixXd(actions_.rows(), b), Eigen::RowVectorXd(b)};
   for (Eigen::Index c = 0; c < b; ++c) {
     const Transition& t = list[pick(rng)];
     out.observations.col(c) = observations_.col(slot(t.from));
     out.actions.col(c) = actions_.col(slot(t.from));
     out.next_observations.col(c) = observations_.col(slot(t.to));
+    out.next_actions.col(c) = actions_.col(slot(t.to));
     out.rewards[c] = t.reward;
     out.dones[c] = t.done ? 1.0 : 0.0;
   }

@@ -63,14 +63,15 @@ Eigen::RowVectorXd MaddpgLearner::critic_value(std::size_t agent, const Eigen::M
 
 Eigen::RowVectorXd MaddpgLearner::td_targets(std::size_t agent, const JointBatch& batch,
                                              std::mt19937_64& rng) const {
-  const Eigen::Index d = observation_dim_, k = action_dim_, b = batch.rewards.cols();
-  Eigen::MatrixXd next_actions(static_cast<Eigen::Index>(agents_) * k, b);
-  for (std::size_t j = 0; j < agents_; ++j) {
-    const auto row = static_cast<Eigen::Index>(j);
-    const Eigen::MatrixXd logits =
-        nets(j).target_actor.predict(with_identity(j, batch.next_observations.middleRows(row * d, d)));
-    next_actions.middleRows(row * k, k) = gumbel_softmax(logits, config_.gumbel_temperature, rng);
-  }
+  const Eigen::Index d = observation_dim_, k = action_dim_;
+  const auto i = static_cast<Eigen::Index>(agent);
+  // The others are mid-move at o' (they decide on their own clocks), so their
+  // part of a' is what they are doing then: the stored latest actions. Only
+  // agent i decides at o', with its target actor (one forward, not N).
+  Eigen::MatrixXd next_actions = batch.next_actions;
+  const Eigen::MatrixXd logits =
+      nets(agent).target_actor.predict(with_identity(agent, batch.next_observations.middleRows(i * d, d)));
+  next_actions.middleRows(i * k, k) = gumbel_softmax(logits, config_.gumbel_temperature, rng);
   const Eigen::RowVectorXd next_q =
       nets(agent).target_critic.predict(critic_input(agent, batch.next_observations, next_actions));
   return batch.rewards.array() +

@@ -77,7 +77,7 @@ Decision MaddpgPolicy::decide(const DecisionContext& ctx) {
     }
     me.from = snapshot;
     me.reward.reset();
-    if (transitions_since_update_ >= config_.update_every) train_round();
+    if (transitions_since_update_ >= config_.update_every * agents_.size()) train_round();
   }
   return Decision::act(kAllActions[static_cast<std::size_t>(choice)]);
 }

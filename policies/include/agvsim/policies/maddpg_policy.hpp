@@ -37,7 +37,9 @@ struct MaddpgPolicyConfig {
   }();
   double epsilon = 0.0;  // 0: plain MADDPG; the paper tries 0.01, 0.05, 0.1
   std::size_t snapshot_capacity = 20'000;
-  std::size_t update_every = 100;       // AGV transitions between update rounds (reference: 100 steps)
+  // Update rounds every `update_every` joint steps, a joint step being one
+  // transition per AGV (the reference trains every 100 environment steps).
+  std::size_t update_every = 100;
   std::size_t min_transitions = 1024;   // an agent learns once it has this many
   std::uint64_t seed = 1;
 };

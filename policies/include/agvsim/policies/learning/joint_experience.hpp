@@ -35,6 +35,7 @@ struct JointBatch {
   Eigen::MatrixXd actions;            // (N * action_dim) x batch
   Eigen::RowVectorXd rewards;         // 1 x batch
   Eigen::MatrixXd next_observations;  // (N * observation_dim) x batch
+  Eigen::MatrixXd next_actions;       // (N * action_dim) x batch: the latest actions at o'
   Eigen::RowVectorXd dones;           // 1 x batch: 1 where the episode ended
 };
 

@@ -57,8 +57,11 @@ class MaddpgLearner {
   // Q_i of the online critic for a joint batch.
   Eigen::RowVectorXd critic_value(std::size_t agent, const Eigen::MatrixXd& joint_observations,
                                   const Eigen::MatrixXd& joint_actions) const;
-  // The TD targets y = r + gamma * (1 - done) * Q'_i(x', a'), a'_j a Gumbel-
-  // softmax sample of target actor j at o'_j (noise from rng).
+  // The TD targets y = r + gamma * (1 - done) * Q'_i(x', a'). In the
+  // reference a'_j = mu'_j(o'_j) for every j; here the AGVs decide
+  // asynchronously, so at agent i's next decision the others are executing
+  // their latest actions: a'_j is that stored action for j != i, and a'_i a
+  // Gumbel-softmax sample of i's target actor at o'_i (noise from rng).
   Eigen::RowVectorXd td_targets(std::size_t agent, const JointBatch& batch, std::mt19937_64& rng) const;
   // One critic step towards the TD targets and one actor step up the critic's
   // gradient (Eqs. 2 and 3), then soft updates of both targets.
