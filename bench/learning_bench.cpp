@@ -8,6 +8,9 @@
 #include "agvsim/policies/learning/parameters.hpp"
 #include "agvsim/policies/learning/replay_buffer.hpp"
 
+#include "agvsim/policies/learning/joint_experience.hpp"
+#include "agvsim/policies/learning/maddpg.hpp"
+
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -98,5 +101,36 @@ void BM_ReplaySample(benchmark::State& state) {
 BENCHMARK(BM_ReplaySample)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+
+// The whole MADDPG update of a 30-AGV fleet: for every agent one critic
+// step and one actor step on a batch of 1024 from the joint experience
+// (observation of 37 numbers, as ObservationBuilder builds with 3 neighbours).
+void BM_MaddpgFullUpdate30Agents(benchmark::State& state) {
+  constexpr std::size_t kAgents = 30;
+  constexpr Eigen::Index kObs = 37, kAct = 5;
+  const auto batch_size = static_cast<std::size_t>(state.range(0));
+  std::mt19937_64 rng(9);
+  agvsim::learning::MaddpgConfig config;
+  config.batch_size = batch_size;
+  agvsim::learning::MaddpgLearner learner(kAgents, kObs, kAct, config, rng);
+  agvsim::learning::JointExperience store({kAgents, kObs, kAct, 4096});
+  std::normal_distribution<double> z;
+  std::uint64_t previous = 0;
+  for (int s = 0; s < 4096; ++s) {
+    const Eigen::MatrixXd obs = Eigen::MatrixXd::NullaryExpr(kObs, kAgents, [&] { return z(rng); });
+    Eigen::MatrixXd act = Eigen::MatrixXd::Zero(kAct, kAgents);
+    for (Eigen::Index j = 0; j < static_cast<Eigen::Index>(kAgents); ++j) act((s + j) % kAct, j) = 1.0;
+    const auto id = store.add_snapshot(obs, act);
+    if (s > 0) store.add_transition(static_cast<std::size_t>(s) % kAgents, previous, id, z(rng), false);
+    previous = id;
+  }
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < kAgents; ++i) {
+      const auto batch = store.sample(i, batch_size, rng);
+      benchmark::DoNotOptimize(learner.update(i, batch, rng));
+    }
+  }
+}
+BENCHMARK(BM_MaddpgFullUpdate30Agents)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
