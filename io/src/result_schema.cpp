@@ -126,8 +126,41 @@ CREATE TABLE events (
 ) STRICT;
 )sql";
 
+// Schema version 2 adds training: one row per training run of a learner and
+// one per episode. Its rows stand apart from runs (an episode is not stored
+// as a run); evaluation runs of a trained model go to runs as usual, with
+// run_params key training_run = training_runs.id.
+constexpr std::string_view kSchemaV2 = R"sql(
+CREATE TABLE training_runs (
+  id INTEGER PRIMARY KEY,
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  policy TEXT NOT NULL,
+  seed INTEGER NOT NULL,
+  episodes INTEGER NOT NULL,
+  epsilon REAL NOT NULL,
+  layout TEXT NOT NULL,
+  tasks_file TEXT NOT NULL,
+  model_file TEXT,
+  status TEXT NOT NULL
+) STRICT;
+CREATE TABLE training_episodes (
+  run INTEGER NOT NULL REFERENCES training_runs(id) ON DELETE CASCADE,
+  episode INTEGER NOT NULL,
+  reward REAL NOT NULL,
+  energy_j REAL NOT NULL,
+  makespan_s REAL NOT NULL,
+  tasks_completed INTEGER NOT NULL,
+  conflicts INTEGER NOT NULL,
+  collisions INTEGER NOT NULL,
+  epsilon REAL NOT NULL,
+  status TEXT NOT NULL,
+  wall_s REAL NOT NULL,
+  PRIMARY KEY (run, episode)
+) STRICT;
+)sql";
+
 // kMigrations[v] brings a file at schema version v to v + 1 (version 0 = empty file).
-constexpr std::array<std::string_view, ResultStore::kSchemaVersion> kMigrations{kSchemaV1};
+constexpr std::array<std::string_view, ResultStore::kSchemaVersion> kMigrations{kSchemaV1, kSchemaV2};
 
 std::int64_t count_schema_objects(const sqlite::Database& db) {
   sqlite::Statement statement(db, "SELECT count(*) FROM sqlite_schema");

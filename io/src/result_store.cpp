@@ -41,9 +41,11 @@ struct TableInsert {
 // that a refused value can name its table and column.
 class RowWriter {
  public:
-  RowWriter(TableInsert& insert, const Layout& layout) : insert_(insert), layout_(layout) {
+  RowWriter(TableInsert& insert, const Layout& layout) : insert_(insert), layout_(&layout) {
     insert_.statement.reset();  // a failed earlier row may have left it mid-step
   }
+  // For rows without nodes or aisles (training episodes).
+  explicit RowWriter(TableInsert& insert) : insert_(insert) { insert_.statement.reset(); }
 
   RowWriter& integer(std::int64_t value) {
     insert_.statement.bind_integer(next(), value);
@@ -68,16 +70,18 @@ class RowWriter {
   RowWriter& agv(std::size_t index) { return count(std::uint64_t{index} + 1); }
   RowWriter& agv(const std::optional<std::size_t>& index) { return index ? agv(*index) : null(); }
   RowWriter& node(NodeIndex index) {
+    assert(layout_ != nullptr);
     if (index == kNoNode) return null();
-    if (index >= layout_.node_count()) {
-      fail(fmt::format("node index {} is not in the layout ({} nodes)", index, layout_.node_count()));
+    if (index >= layout_->node_count()) {
+      fail(fmt::format("node index {} is not in the layout ({} nodes)", index, layout_->node_count()));
     }
-    return text(layout_.node(index).id);
+    return text(layout_->node(index).id);
   }
   RowWriter& aisle(AisleIndex index) {
+    assert(layout_ != nullptr);
     if (index == kNoAisle) return null();
-    if (index >= layout_.aisle_count()) {
-      fail(fmt::format("aisle index {} is not in the layout ({} aisles)", index, layout_.aisle_count()));
+    if (index >= layout_->aisle_count()) {
+      fail(fmt::format("aisle index {} is not in the layout ({} aisles)", index, layout_->aisle_count()));
     }
     return integer(index);
   }
@@ -104,7 +108,7 @@ class RowWriter {
   }
 
   TableInsert& insert_;
-  const Layout& layout_;
+  const Layout* layout_ = nullptr;  // not owned; null for rows without nodes
   std::size_t bound_ = 0;
 };
 
@@ -146,6 +150,12 @@ struct ResultStore::Connection {
       db, "deadlocks", {"run_id", "deadlock_index", "time_s", "agvs", "node", "resolved_s", "mover", "resolution"}};
   TableInsert events{
       db, "events", {"run_id", "seq", "time_s", "kind", "agv", "node", "to_node", "aisle", "value"}};
+  TableInsert training_runs{
+      db, "training_runs", {"policy", "seed", "episodes", "epsilon", "layout", "tasks_file", "status"}};
+  TableInsert training_episodes{db,
+                                "training_episodes",
+                                {"run", "episode", "reward", "energy_j", "makespan_s", "tasks_completed",
+                                 "conflicts", "collisions", "epsilon", "status", "wall_s"}};
 };
 
 ResultStore::ResultStore(const std::string& path) : connection_(std::make_unique<Connection>(path)) {}
@@ -240,6 +250,48 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
 
   transaction.commit();
   return run_id;
+}
+
+std::int64_t ResultStore::begin_training_run(const TrainingRunInfo& info) {
+  Connection& c = *connection_;
+  sqlite::ImmediateTransaction transaction(c.db);
+  RowWriter(c.training_runs)
+      .text(info.policy).count(info.seed).count(info.episodes).real(info.epsilon).text(info.layout)
+      .text(info.tasks_file).text("running")
+      .insert();
+  const std::int64_t id = sqlite3_last_insert_rowid(c.db.get());
+  transaction.commit();
+  return id;
+}
+
+void ResultStore::write_training_episode(std::int64_t training_run, const TrainingEpisodeRow& row) {
+  Connection& c = *connection_;
+  sqlite::ImmediateTransaction transaction(c.db);
+  RowWriter(c.training_episodes)
+      .integer(training_run).count(row.episode).real(row.reward).real(row.energy_j).real(row.makespan_s)
+      .count(row.tasks_completed).count(row.conflicts).count(row.collisions).real(row.epsilon).text(row.status)
+      .real(row.wall_s)
+      .insert();
+  transaction.commit();
+}
+
+void ResultStore::finish_training_run(std::int64_t training_run, const std::string& status,
+                                      const std::string& model_file) {
+  Connection& c = *connection_;
+  sqlite::ImmediateTransaction transaction(c.db);
+  sqlite::Statement update(c.db, "UPDATE training_runs SET status = ?1, model_file = ?2 WHERE id = ?3");
+  update.bind_text(1, status);
+  if (model_file.empty()) {
+    update.bind_null(2);
+  } else {
+    update.bind_text(2, model_file);
+  }
+  update.bind_integer(3, training_run);
+  update.step("cannot update training_runs");
+  if (sqlite3_changes(c.db.get()) != 1) {
+    throw StoreError(path(), fmt::format("training_runs: no training run {}", training_run));
+  }
+  transaction.commit();
 }
 
 std::vector<std::vector<std::string>> ResultStore::query(const std::string& sql,

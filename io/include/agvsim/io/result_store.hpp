@@ -28,6 +28,30 @@ struct RunInfo {
   std::string scenario;       // free label, e.g. "paper"
 };
 
+// A training run: one learner trained for a number of episodes (training_runs).
+struct TrainingRunInfo {
+  std::string policy;      // e.g. "qlearning"
+  std::uint64_t seed = 0;  // seed of the learner and of episode e's simulation (seed + e)
+  std::size_t episodes = 0;  // episodes asked for
+  double epsilon = 0.0;      // LearnerOptions::epsilon (eps-maddpg's exploration)
+  std::string layout;        // path as given
+  std::string tasks_file;    // path as given
+};
+
+// One training episode (training_episodes).
+struct TrainingEpisodeRow {
+  std::size_t episode = 0;  // 0-based
+  double reward = 0.0;      // summed over the fleet
+  double energy_j = 0.0;
+  double makespan_s = 0.0;
+  std::size_t tasks_completed = 0;
+  std::size_t conflicts = 0;
+  std::size_t collisions = 0;  // moves refused by the safety layer + invalid moves
+  double epsilon = 0.0;        // exploration rate in the episode
+  std::string status;          // RunStatus as text
+  double wall_s = 0.0;
+};
+
 // A store that cannot be opened, has an unknown schema, or refuses a value.
 // what() is "<file>: <problem>", with SQLite's own message when it has one.
 class StoreError : public std::runtime_error {
@@ -45,7 +69,7 @@ class ResultStore {
  public:
   // PRAGMA user_version of the schema this build writes; older files are
   // migrated on open, newer ones refused.
-  static constexpr std::int64_t kSchemaVersion = 1;
+  static constexpr std::int64_t kSchemaVersion = 2;
   static constexpr int kBusyTimeoutMs = 10'000;
 
   // Opens or creates the file: WAL journal, foreign keys on, schema created
@@ -64,6 +88,15 @@ class ResultStore {
   // written only when `events` is given.
   std::int64_t write_run(const RunInfo& info, const RunResult& result, const Layout& layout,
                          const std::vector<Task>& tasks, const std::vector<TraceEvent>* events = nullptr);
+
+  // Starts a row of training_runs with status "running" and returns its id.
+  std::int64_t begin_training_run(const TrainingRunInfo& info);
+  // Appends one episode in its own transaction, so whatever was written
+  // survives an interrupted training. Throws StoreError for NaN/infinite values.
+  void write_training_episode(std::int64_t training_run, const TrainingEpisodeRow& row);
+  // Sets the final status ("completed", "interrupted", "failed") and the model
+  // file written (empty: none).
+  void finish_training_run(std::int64_t training_run, const std::string& status, const std::string& model_file);
 
   // PRAGMA user_version of the open file.
   std::int64_t schema_version() const;
