@@ -1,16 +1,21 @@
 // Episode loop for learning policies (see training.hpp).
 #include "agvsim/policies/training.hpp"
 
+#include <chrono>
+
 namespace agvsim {
 namespace {
 
 std::vector<EpisodeStats> run_episodes(const Layout& layout, const std::vector<Task>& tasks,
                                        const SimulationConfig& simulation,
                                        LearningPolicy& policy, const TrainingConfig& config,
-                                       const EpisodeProgressFn& progress) {
+                                       const EpisodeProgressFn& progress,
+                                       const EpisodeStopFn& should_stop) {
   std::vector<EpisodeStats> stats;
   stats.reserve(config.episodes);
   for (std::size_t e = 0; e < config.episodes; ++e) {
+    if (should_stop && should_stop()) break;
+    const auto started = std::chrono::steady_clock::now();
     SimulationConfig episode_config = simulation;
     episode_config.max_sim_time_s = config.max_sim_time_s;
     episode_config.seed = config.seed + e;
@@ -23,8 +28,13 @@ std::vector<EpisodeStats> run_episodes(const Layout& layout, const std::vector<T
     s.total_energy_j = result.total_energy_j;
     s.makespan_s = result.makespan_s;
     s.status = result.status;
-    for (const AgvRecord& agv : result.agvs) s.decisions += agv.decisions;
+    for (const AgvRecord& agv : result.agvs) {
+      s.decisions += agv.decisions;
+      s.collisions += agv.refused_moves + agv.invalid_moves;
+    }
+    s.conflicts = result.conflict_count();
     s.exploration_rate = policy.exploration_rate();
+    s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (progress) progress(s);
     stats.push_back(s);
   }
@@ -35,18 +45,19 @@ std::vector<EpisodeStats> run_episodes(const Layout& layout, const std::vector<T
 
 std::vector<EpisodeStats> train(const Layout& layout, const std::vector<Task>& tasks,
                                 const SimulationConfig& simulation, LearningPolicy& policy,
-                                const TrainingConfig& config, const EpisodeProgressFn& progress) {
+                                const TrainingConfig& config, const EpisodeProgressFn& progress,
+                                const EpisodeStopFn& should_stop) {
   policy.set_training(true);
-  return run_episodes(layout, tasks, simulation, policy, config, progress);
+  return run_episodes(layout, tasks, simulation, policy, config, progress, should_stop);
 }
 
 std::vector<EpisodeStats> evaluate(const Layout& layout, const std::vector<Task>& tasks,
                                    const SimulationConfig& simulation, LearningPolicy& policy,
-                                   const TrainingConfig& config,
-                                   const EpisodeProgressFn& progress) {
+                                   const TrainingConfig& config, const EpisodeProgressFn& progress,
+                                   const EpisodeStopFn& should_stop) {
   const bool was_training = policy.training();
   policy.set_training(false);
-  auto stats = run_episodes(layout, tasks, simulation, policy, config, progress);
+  auto stats = run_episodes(layout, tasks, simulation, policy, config, progress, should_stop);
   policy.set_training(was_training);
   return stats;
 }

@@ -35,20 +35,30 @@ struct EpisodeStats {
   RunStatus status = RunStatus::completed;
   std::size_t decisions = 0;  // over all AGVs
   double exploration_rate = 0.0;
+  std::size_t conflicts = 0;   // RunResult::conflict_count()
+  // Moves that would have hit something: refused by the safety layer plus
+  // invalid moves (no aisle that way), summed over the fleet.
+  std::size_t collisions = 0;
+  double wall_s = 0.0;  // wall-clock time of the episode, learning included
 };
 
 using EpisodeProgressFn = std::function<void(const EpisodeStats&)>;
+// Asked before every episode; true ends the loop early (e.g. after Ctrl-C).
+using EpisodeStopFn = std::function<bool()>;
 
-// Runs config.episodes episodes with the policy learning (set_training(true)).
+// Runs config.episodes episodes with the policy learning (set_training(true)),
+// fewer when should_stop says so; returns the episodes that ran.
 std::vector<EpisodeStats> train(const Layout& layout, const std::vector<Task>& tasks,
                                 const SimulationConfig& simulation, LearningPolicy& policy,
                                 const TrainingConfig& config,
-                                const EpisodeProgressFn& progress = {});
+                                const EpisodeProgressFn& progress = {},
+                                const EpisodeStopFn& should_stop = {});
 // The same, greedy and without learning (set_training(false)); the policy's
 // training flag is restored afterwards.
 std::vector<EpisodeStats> evaluate(const Layout& layout, const std::vector<Task>& tasks,
                                    const SimulationConfig& simulation, LearningPolicy& policy,
                                    const TrainingConfig& config,
-                                   const EpisodeProgressFn& progress = {});
+                                   const EpisodeProgressFn& progress = {},
+                                   const EpisodeStopFn& should_stop = {});
 
 }  // namespace agvsim
