@@ -25,5 +25,9 @@ using CommandActions = std::vector<CommandAction>;
 void add_layout_commands(CLI::App& app, CommandActions& actions);
 // `agvsim simulate` and `agvsim policies` (simulate_command.cpp).
 void add_simulate_commands(CLI::App& app, CommandActions& actions);
+// `agvsim train` (train_command.cpp).
+void add_train_command(CLI::App& app, CommandActions& actions);
+// `agvsim experiment` (experiment_command.cpp).
+void add_experiment_command(CLI::App& app, CommandActions& actions);
 
 }  // namespace agvsim::cli

@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   agvsim::cli::CommandActions actions;
   agvsim::cli::add_layout_commands(app, actions);
   agvsim::cli::add_simulate_commands(app, actions);
+  agvsim::cli::add_train_command(app, actions);
+  agvsim::cli::add_experiment_command(app, actions);
 
   try {
     app.parse(argc, argv);

@@ -1,6 +1,7 @@
 // `agvsim simulate`: one run of a policy on a layout and its tasks, summarised
 // on the terminal and written to SQLite; `agvsim policies` lists the policies.
 #include "command.hpp"
+#include "learner_training.hpp"
 
 #include "agvsim/core/simulation.hpp"
 #include "agvsim/core/trace_check.hpp"
@@ -26,6 +27,7 @@ struct SimulateArguments {
   std::string policy = "dstar-lite";
   std::uint64_t seed = 1;
   std::string db;
+  std::string model;  // trained parameters of a learning policy, evaluated greedily
   std::string energy = "paper";
   bool trace = false;
   bool check = true;
@@ -49,6 +51,11 @@ void print_run_summary(const SimulateArguments& args, const RunResult& r, std::s
 }
 
 int run_simulate(const SimulateArguments& args) {
+  if (!args.model.empty() && !is_learning_policy(args.policy)) {
+    fmt::print(stderr, "agvsim: --model needs a learning policy (qlearning, maddpg, eps-maddpg), not '{}'\n",
+               args.policy);
+    return kExitUsage;
+  }
   const Layout layout = load_layout(args.layout);
   const std::vector<Task> tasks = load_tasks(args.tasks, layout);
   SimulationConfig config;
@@ -60,7 +67,16 @@ int run_simulate(const SimulateArguments& args) {
   std::unique_ptr<ResultStore> store;
   if (!args.db.empty()) store = std::make_unique<ResultStore>(args.db);
 
-  auto policy = make_policy(args.policy, layout, args.seed);
+  std::unique_ptr<RoutingPolicy> policy;
+  if (!args.model.empty()) {
+    auto learner = make_learning_policy(args.policy, layout, args.seed);
+    load_model(args.model, args.policy, layout, fleet_size_for(tasks), *learner);
+    learner->set_training(false);  // greedy: no exploration, no updates
+    fmt::print("model            {} (greedy)\n", args.model);
+    policy = std::move(learner);
+  } else {
+    policy = make_policy(args.policy, layout, args.seed);
+  }
   Simulation sim(layout, tasks, config, *policy);
   TraceRecorder trace;
   if (args.trace || args.check) sim.add_observer(trace);
@@ -81,12 +97,13 @@ int run_simulate(const SimulateArguments& args) {
     info.seed = args.seed;
     info.energy_preset = args.energy;
     info.scenario = "single";
-    info.params = {{"energy", args.energy},
+    if (!args.model.empty()) info.params.emplace_back("model", args.model);
+    info.params.insert(info.params.end(), {{"energy", args.energy},
                    {"max_speed_mps", fmt::format("{}", config.motion.max_speed_mps)},
                    {"max_turn_rate_radps", fmt::format("{}", config.motion.max_turn_rate_radps)},
                    {"load_duration_s", fmt::format("{}", config.motion.load_duration_s)},
                    {"unload_duration_s", fmt::format("{}", config.motion.unload_duration_s)},
-                   {"following_gap_m", fmt::format("{}", config.motion.following_gap_m)}};
+                   {"following_gap_m", fmt::format("{}", config.motion.following_gap_m)}});
     const auto run_id = store->write_run(info, result, layout, tasks, args.trace ? &trace.events : nullptr);
     fmt::print("stored           run {} in {}\n", run_id, args.db);
   }
@@ -105,6 +122,7 @@ void add_simulate_commands(CLI::App& app, CommandActions& actions) {
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}))  // SQLite integers are signed
       ->capture_default_str();
   sim->add_option("--db", args->db, "SQLite file to append the run to");
+  sim->add_option("--model", args->model, "Model file from `agvsim train`: evaluate the learner greedily");
   sim->add_option("--energy", args->energy, "Energy model")
       ->check(CLI::IsMember({"paper", "physical"}))
       ->capture_default_str();

@@ -1,0 +1,277 @@
+// `agvsim experiment`: the paper's comparison (its Section 5) on one
+// scenario: every learner is trained and then evaluated greedily, every
+// classical policy is run, for each seed; every evaluation goes to `runs`,
+// every training episode to `training_episodes`, and a table gives per policy
+// the mean and a Student-t 95% confidence interval over the seeds.
+#include "command.hpp"
+#include "interrupt_flag.hpp"
+#include "learner_training.hpp"
+
+#include "agvsim/core/trace_check.hpp"
+#include "agvsim/reports/summary_stats.hpp"
+
+#include <fmt/format.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace agvsim::cli {
+namespace {
+
+struct ExperimentArguments {
+  ScenarioArguments scenario;
+  std::size_t seeds = 3;
+  // Small enough that the defaults finish in minutes on 2 cores (README).
+  std::size_t episodes = 20;
+  std::string db;
+  std::vector<std::string> policies;  // empty: all
+};
+
+struct PolicyVariant {
+  std::string label;   // row of the table, e.g. "eps-maddpg(0.05)"
+  std::string policy;  // registry name
+  bool learner = false;
+  LearnerOptions options;
+};
+
+std::vector<PolicyVariant> all_variants() {
+  std::vector<PolicyVariant> v{{"qlearning", "qlearning", true, {}}, {"maddpg", "maddpg", true, {}}};
+  for (const double epsilon : {0.01, 0.05, 0.1}) {
+    LearnerOptions options;
+    options.epsilon = epsilon;
+    v.push_back({fmt::format("eps-maddpg({})", epsilon), "eps-maddpg", true, options});
+  }
+  for (const char* name : {"shortest", "dstar-lite", "reserve"}) v.push_back({name, name, false, {}});
+  return v;
+}
+
+// What one evaluation run gives the table.
+struct Evaluation {
+  RunResult result;
+  std::size_t violations = 0;  // found by the independent trace checker
+};
+
+Evaluation evaluate_once(const Scenario& scenario, RoutingPolicy& policy, std::uint64_t seed) {
+  SimulationConfig config = scenario.simulation;
+  config.seed = seed;
+  Simulation sim(scenario.layout, scenario.tasks, config, policy);
+  TraceRecorder trace;
+  sim.add_observer(trace);
+  Evaluation e;
+  e.result = sim.run();
+  const auto violations = validate(scenario.layout, trace.events);
+  for (const auto& v : violations) fmt::print(stderr, "collision ({} seed {}): {}\n", policy.name(), seed, v.what);
+  e.violations = violations.size();
+  return e;
+}
+
+// Progress on stderr (stdout keeps the table): one updated line on a
+// terminal, a line per finished step otherwise.
+class ProgressLine {
+ public:
+  explicit ProgressLine(std::size_t total_steps)
+      : total_(total_steps), started_(std::chrono::steady_clock::now()), terminal_(::isatty(2) == 1) {}
+
+  void step(const std::string& what, bool finished_a_phase) {
+    ++done_;
+    const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    const double eta_s = elapsed_s / static_cast<double>(done_) * static_cast<double>(total_ - done_);
+    const std::string line =
+        fmt::format("[{:>3.0f}%] {} | elapsed {} | ETA {}", 100.0 * static_cast<double>(done_) /
+                                                                 static_cast<double>(total_),
+                    what, format_duration(elapsed_s), format_duration(eta_s));
+    if (terminal_) {
+      fmt::print(stderr, "\r\033[K{}", line);
+      if (done_ == total_) fmt::print(stderr, "\n");
+    } else if (finished_a_phase) {
+      fmt::print(stderr, "{}\n", line);
+    }
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (terminal_ && done_ != total_) fmt::print(stderr, "\n");
+  }
+
+ private:
+  std::size_t total_;
+  std::size_t done_ = 0;
+  std::chrono::steady_clock::time_point started_;
+  bool terminal_;
+};
+
+struct PolicyRows {
+  std::string label;
+  std::vector<double> energy_kj, energy_per_task_kj, makespan_s, conflicts, tasks, ratio;
+  std::size_t completed_runs = 0;
+  std::size_t violations = 0;
+
+  void add(const RunResult& r, std::size_t checker_violations) {
+    energy_kj.push_back(r.total_energy_j / 1e3);
+    // A run without a finished task has no energy per task; it shows in `tasks`.
+    if (r.tasks_completed > 0) {
+      energy_per_task_kj.push_back(r.total_energy_j / 1e3 / static_cast<double>(r.tasks_completed));
+    }
+    makespan_s.push_back(r.makespan_s);
+    conflicts.push_back(static_cast<double>(r.conflict_count()));
+    tasks.push_back(static_cast<double>(r.tasks_completed));
+    if (r.energy_lower_bound_j > 0) ratio.push_back(r.total_energy_j / r.energy_lower_bound_j);
+    if (r.status == RunStatus::completed) ++completed_runs;
+    violations += checker_violations;
+  }
+};
+
+std::string cell(const std::vector<double>& values, int decimals) {
+  const SampleSummary s = summarize(values);
+  if (s.n == 0) return "-";
+  if (s.n < 2) return fmt::format("{:.{}f}", s.mean, decimals);
+  return fmt::format("{:.{}f} +- {:.{}f}", s.mean, decimals, s.ci95_half_width, decimals);
+}
+
+void print_table(const std::vector<PolicyRows>& rows, std::size_t task_count) {
+  const std::vector<std::string> header{"policy",     "runs",      "completed", "energy kJ", "kJ/task",
+                                        "makespan s", "conflicts", "tasks",     "E/LB",      "collisions"};
+  std::vector<std::vector<std::string>> table{header};
+  for (const PolicyRows& r : rows) {
+    if (r.energy_kj.empty()) continue;
+    table.push_back({r.label, fmt::format("{}", r.energy_kj.size()),
+                     fmt::format("{}/{}", r.completed_runs, r.energy_kj.size()), cell(r.energy_kj, 1),
+                     cell(r.energy_per_task_kj, 2), cell(r.makespan_s, 1), cell(r.conflicts, 1),
+                     cell(r.tasks, 1), cell(r.ratio, 3), fmt::format("{}", r.violations)});
+  }
+  std::vector<std::size_t> widths(header.size(), 0);
+  for (const auto& line : table) {
+    for (std::size_t c = 0; c < line.size(); ++c) widths[c] = std::max(widths[c], line[c].size());
+  }
+  fmt::print("\nmean +- 95% confidence half-width (Student t) over seeds; tasks out of {}; "
+             "E/LB = energy / lower bound; collisions = trace-checker violations\n",
+             task_count);
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    std::string text;
+    for (std::size_t c = 0; c < table[i].size(); ++c) {
+      text += c == 0 ? fmt::format("{:<{}}", table[i][c], widths[c]) : fmt::format("  {:>{}}", table[i][c], widths[c]);
+    }
+    fmt::print("{}\n", text);
+    if (i == 0) fmt::print("{}\n", std::string(text.size(), '-'));
+  }
+}
+
+int run_experiment(const ExperimentArguments& args) {
+  const Scenario scenario = load_scenario(args.scenario);
+  std::vector<PolicyVariant> variants;
+  for (const PolicyVariant& v : all_variants()) {
+    const bool wanted = args.policies.empty() ||
+                        std::find_if(args.policies.begin(), args.policies.end(), [&v](const std::string& p) {
+                          return p == v.policy || p == v.label;
+                        }) != args.policies.end();
+    if (!wanted) continue;
+    if (v.learner && !learner_available(v.policy, scenario.layout)) {
+      fmt::print("note: {} is not in this build's policy factory yet; skipped\n", v.label);
+      continue;
+    }
+    variants.push_back(v);
+  }
+  for (const std::string& p : args.policies) {
+    const auto known = all_variants();
+    if (std::none_of(known.begin(), known.end(),
+                     [&p](const PolicyVariant& v) { return p == v.policy || p == v.label; })) {
+      std::string names;
+      for (const auto& v : known) names += (names.empty() ? "" : ", ") + v.label;
+      fmt::print(stderr, "agvsim: experiment does not know policy '{}' (known: {})\n", p, names);
+      return kExitUsage;
+    }
+  }
+  if (variants.empty()) {
+    fmt::print(stderr, "agvsim: no policy left to run\n");
+    return kExitUsage;
+  }
+  std::unique_ptr<ResultStore> store;
+  if (!args.db.empty()) store = std::make_unique<ResultStore>(args.db);
+
+  std::size_t steps_per_seed = 0;
+  for (const auto& v : variants) steps_per_seed += v.learner ? args.episodes + 1 : 1;
+  ProgressLine progress(steps_per_seed * args.seeds);
+  std::vector<PolicyRows> rows;
+  for (const auto& v : variants) rows.push_back({v.label, {}, {}, {}, {}, {}, {}, 0, 0});
+
+  const InterruptFlag interrupt;
+  for (std::uint64_t seed = 1; seed <= args.seeds && !interrupt.raised(); ++seed) {
+    for (std::size_t i = 0; i < variants.size() && !interrupt.raised(); ++i) {
+      const PolicyVariant& v = variants[i];
+      RunInfo info;
+      info.policy = v.policy;
+      info.layout = args.scenario.layout;
+      info.tasks_file = args.scenario.tasks;
+      info.seed = seed;
+      info.energy_preset = args.scenario.energy;
+      info.scenario = "experiment";
+      info.params = {{"role", "evaluation"}, {"seed", fmt::format("{}", seed)}};
+      Evaluation evaluation;
+      if (v.learner) {
+        auto policy = make_learning_policy(v.policy, scenario.layout, seed, v.options);
+        LearnerRun run{v.policy, v.options, seed, args.episodes, args.scenario.max_sim_time_s};
+        const auto on_episode = [&](const EpisodeStats& s) {
+          progress.step(fmt::format("seed {}/{} {} episode {}/{}", seed, args.seeds, v.label, s.episode + 1,
+                                    args.episodes),
+                        s.episode + 1 == args.episodes);
+        };
+        const TrainingOutcome outcome =
+            train_learner(scenario, args.scenario.layout, args.scenario.tasks, *policy, run, store.get(), &interrupt,
+                          on_episode);
+        if (store) store->finish_training_run(outcome.training_run, outcome.interrupted ? "interrupted" : "completed", "");
+        if (outcome.interrupted) break;
+        policy->set_training(false);
+        evaluation = evaluate_once(scenario, *policy, seed);
+        info.params.emplace_back("episodes", fmt::format("{}", args.episodes));
+        info.params.emplace_back("epsilon", fmt::format("{}", v.options.epsilon));
+        if (store) info.params.emplace_back("training_run", fmt::format("{}", outcome.training_run));
+      } else {
+        auto policy = make_policy(v.policy, scenario.layout, seed);
+        evaluation = evaluate_once(scenario, *policy, seed);
+      }
+      progress.step(fmt::format("seed {}/{} {} evaluated: {}/{} tasks", seed, args.seeds, v.label,
+                                evaluation.result.tasks_completed, scenario.tasks.size()),
+                    true);
+      if (store) store->write_run(info, evaluation.result, scenario.layout, scenario.tasks);
+      rows[i].add(evaluation.result, evaluation.violations);
+    }
+  }
+  progress.finish();
+  if (interrupt.raised()) fmt::print("interrupted: the table covers the runs finished so far\n");
+  print_table(rows, scenario.tasks.size());
+  if (store) fmt::print("stored every evaluation run and training episode in {}\n", args.db);
+
+  if (interrupt.raised()) return kExitInterrupted;
+  const bool any_violation =
+      std::any_of(rows.begin(), rows.end(), [](const PolicyRows& r) { return r.violations > 0; });
+  return any_violation ? kExitInvalidInput : kExitOk;
+}
+
+}  // namespace
+
+void add_experiment_command(CLI::App& app, CommandActions& actions) {
+  auto args = std::make_shared<ExperimentArguments>();
+  CLI::App* cmd = app.add_subcommand(
+      "experiment", "Train and evaluate every learner and run every classical policy over several seeds");
+  add_scenario_options(*cmd, args->scenario);
+  cmd->add_option("--seeds", args->seeds, "Seeds 1..N per policy")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--episodes", args->episodes, "Training episodes per learner and seed")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--db", args->db, "SQLite file for runs and training episodes");
+  cmd->add_option("--policies", args->policies,
+                  "Comma-separated subset: qlearning, maddpg, eps-maddpg (all three epsilons) or "
+                  "eps-maddpg(0.05), shortest, dstar-lite, reserve")
+      ->delimiter(',');
+  cmd->footer("Exit codes: 0 done, 1 bad input or a collision, 2 usage, 130 stopped by Ctrl-C.");
+  actions.push_back({cmd, [args] { return run_experiment(*args); }});
+}
+
+}  // namespace agvsim::cli

@@ -1,0 +1,131 @@
+// `agvsim train`: trains one learning policy on a layout and its tasks for a
+// number of episodes, shows each episode on the terminal, writes one
+// training_episodes row per episode and saves the model. Ctrl-C stops after
+// the episode in flight; the rows written and the model learnt so far stay.
+#include "command.hpp"
+#include "interrupt_flag.hpp"
+#include "learner_training.hpp"
+
+#include "agvsim/policies/registry.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <deque>
+#include <memory>
+#include <numeric>
+#include <string>
+
+namespace agvsim::cli {
+namespace {
+
+// Episodes the running mean of the progress line covers.
+inline constexpr std::size_t kRewardWindow = 10;
+
+struct TrainArguments {
+  ScenarioArguments scenario;
+  std::string policy = "qlearning";
+  double epsilon = LearnerOptions{}.epsilon;
+  std::size_t episodes = 100;
+  std::uint64_t seed = 1;
+  std::string save;
+  std::string db;
+};
+
+int run_train(const TrainArguments& args) {
+  if (!is_learning_policy(args.policy)) {
+    fmt::print(stderr, "agvsim: '{}' does not learn; train takes qlearning, maddpg or eps-maddpg\n",
+               args.policy);
+    return kExitUsage;
+  }
+  const Scenario scenario = load_scenario(args.scenario);
+  // A bad --db path or --save folder fails before hours of training, not after.
+  std::unique_ptr<ResultStore> store;
+  if (!args.db.empty()) store = std::make_unique<ResultStore>(args.db);
+
+  LearnerRun run;
+  run.policy = args.policy;
+  run.options.epsilon = args.epsilon;
+  run.seed = args.seed;
+  run.episodes = args.episodes;
+  run.max_sim_time_s = args.scenario.max_sim_time_s;
+  auto policy = make_learning_policy(args.policy, scenario.layout, args.seed, run.options);
+
+  fmt::print("training {} | {} episodes | seed {} | {} AGVs, {} tasks{}\n", args.policy, args.episodes, args.seed,
+             scenario.agents, scenario.tasks.size(),
+             args.policy == "eps-maddpg" ? fmt::format(" | epsilon {}", args.epsilon) : "");
+  const auto started = std::chrono::steady_clock::now();
+  std::deque<double> recent_rewards;
+  const auto progress = [&](const EpisodeStats& s) {
+    recent_rewards.push_back(s.total_reward);
+    if (recent_rewards.size() > kRewardWindow) recent_rewards.pop_front();
+    const double mean_reward = std::accumulate(recent_rewards.begin(), recent_rewards.end(), 0.0) /
+                               static_cast<double>(recent_rewards.size());
+    const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double done = static_cast<double>(s.episode + 1);
+    const double eta_s = elapsed_s / done * (static_cast<double>(args.episodes) - done);
+    fmt::print("episode {:>5}/{} | reward {:>10.1f} (mean {:>10.1f}) | energy {:>8.1f} kJ | tasks {:>3}/{} | "
+               "conflicts {:>4} | collisions {:>4} | eps {:.3f} | {:>6.2f} s | ETA {}{}\n",
+               s.episode + 1, args.episodes, s.total_reward, mean_reward, s.total_energy_j / 1e3,
+               s.tasks_completed, scenario.tasks.size(), s.conflicts, s.collisions, s.exploration_rate, s.wall_s,
+               format_duration(eta_s),
+               s.status == RunStatus::completed ? "" : fmt::format(" | {}", to_string(s.status)));
+    std::fflush(stdout);
+  };
+
+  TrainingOutcome outcome;
+  {
+    const InterruptFlag interrupt;
+    outcome = train_learner(scenario, args.scenario.layout, args.scenario.tasks, *policy, run, store.get(),
+                            &interrupt, progress);
+  }
+  if (outcome.interrupted) {
+    fmt::print("interrupted after {} of {} episodes\n", outcome.episodes.size(), args.episodes);
+  }
+
+  std::string model_file;
+  if (!args.save.empty()) {
+    if (policy->agent_count() == 0) {
+      fmt::print("no episode ran, so no model was saved\n");
+    } else {
+      save_model(args.save, args.policy, scenario.layout, *policy);
+      model_file = args.save;
+      fmt::print("saved model to {} ({} AGVs, after {} episodes)\n", args.save, policy->agent_count(),
+                 outcome.episodes.size());
+    }
+  }
+  if (store) {
+    store->finish_training_run(outcome.training_run, outcome.interrupted ? "interrupted" : "completed",
+                               model_file);
+    fmt::print("stored training run {} ({} episodes) in {}\n", outcome.training_run, outcome.episodes.size(),
+               args.db);
+  }
+  return outcome.interrupted ? kExitInterrupted : kExitOk;
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app, CommandActions& actions) {
+  auto args = std::make_shared<TrainArguments>();
+  CLI::App* cmd = app.add_subcommand("train", "Train a learning routing policy over episodes");
+  add_scenario_options(*cmd, args->scenario);
+  cmd->add_option("--policy", args->policy, "Learning policy: qlearning, maddpg or eps-maddpg")
+      ->capture_default_str();
+  cmd->add_option("--epsilon", args->epsilon, "eps-maddpg: probability of a random action")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--episodes", args->episodes, "Training episodes")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the learner and of the episodes (episode e uses seed + e)")
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}))
+      ->capture_default_str();
+  cmd->add_option("--save", args->save, "Model file to write at the end (also after Ctrl-C)");
+  cmd->add_option("--db", args->db, "SQLite file for training_runs and training_episodes");
+  cmd->footer("Exit codes: 0 done, 1 bad input, 2 usage, 130 stopped by Ctrl-C (rows and model kept).");
+  actions.push_back({cmd, [args] { return run_train(*args); }});
+}
+
+}  // namespace agvsim::cli
