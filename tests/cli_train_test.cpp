@@ -1,0 +1,204 @@
+// `agvsim train`, `agvsim experiment` and `agvsim simulate --model` as a user
+// runs them, on a two-AGV layout of the tests' own (tests/data/train/tiny).
+#include "agvsim/io/result_store.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using Rows = std::vector<std::vector<std::string>>;
+
+const std::string kCli = AGVSIM_CLI_PATH;
+const std::string kTiny = std::string(AGVSIM_TEST_DATA_DIR) + "/train/tiny";
+const std::string kTinyArgs = "--layout '" + kTiny + "' --tasks '" + kTiny + "/tasks.csv'";
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  std::string text(in ? static_cast<std::size_t>(in.tellg()) : 0, '\0');
+  in.seekg(0);
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  return text;
+}
+
+class AgvsimTrainCli : public ::testing::Test {
+ protected:
+  AgvsimTrainCli() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    scratch_ = fs::temp_directory_path() /
+               ("agvsim-train-cli-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+    fs::remove_all(scratch_);
+    fs::create_directories(scratch_);
+  }
+  ~AgvsimTrainCli() override {
+    std::error_code ignored;
+    fs::remove_all(scratch_, ignored);
+  }
+
+  CliRun agvsim(const std::string& arguments) const {
+    const auto out = scratch_ / "stdout.txt", err = scratch_ / "stderr.txt";
+    const std::string command =
+        "'" + kCli + "' " + arguments + " >'" + out.string() + "' 2>'" + err.string() + "'";
+    const int status = std::system(command.c_str());
+    CliRun run;
+    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    run.out = read_text(out);
+    run.err = read_text(err);
+    return run;
+  }
+  std::string path(const std::string& name) const { return (scratch_ / name).string(); }
+
+ private:
+  fs::path scratch_;
+};
+
+TEST_F(AgvsimTrainCli, TrainWritesOneRowPerEpisodeAndAModelThatSimulateLoads) {
+  const auto trained = agvsim("train --policy qlearning --episodes 3 " + kTinyArgs + " --db '" + path("r.db") +
+                              "' --save '" + path("q.model") + "'");
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  EXPECT_NE(trained.out.find("episode     3/3"), std::string::npos) << trained.out;
+  EXPECT_NE(trained.out.find("ETA"), std::string::npos) << trained.out;
+  {
+    const agvsim::ResultStore store(path("r.db"));
+    EXPECT_EQ(store.query("SELECT episode FROM training_episodes ORDER BY episode"), (Rows{{"0"}, {"1"}, {"2"}}));
+    EXPECT_EQ(store.query("SELECT policy, episodes, status, model_file FROM training_runs"),
+              (Rows{{"qlearning", "3", "completed", path("q.model")}}));
+  }
+  ASSERT_TRUE(fs::exists(path("q.model")));
+
+  const auto simulated = agvsim("simulate --policy qlearning --model '" + path("q.model") + "' " + kTinyArgs +
+                                " --max-sim-time 2000 --db '" + path("r.db") + "'");
+  // Three episodes teach little: the run may end unfinished (exit 3), but it runs and is checked.
+  EXPECT_TRUE(simulated.exit_code == 0 || simulated.exit_code == 3) << simulated.err;
+  EXPECT_NE(simulated.out.find("model            " + path("q.model")), std::string::npos) << simulated.out;
+  EXPECT_NE(simulated.out.find("tasks done"), std::string::npos);
+  EXPECT_NE(simulated.out.find("checker          no collisions"), std::string::npos) << simulated.out;
+  const agvsim::ResultStore store(path("r.db"));
+  EXPECT_EQ(store.query("SELECT value FROM run_params WHERE key = 'model'"), (Rows{{path("q.model")}}));
+}
+
+TEST_F(AgvsimTrainCli, TrainingTwiceWithOneSeedWritesTheSameModel) {
+  for (const std::string name : {"a.model", "b.model"}) {
+    const auto run = agvsim("train --episodes 20 --seed 4 " + kTinyArgs + " --save '" + path(name) + "'");
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+  }
+  EXPECT_EQ(read_text(path("a.model")), read_text(path("b.model")));
+}
+
+TEST_F(AgvsimTrainCli, SimulateRefusesAModelForAnotherLayoutNamingTheFile) {
+  const auto trained = agvsim("train --episodes 1 " + kTinyArgs + " --save '" + path("q.model") + "'");
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  const auto run = agvsim("simulate --policy qlearning --model '" + path("q.model") + "'");  // the paper layout
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find(path("q.model")), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("trained on another layout"), std::string::npos) << run.err;
+}
+
+TEST_F(AgvsimTrainCli, SimulateRefusesAModelOfAnotherPolicy) {
+  ASSERT_EQ(agvsim("train --episodes 1 " + kTinyArgs + " --save '" + path("q.model") + "'").exit_code, 0);
+  const auto wrong = agvsim("simulate --policy shortest --model '" + path("q.model") + "' " + kTinyArgs);
+  EXPECT_EQ(wrong.exit_code, 2);
+  EXPECT_NE(wrong.err.find("--model needs a learning policy"), std::string::npos) << wrong.err;
+}
+
+TEST_F(AgvsimTrainCli, SimulateRefusesAFileThatIsNotAModel) {
+  const auto run = agvsim("simulate --policy qlearning --model '" + kTiny + "/tasks.csv' " + kTinyArgs);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("not an agvsim model file"), std::string::npos) << run.err;
+}
+
+TEST_F(AgvsimTrainCli, TrainRefusesAPolicyThatDoesNotLearn) {
+  const auto run = agvsim("train --policy shortest --episodes 1 " + kTinyArgs);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("does not learn"), std::string::npos) << run.err;
+}
+
+TEST_F(AgvsimTrainCli, CtrlCStopsBetweenEpisodesAndKeepsRowsAndModel) {
+  const std::string db = path("r.db"), model = path("q.model"), out = path("out.txt");
+  const std::string command = "exec '" + kCli + "' train --episodes 100000000 " + kTinyArgs + " --db '" + db +
+                              "' --save '" + model + "' >'" + out + "' 2>&1";
+  std::vector<char*> argv{const_cast<char*>("/bin/sh"), const_cast<char*>("-c"), const_cast<char*>(command.c_str()),
+                          nullptr};
+  pid_t child = 0;
+  ASSERT_EQ(posix_spawn(&child, "/bin/sh", nullptr, nullptr, argv.data(), environ), 0);
+  // Wait until some episodes are in the store (a condition, not a duration).
+  bool episodes_written = false;
+  for (int attempt = 0; attempt < 600 && !episodes_written; ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!fs::exists(db)) continue;
+    try {
+      const agvsim::ResultStore store(db);
+      episodes_written = store.query("SELECT count(*) >= 5 FROM training_episodes") == Rows{{"1"}};
+    } catch (const agvsim::StoreError&) {
+      // the child may be creating the schema right now
+    }
+  }
+  ::kill(child, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(episodes_written) << read_text(out);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed instead of stopping cleanly";
+  EXPECT_EQ(WEXITSTATUS(status), 130) << read_text(out);
+  const std::string printed = read_text(out);
+  EXPECT_NE(printed.find("interrupted after"), std::string::npos) << printed;
+
+  const agvsim::ResultStore store(db);
+  EXPECT_EQ(store.query("SELECT status, model_file FROM training_runs"), (Rows{{"interrupted", model}}));
+  // Episodes are 0..n-1 with none missing.
+  EXPECT_EQ(store.query("SELECT count(*) = max(episode) + 1 FROM training_episodes"), (Rows{{"1"}}));
+  EXPECT_TRUE(fs::exists(model));
+  const auto simulated = agvsim("simulate --policy qlearning --model '" + model + "' " + kTinyArgs +
+                                " --max-sim-time 2000");
+  EXPECT_TRUE(simulated.exit_code == 0 || simulated.exit_code == 3) << simulated.err;
+}
+
+TEST_F(AgvsimTrainCli, ExperimentPrintsATableWithEveryChosenPolicyAndStoresEveryRun) {
+  const auto run = agvsim("experiment --seeds 2 --episodes 2 --policies qlearning,shortest --max-sim-time 2000 " +
+                          kTinyArgs + " --db '" + path("r.db") + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err << run.out;
+  EXPECT_NE(run.out.find("energy kJ"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("\nqlearning "), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("\nshortest "), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find(" +- "), std::string::npos) << run.out;
+  EXPECT_EQ(run.out.find("dstar-lite"), std::string::npos) << run.out;
+
+  const agvsim::ResultStore store(path("r.db"));
+  EXPECT_EQ(store.query("SELECT policy, seed FROM runs ORDER BY policy, seed"),
+            (Rows{{"qlearning", "1"}, {"qlearning", "2"}, {"shortest", "1"}, {"shortest", "2"}}));
+  EXPECT_EQ(store.query("SELECT count(*) FROM run_params WHERE key = 'role' AND value = 'evaluation'"),
+            (Rows{{"4"}}));
+  EXPECT_EQ(store.query("SELECT p.value FROM runs r JOIN run_params p ON p.run_id = r.run_id "
+                        "WHERE r.policy = 'qlearning' AND p.key = 'episodes'"),
+            (Rows{{"2"}, {"2"}}));
+  EXPECT_EQ(store.query("SELECT seed, count(*) FROM training_runs t JOIN training_episodes e ON e.run = t.id "
+                        "GROUP BY seed ORDER BY seed"),
+            (Rows{{"1", "2"}, {"2", "2"}}));
+}
+
+TEST_F(AgvsimTrainCli, ExperimentRefusesAnUnknownPolicy) {
+  const auto run = agvsim("experiment --seeds 1 --episodes 1 --policies qlearning,nosuch " + kTinyArgs);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("'nosuch'"), std::string::npos) << run.err;
+}
+
+}  // namespace
