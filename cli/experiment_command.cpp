@@ -137,7 +137,7 @@ std::string cell(const std::vector<double>& values, int decimals) {
 
 void print_table(const std::vector<PolicyRows>& rows, std::size_t task_count) {
   const std::vector<std::string> header{"policy",     "runs",      "completed", "energy kJ", "kJ/task",
-                                        "makespan s", "conflicts", "tasks",     "E/LB",      "collisions"};
+                                        "makespan s", "conflicts", "tasks",     "E/LB",      "checker"};
   std::vector<std::vector<std::string>> table{header};
   for (const PolicyRows& r : rows) {
     if (r.energy_kj.empty()) continue;
@@ -151,7 +151,7 @@ void print_table(const std::vector<PolicyRows>& rows, std::size_t task_count) {
     for (std::size_t c = 0; c < line.size(); ++c) widths[c] = std::max(widths[c], line[c].size());
   }
   fmt::print("\nmean +- 95% confidence half-width (Student t) over seeds; tasks out of {}; "
-             "E/LB = energy / lower bound; collisions = trace-checker violations\n",
+             "E/LB = energy / lower bound; checker = collisions the trace checker found\n",
              task_count);
   for (std::size_t i = 0; i < table.size(); ++i) {
     std::string text;
