@@ -8,13 +8,31 @@
 #include <utility>
 
 namespace agvsim {
+namespace {
+
+// How much more a second in motion costs than a second standing still, in
+// seconds standing still (see ReservePolicyConfig::minimise_energy).
+double energy_moving_weight(const WorldView& world) {
+  const EnergyModel& energy = world.energy();
+  const double speed_mps = world.motion().max_speed_mps;
+  // One second of driving at top speed, in joules: a power.
+  const double moving_w =
+      energy.drive_j(speed_mps, speed_mps, energy.config().default_payload_kg, false);
+  const double stopped_w = energy.stationary_power_w();
+  if (!(stopped_w > 0.0)) return 0.0;  // standing is free: earliest arrival is cheapest too
+  return std::max(0.0, (moving_w - stopped_w) / stopped_w);
+}
+
+}  // namespace
 
 ReservePolicy::ReservePolicy(const Layout& layout, ReservePolicyConfig config)
     : layout_(&layout), config_(config), table_(layout), routes_(layout) {}
 
 void ReservePolicy::start_run(const WorldView& world) {
   table_ = ReservationTable(*layout_);
-  planner_ = std::make_unique<SafeIntervalPlanner>(*layout_, world.motion(), config_.planner);
+  SafeIntervalConfig planner_config = config_.planner;
+  if (config_.minimise_energy) planner_config.moving_weight = energy_moving_weight(world);
+  planner_ = std::make_unique<SafeIntervalPlanner>(*layout_, world.motion(), planner_config);
   plans_.assign(world.agv_count(), AgvPlan{});
   exit_nodes_.assign(layout_->node_count(), std::nullopt);
   fleet_registered_ = false;
@@ -95,13 +113,20 @@ void ReservePolicy::reserve_exit(std::size_t agv, const TimedPlan& plan, double 
   // Passing through: the next leg, planned at the exit's start, takes over.
   const PlanRequest request{agv, plan.goal(), plan.goal_heading_rad,
                             plan.arrival_s() + service_s, exit, 0.0};
-  const auto way_out = planner_->plan(request, table_);
+  const auto way_out = search(request);
   if (!way_out) return;  // the departure window alone then
   const bool reserved =
       reserve_plan(table_, *layout_, *way_out, agv, config_.planner.safety_margin_s);
   assert(reserved && "the planner only returns plans that fit the table");
   static_cast<void>(reserved);
   ++stats_.exits;
+}
+
+std::optional<TimedPlan> ReservePolicy::search(const PlanRequest& request) {
+  auto plan = planner_->plan(request, table_);
+  stats_.expansions += planner_->last_expansions();
+  if (!plan) ++stats_.failed_searches;
+  return plan;
 }
 
 void ReservePolicy::make_plan(const DecisionContext& ctx, double now_s) {
@@ -112,12 +137,12 @@ void ReservePolicy::make_plan(const DecisionContext& ctx, double now_s) {
   const double service = service_s(ctx.phase);
   const double hold_s = service == kForever_s ? kForever_s : service + config_.departure_window_s;
   const PlanRequest request{ctx.agv, ctx.node, ctx.heading_rad, now_s, ctx.goal, hold_s};
-  auto plan = planner_->plan(request, table_);
+  auto plan = search(request);
   bool over_later_plans = false;
   if (!plan && config_.stand_over_later_plans) {
     PlanRequest standing = request;
     standing.stand_until_leaving = true;
-    plan = planner_->plan(standing, table_);
+    plan = search(standing);
     over_later_plans = plan.has_value();
   }
   if (!plan) return;

@@ -25,6 +25,16 @@ constexpr std::uint32_t kNoState = UINT32_MAX;
 // The start is in an interval of its own (see ReservationTable::standing_interval).
 constexpr std::uint32_t kStandingInterval = UINT32_MAX;
 
+// The earliest time t at which a hold beginning margin_s before t starts no
+// earlier than begin_s: begin_s + margin_s, unless rounding makes
+// (begin_s + margin_s) - margin_s fall short of begin_s (then the reservation
+// would overlap the one ending at begin_s by a rounding error and be refused).
+double earliest_after_s(double begin_s, double margin_s) {
+  double t_s = begin_s + margin_s;
+  while (t_s - margin_s < begin_s) t_s = std::nextafter(t_s, kForever_s);
+  return t_s;
+}
+
 // Earliest decision time >= t_d at which a passage padded by margin_s,
 // [t_d - margin, t_d + duration + margin), meets no opposite traffic.
 double earliest_passage_s(std::span<const Reservation> opposite, std::size_t agv, double t_d,
@@ -32,7 +42,7 @@ double earliest_passage_s(std::span<const Reservation> opposite, std::size_t agv
   for (const Reservation& r : opposite) {
     if (r.agv == agv || r.during.end_s <= t_d - margin_s) continue;
     if (r.during.begin_s >= t_d + duration_s + margin_s) break;  // sorted by begin
-    t_d = r.during.end_s + margin_s;
+    t_d = earliest_after_s(r.during.end_s, margin_s);
   }
   return t_d;
 }
@@ -50,10 +60,11 @@ struct SafeIntervalPlanner::Search {
     std::uint32_t parent = kNoState;
     double parent_depart_s = 0.0;   // decision time of the move parent -> this
     double parent_cleared_s = 0.0;  // the parent's node released by that move
-    bool closed = false;
+    double moving_s = 0.0;          // turning and driving since the start
+    bool closed = false;            // expanded, or dominated by a better label
   };
   struct OpenEntry {
-    double estimate_s;  // f = arrival + heuristic
+    double estimate_s;  // f = cost + heuristic, in seconds
     double arrive_s;
     std::uint32_t state;
     // Lowest estimate first; among equals the later arrival (nearer the goal).
@@ -177,26 +188,40 @@ std::optional<TimedPlan> SafeIntervalPlanner::plan(const PlanRequest& request,
   if (distance_m.at(request.start) == kUnreachable) return std::nullopt;
   // No AGV drives faster than this, so distance / speed never overestimates.
   const double top_speed_mps = std::max(motion_.max_speed_mps, motion_.max_reverse_speed_mps);
-  const auto heuristic_s = [&](NodeIndex n) { return distance_m[n] / top_speed_mps; };
+  // Cost = arrival + moving_weight * time in motion; each second still to
+  // drive adds at least 1 + moving_weight, so the heuristic stays consistent.
+  const double weight = config_.moving_weight;
+  const auto heuristic_s = [&](NodeIndex n) { return (1.0 + weight) * distance_m[n] / top_speed_mps; };
+  const auto cost_s = [weight](const Search::State& st) { return st.arrive_s + weight * st.moving_s; };
 
   Search& search = *search_;
   using State = Search::State;
   search.begin();
   const auto push_open = [&](std::uint32_t id) {
     const State& st = search.states[id];
-    search.open.push_back({st.arrive_s + heuristic_s(st.node), st.arrive_s, id});
+    search.open.push_back({cost_s(st) + heuristic_s(st.node), st.arrive_s, id});
     std::push_heap(search.open.begin(), search.open.end(), std::greater<>{});
   };
+  // K dominates L when it is there no later and has moved no longer: K can
+  // wait until L's arrival and then do whatever L does, at no higher cost.
+  const auto dominates = [weight](const State& k, const State& l) {
+    return k.arrive_s <= l.arrive_s && (weight == 0.0 || k.moving_s <= l.moving_s);
+  };
   const auto offer = [&](const State& s) {
-    // One state per (node, interval, heading); the earliest arrival wins.
+    // Labels per (node, interval, heading) that no other label dominates;
+    // with moving_weight 0 that is the one earliest arrival (plain SIPP).
     auto& here = search.node_states[s.node];
     for (const std::uint32_t id : here) {
-      State& known = search.states[id];
+      const State& known = search.states[id];
       if (known.interval != s.interval || known.heading_key != s.heading_key) continue;
-      if (known.closed || known.arrive_s <= s.arrive_s) return;
-      known = s;
-      push_open(id);
-      return;
+      if (dominates(known, s)) return;
+    }
+    for (const std::uint32_t id : here) {
+      State& known = search.states[id];
+      if (known.interval == s.interval && known.heading_key == s.heading_key && !known.closed &&
+          dominates(s, known)) {
+        known.closed = true;  // never expanded: s does better
+      }
     }
     const auto id = static_cast<std::uint32_t>(search.states.size());
     search.states.push_back(s);
@@ -220,9 +245,7 @@ std::optional<TimedPlan> SafeIntervalPlanner::plan(const PlanRequest& request,
     std::pop_heap(search.open.begin(), search.open.end(), std::greater<>{});
     const Search::OpenEntry top = search.open.back();
     search.open.pop_back();
-    if (search.states[top.state].closed || top.arrive_s != search.states[top.state].arrive_s) {
-      continue;
-    }
+    if (search.states[top.state].closed) continue;
     if (expansions_ >= config_.max_expansions) return std::nullopt;
     ++expansions_;
     search.states[top.state].closed = true;
@@ -255,7 +278,7 @@ std::optional<TimedPlan> SafeIntervalPlanner::plan(const PlanRequest& request,
         const TimeInterval iv = there[j];
         if (iv.end_s <= s.arrive_s + margin) continue;  // over before we could be there
         // The target is held from the decision on, padded by the margin.
-        double depart_s = std::max(s.arrive_s, iv.begin_s + margin);
+        double depart_s = std::max(s.arrive_s, earliest_after_s(iv.begin_s, margin));
         if (one_lane) depart_s = earliest_passage_s(opposite, agv, depart_s, move_s, margin);
         const double drive_from_s = depart_s + move->turn_s;
         const double arrive_s = drive_from_s + move->drive_s;
@@ -273,6 +296,7 @@ std::optional<TimedPlan> SafeIntervalPlanner::plan(const PlanRequest& request,
         next.parent = top.state;
         next.parent_depart_s = depart_s;
         next.parent_cleared_s = cleared_s;
+        next.moving_s = s.moving_s + move_s;
         offer(next);
       }
     }

@@ -34,6 +34,12 @@ namespace agvsim {
 struct ReservePolicyConfig {
   // Search bound, safety margin around every reservation, heuristic cache.
   SafeIntervalConfig planner;
+  // Plans minimise the run's energy model rather than arrival time: at
+  // start_run planner.moving_weight is set to (P_move - P_stop) / P_stop,
+  // P_move the power driving at top speed with the default payload and P_stop
+  // the stationary power (7/3 under the paper's model). Waiting then beats a
+  // detour that saves little time. false: planner.moving_weight as given.
+  bool minimise_energy = true;
   // After a load or unload the goal stays reserved this long, so the AGV can
   // leave: turn (at most 3/4 pi, 2.4 s at the paper's 1 rad/s) and drive the
   // following gap (1 s at 1 m/s) off the node, with slack for a short wait.
@@ -73,6 +79,8 @@ struct ReserveStats {
   std::size_t unplanned_halts = 0;  // halts without a plan, waiting for one
   std::size_t exits = 0;      // ways out of a service node reserved with a leg
   std::size_t stood_over = 0;  // plans over later plans of the node it stands on
+  std::size_t expansions = 0;  // search states expanded, over all searches
+  std::size_t failed_searches = 0;  // searches that found no plan
 };
 
 class ReservePolicy final : public RoutingPolicy {
@@ -100,6 +108,8 @@ class ReservePolicy final : public RoutingPolicy {
   void register_fleet(const WorldView& world);
   bool follows_plan(AgvPlan& p, const DecisionContext& ctx, double now_s) const;
   void make_plan(const DecisionContext& ctx, double now_s);
+  // One planner search, counted in the stats.
+  std::optional<TimedPlan> search(const PlanRequest& request);
   // How long the AGV serves at the goal of this leg; kForever_s: it parks.
   double service_s(TaskPhase phase) const;
   // Reserves the way out of the goal of a plan, after a service of service_s.

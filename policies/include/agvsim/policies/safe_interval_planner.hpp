@@ -38,6 +38,12 @@ struct SafeIntervalConfig {
   // rounding difference in the engine's clock can never make two AGVs'
   // reservations touch. Two AGVs keep at least twice this apart.
   double safety_margin_s = 0.05;
+  // What a plan minimises: arrival time + moving_weight * time in motion
+  // (turning and driving). 0: the earliest arrival (plain SIPP). With the
+  // paper's energy model, where a moving AGV draws 1 / 0.3 of a stationary
+  // one, (1 - 0.3) / 0.3 makes the cost proportional to the leg's energy:
+  // waiting is then preferred to a detour that saves less than 7/3 of its time.
+  double moving_weight = 0.0;
   // Reverse-Dijkstra heuristic tables kept for this many goals before the
   // cache is cleared. The paper's run has about 130 distinct goals (load and
   // unload nodes, the ways out of them, park spots); a table is one double
