@@ -266,6 +266,67 @@ TEST(SafeIntervalPlanner, GivesUpAfterMaxExpansions) {
   EXPECT_TRUE(roomier.plan({0, k.w, kEast, 0.0, k.z}, table).has_value());
 }
 
+TEST(SafeIntervalPlanner, EntersANodeFreedAtAnyTimeJustAfterTheMargin) {
+  // 15.99 + 0.05 - 0.05 rounds below 15.99: the departure must still be
+  // found, and its reservation must not overlap the one ending at 15.99.
+  Layout layout;
+  const NodeIndex a = add(layout, "a", 0, 0);
+  const NodeIndex b = add(layout, "b", 4, 0);
+  const NodeIndex c = add(layout, "c", 8, 0);
+  join(layout, a, b);
+  join(layout, b, c);
+  SafeIntervalPlanner planner(layout, MotionConfig{});
+  const double margin = planner.config().safety_margin_s;
+  ReservationTable table(layout);
+  const double freed_s = 15.99;
+  ASSERT_LT((freed_s + margin) - margin, freed_s) << "the value must be one that rounds down";
+  ASSERT_TRUE(table.reserve_node(1, b, {0.0, freed_s}));
+  const auto plan = planner.plan({0, a, kEast, 0.0, c}, table);
+  ASSERT_TRUE(plan.has_value());
+  EXPECT_GE(plan->steps[0].depart_s - margin, freed_s);
+  EXPECT_NEAR(plan->steps[0].depart_s, freed_s + margin, 1e-9);
+  EXPECT_TRUE(fits(table, layout, *plan, 0, margin));
+}
+
+TEST(SafeIntervalPlanner, WeightOnMotionMakesItWaitRatherThanDetour) {
+  //  d ------- e
+  //  |         |
+  //  a -- b -- c     b is AGV 1's for 15 s.
+  Layout layout;
+  const NodeIndex a = add(layout, "a", 0, 0);
+  const NodeIndex b = add(layout, "b", 4, 0);
+  const NodeIndex c = add(layout, "c", 8, 0);
+  const NodeIndex d = add(layout, "d", 0, 3);
+  const NodeIndex e = add(layout, "e", 8, 3);
+  join(layout, a, b);
+  join(layout, b, c);
+  join(layout, a, d);
+  join(layout, d, e);
+  join(layout, e, c);
+  ReservationTable table(layout);
+  ASSERT_TRUE(table.reserve_node(1, b, {0.0, 15.0}));
+  const PlanRequest request{0, a, kEast, 0.0, c};
+
+  // Earliest arrival: round the block (14 m and three quarter turns, ~18.7 s)
+  // beats waiting for b (15 s, then 8 m).
+  SafeIntervalPlanner fastest(layout, MotionConfig{});
+  const auto detour = fastest.plan(request, table);
+  ASSERT_TRUE(detour.has_value());
+  EXPECT_TRUE(visits(*detour, d));
+  EXPECT_LT(detour->arrival_s(), 15.0 + 8.0);
+
+  // The paper's energy (motion costs 7/3 more than standing): wait, drive straight.
+  SafeIntervalConfig config;
+  config.moving_weight = 7.0 / 3.0;
+  SafeIntervalPlanner frugal(layout, MotionConfig{}, config);
+  const auto straight = frugal.plan(request, table);
+  ASSERT_TRUE(straight.has_value());
+  ASSERT_EQ(straight->steps.size(), 3u);
+  EXPECT_EQ(straight->steps[1].node, b);
+  EXPECT_GE(straight->steps[0].depart_s, 15.0);
+  EXPECT_TRUE(fits(table, layout, *straight, 0, frugal.config().safety_margin_s));
+}
+
 TEST(SafeIntervalPlanner, FollowsOneWayAisles) {
   Layout layout;
   const NodeIndex a = add(layout, "a", 0, 0);
