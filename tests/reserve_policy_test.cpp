@@ -182,6 +182,43 @@ TEST(ReservePolicy, RouteThroughAnotherAgvsLoadNodeIsPlanned) {
   EXPECT_TRUE(passed_l);
 }
 
+// A wide one-way ring (s0 -> s3 along the south, back along the north) with
+// two narrow two-way aisles across it, s1 - r1 - r2 - t1 and s2 - q1 - q2 - t2,
+// and three park spurs.
+ScenarioBuilder ring_with_narrow_aisles() {
+  ScenarioBuilder s;
+  for (int i = 0; i < 4; ++i) {
+    s.node("s" + std::to_string(i), 3.0 * i, 0.0).node("t" + std::to_string(i), 3.0 * i, 6.0);
+  }
+  s.node("r1", 3.0, 2.0).node("r2", 3.0, 4.0).node("q1", 6.0, 2.0).node("q2", 6.0, 4.0);
+  s.park("P1", 0.0, -3.0).park("P2", 9.0, -3.0).park("P3", 9.0, 9.0);
+  const auto one_way = [&](const std::string& a, const std::string& b) {
+    s.edge(a, b, 2, AisleDirection::forward);
+  };
+  one_way("s0", "s1"), one_way("s1", "s2"), one_way("s2", "s3"), one_way("s3", "t3");
+  one_way("t3", "t2"), one_way("t2", "t1"), one_way("t1", "t0"), one_way("t0", "s0");
+  s.edge("s1", "r1").edge("r1", "r2").edge("r2", "t1");
+  s.edge("s2", "q1").edge("q1", "q2").edge("q2", "t2");
+  s.edge("P1", "s0").edge("P2", "s3").edge("P3", "t3");
+  return s;
+}
+
+TEST(ReservePolicy, ReservesTheWayOutOfANarrowAisleWithEachServiceLeg) {
+  ScenarioBuilder s = ring_with_narrow_aisles();
+  s.task("r1", "q2");
+  s.task("r2", "q1");
+  s.task("q1", "r2");
+  ReservePolicy policy(s.layout);
+  const auto out = run_scenario(s, policy);
+  ASSERT_EQ(out.result.status, RunStatus::completed);
+  EXPECT_EQ(out.result.tasks_completed, 3u);
+  EXPECT_EQ(out.result.conflict_count(), 0u);
+  EXPECT_TRUE(out.result.deadlocks.empty());
+  EXPECT_EQ(policy.stats().fallbacks, 0u);
+  // Every load and unload node lies in a narrow aisle: six services, six ways out.
+  EXPECT_EQ(policy.stats().exits, 6u);
+}
+
 TEST(ReservePolicy, ParkedAgvKeepsItsSpotForever) {
   ScenarioBuilder s = corridor_through_a_load_node();
   s.task("a", "b");
