@@ -1,10 +1,16 @@
-// Earliest-arrival route through a reservation table: A* over (node, safe
-// interval, heading) states, with the engine's own move timing.
+// Cheapest route through a reservation table: A* over (node, safe interval,
+// heading) states, with the engine's own move timing. The cost is the arrival
+// time, plus optionally a weight on the time spent in motion (energy).
 //
 // M. Phillips, M. Likhachev, "SIPP: Safe Interval Path Planning for Dynamic
 // Environments", ICRA 2011: a state is a node with one of its safe intervals
 // (the gaps between other AGVs' reservations), reached as early as possible;
 // waiting inside the interval is free, so the earliest arrival dominates.
+// With a weight on motion an earlier arrival that moved longer no longer
+// dominates: a state then keeps every label (arrival, time in motion) that
+// no other label beats on both, as in multi-objective A* (L. Mandow,
+// J. L. Pérez de la Cruz, "Multiobjective A* search with consistent
+// heuristics", JACM 2010), ordered by the weighted sum.
 // D. Silver, "Cooperative Pathfinding", AIIDE 2005: prioritised planning, each
 // AGV against the reservations of those planned before it.
 //
@@ -104,8 +110,9 @@ class SafeIntervalPlanner {
   SafeIntervalPlanner(SafeIntervalPlanner&&) noexcept;
   SafeIntervalPlanner& operator=(SafeIntervalPlanner&&) noexcept;
 
-  // The earliest-arrival plan that reaches the goal in a safe interval lasting
-  // the request's goal_hold_s (forever: the AGV stays there) and never enters a node or one-lane aisle
+  // The cheapest plan (see moving_weight) that reaches the goal, without
+  // passing it before, in a safe interval lasting the request's goal_hold_s
+  // (forever: the AGV stays there) and never enters a node or one-lane aisle
   // during another AGV's reservation; nullopt when there is none within
   // max_expansions. Reservations of the start node already begun at start_s
   // are not obstacles: the AGV stands there, so theirs are broken plans that
