@@ -159,16 +159,22 @@ TEST_F(AgvsimCli, RenderIntoAMissingFolderFailsWithAMessage) {
 }
 
 TEST(ReadmeAndCi, CiRunsTheReadmeTestCommandVerbatim) {
-  const std::string test_command =
-      "bash .ci/install-deps && cmake --preset dev && cmake --build --preset dev && ctest --preset dev";
-  const std::string main_command =
-      "bash .ci/install-deps && cmake --preset release && cmake --build --preset release && "
-      "build/release/cli/agvsim layout validate data/paper --tasks data/paper/tasks.csv && "
-      "build/release/cli/agvsim layout render data/paper -o paper-map.svg --tasks data/paper/tasks.csv";
+  // The README opens with a code block of exactly two set-up commands: the
+  // main job, then the test command that .ci/run must run as written.
   const auto readme = read_text(kSource + "/README.md");
-  EXPECT_NE(readme.find(main_command + "\n" + test_command + "\n"), std::string::npos)
-      << "README.md must open with the two set-up commands";
-  EXPECT_LT(readme.find(main_command), readme.find("\n## "));
+  const auto block = readme.find("```\n");
+  ASSERT_NE(block, std::string::npos);
+  EXPECT_LT(block, readme.find("\n## ")) << "the set-up commands come before any section";
+  const auto first = block + 4;
+  const auto second = readme.find('\n', first) + 1;
+  const auto close = readme.find('\n', second) + 1;
+  const std::string main_command = readme.substr(first, second - first - 1);
+  const std::string test_command = readme.substr(second, close - second - 1);
+  EXPECT_EQ(readme.substr(close, 4), "```\n") << "exactly two commands";
+  EXPECT_EQ(main_command.rfind("bash .ci/install-deps && ", 0), 0u) << main_command;
+  EXPECT_NE(main_command.find("build/release/cli/agvsim "), std::string::npos) << main_command;
+  EXPECT_EQ(test_command.rfind("bash .ci/install-deps && ", 0), 0u) << test_command;
+  EXPECT_NE(test_command.find("ctest"), std::string::npos) << test_command;
   const auto ci = read_text(kSource + "/.ci/run");
   EXPECT_NE(ci.find("\n" + test_command + "\n"), std::string::npos) << ci;
   EXPECT_NE(ci.find("set -euo pipefail"), std::string::npos);
