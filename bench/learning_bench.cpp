@@ -27,23 +27,37 @@ constexpr Eigen::Index kBatchSize = 1024;
 constexpr Eigen::Index kCriticInputDim = kAgentCount * (kObservationDim + kActionCount);
 constexpr double kMaddpgGradientClip = 0.5;
 
-Eigen::MatrixXd random_batch(Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng) {
-  std::normal_distribution<double> draw(0.0, 1.0);
-  return Eigen::MatrixXd::NullaryExpr(rows, cols, [&] { return draw(rng); });
+Eigen::MatrixXf random_batch(Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng) {
+  std::normal_distribution<float> draw(0.0f, 1.0f);
+  return Eigen::MatrixXf::NullaryExpr(rows, cols, [&] { return draw(rng); });
 }
 
 void BM_ActorForward(benchmark::State& state) {
   std::mt19937_64 rng(1);
   Mlp actor(MlpConfig{.input_dim = kObservationDim, .output_dim = kActionCount}, rng);
-  const Eigen::MatrixXd observations = random_batch(kObservationDim, kBatchSize, rng);
+  const Eigen::MatrixXf observations = random_batch(kObservationDim, kBatchSize, rng);
   for (auto _ : state) benchmark::DoNotOptimize(actor.predict(observations));
   state.SetItemsProcessed(state.iterations() * kBatchSize);
 }
 BENCHMARK(BM_ActorForward)->Unit(benchmark::kMicrosecond);
 
+// Acting: one AGV's decision, one observation of 37 numbers (ObservationBuilder
+// with 3 neighbours) through the learner's actor, as MaddpgPolicy::decide does.
+void BM_ActorForwardOneObservation(benchmark::State& state) {
+  constexpr Eigen::Index kObs = 37;
+  std::mt19937_64 rng(10);
+  const MaddpgLearner learner(kAgentCount, kObs, kActionCount, MaddpgConfig{}, rng);
+  const Eigen::MatrixXd observation = random_batch(kObs, 1, rng).cast<double>();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(learner.actor_logits(7, observation.cast<float>()));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ActorForwardOneObservation)->Unit(benchmark::kNanosecond);
+
 void BM_ActorGumbelSoftmax(benchmark::State& state) {
   std::mt19937_64 rng(2);
-  const Eigen::MatrixXd logits = random_batch(kActionCount, kBatchSize, rng);
+  const Eigen::MatrixXf logits = random_batch(kActionCount, kBatchSize, rng);
   for (auto _ : state) benchmark::DoNotOptimize(gumbel_softmax(logits, 1.0, rng));
   state.SetItemsProcessed(state.iterations() * kBatchSize);
 }
@@ -52,8 +66,8 @@ BENCHMARK(BM_ActorGumbelSoftmax)->Unit(benchmark::kMicrosecond);
 void BM_CriticForwardBackward(benchmark::State& state) {
   std::mt19937_64 rng(3);
   Mlp critic(MlpConfig{.input_dim = kCriticInputDim, .output_dim = 1}, rng);
-  const Eigen::MatrixXd joint_input = random_batch(kCriticInputDim, kBatchSize, rng);
-  const Eigen::MatrixXd d_q = Eigen::MatrixXd::Constant(1, kBatchSize, 1.0 / kBatchSize);
+  const Eigen::MatrixXf joint_input = random_batch(kCriticInputDim, kBatchSize, rng);
+  const Eigen::MatrixXf d_q = Eigen::MatrixXf::Constant(1, kBatchSize, 1.0f / static_cast<float>(kBatchSize));
   for (auto _ : state) {
     critic.forward(joint_input);
     benchmark::DoNotOptimize(critic.backward(d_q));
@@ -66,7 +80,7 @@ void BM_CriticClipAndAdamStep(benchmark::State& state) {
   std::mt19937_64 rng(4);
   Mlp critic(MlpConfig{.input_dim = kCriticInputDim, .output_dim = 1}, rng);
   ParameterList gradients;
-  for (const Eigen::MatrixXd& block : critic.parameters()) {
+  for (const Eigen::MatrixXf& block : critic.parameters()) {
     gradients.push_back(random_batch(block.rows(), block.cols(), rng));
   }
   Adam adam(AdamConfig{}, critic.parameters());

@@ -9,6 +9,11 @@
 namespace agvsim::learning {
 namespace {
 
+// The rule is checked exactly on the double instantiation; MADDPG uses the
+// float one, the same code.
+using Adam = BasicAdam<double>;
+using ParameterList = BasicParameterList<double>;
+
 Eigen::MatrixXd matrix(std::initializer_list<std::initializer_list<double>> rows) {
   return Eigen::MatrixXd{rows};
 }
@@ -70,6 +75,19 @@ TEST(ClipByGlobalNorm, ScalesLargeGradientsToExactlyTheMaximumNorm) {
   // Direction kept: every block scaled by the same factor 0.1.
   EXPECT_TRUE(grads[0].isApprox(0.1 * before[0]));
   EXPECT_TRUE(grads[1].isApprox(0.1 * before[1]));
+}
+
+TEST(Adam, FloatStepMatchesTheDoubleStep) {
+  BasicParameterList<float> single = {Eigen::MatrixXf{{1.0f, -2.0f}}};
+  ParameterList twin = {matrix({{1.0, -2.0}})};
+  BasicAdam<float> single_adam(AdamConfig{}, single);
+  Adam twin_adam(AdamConfig{}, twin);
+  for (int step = 0; step < 3; ++step) {
+    single_adam.step(single, {Eigen::MatrixXf{{0.5f, 0.25f * static_cast<float>(step)}}});
+    twin_adam.step(twin, {matrix({{0.5, 0.25 * step}})});
+  }
+  EXPECT_TRUE(single[0].cast<double>().isApprox(twin[0], 1e-6));
+  EXPECT_NE(single[0](0, 0), 1.0f);
 }
 
 TEST(ClipByGlobalNorm, LeavesSmallGradientsUntouched) {

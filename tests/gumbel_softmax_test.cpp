@@ -38,7 +38,7 @@ TEST(GumbelSoftmax, LowTemperatureApproachesOneHotOfPerturbedArgmax) {
   std::mt19937_64 rng(2);
   const Eigen::MatrixXd logits = random_logits(5, 100, rng);
   const Eigen::MatrixXd noise = sample_gumbel(5, 100, rng);
-  const Eigen::MatrixXd hard = one_hot_argmax(logits + noise);
+  const Eigen::MatrixXd hard = one_hot_argmax<double>(logits + noise);
   const Eigen::MatrixXd cold = gumbel_softmax_with_noise(logits, noise, 1e-3);
   EXPECT_LT((cold - hard).cwiseAbs().maxCoeff(), 1e-3);
   const Eigen::MatrixXd warm = gumbel_softmax_with_noise(logits, noise, 1.0);
@@ -85,7 +85,7 @@ TEST(GumbelSoftmax, ArgmaxFrequenciesMatchSoftmaxOfLogits) {
   constexpr Eigen::Index kSamples = 40000;
   std::mt19937_64 rng(5);
   const Eigen::MatrixXd replicated = logits.replicate(1, kSamples);
-  const Eigen::MatrixXd hard = one_hot_argmax(replicated + sample_gumbel(4, kSamples, rng));
+  const Eigen::MatrixXd hard = one_hot_argmax<double>(replicated + sample_gumbel(4, kSamples, rng));
   const Eigen::VectorXd frequencies = hard.rowwise().sum() / static_cast<double>(kSamples);
   const Eigen::VectorXd expected = softmax_columns(logits).col(0);
   // Standard error of each frequency is at most 0.5 / sqrt(40000) = 0.0025.
@@ -102,6 +102,14 @@ TEST(GumbelSoftmax, OneHotArgmaxMarksTheLargestEntryOfEachColumn) {
               1, 0,
               0, 0;
   EXPECT_EQ(one_hot_argmax(values), expected);
+}
+
+TEST(GumbelSoftmax, FloatSampleIsTheDoubleSampleForTheSameSeed) {
+  std::mt19937_64 rng(9), rng_float(17), rng_double(17);
+  const Eigen::MatrixXd logits = random_logits(5, 20, rng);
+  const Eigen::MatrixXf single = gumbel_softmax<float>(logits.cast<float>(), 0.5, rng_float);
+  const Eigen::MatrixXd twin = gumbel_softmax(logits, 0.5, rng_double);
+  EXPECT_TRUE(single.cast<double>().isApprox(twin, 1e-5));
 }
 
 }  // namespace

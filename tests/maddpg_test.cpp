@@ -37,12 +37,12 @@ TEST(JointExperience, SamplesOnlyTheAgentsOwnTransitionsWithJointSnapshots) {
   ASSERT_EQ(batch.observations.rows(), 6);
   ASSERT_EQ(batch.observations.cols(), 4);
   // Agent 0's observation first, then agent 1's.
-  EXPECT_EQ(batch.observations.col(2), (Eigen::VectorXd(6) << 1, 2, 3, 4, 5, 6).finished());
-  EXPECT_EQ(batch.next_observations(5, 0), 60.0);
-  EXPECT_EQ(batch.actions.col(0), (Eigen::VectorXd(4) << 1, 0, 0, 1).finished());
+  EXPECT_EQ(batch.observations.col(2), (Eigen::VectorXf(6) << 1, 2, 3, 4, 5, 6).finished());
+  EXPECT_EQ(batch.next_observations(5, 0), 60.0f);
+  EXPECT_EQ(batch.actions.col(0), (Eigen::VectorXf(4) << 1, 0, 0, 1).finished());
   EXPECT_EQ(batch.next_actions.col(0), batch.actions.col(0));
-  EXPECT_EQ(batch.rewards[3], 7.5);
-  EXPECT_EQ(batch.dones[0], 1.0);
+  EXPECT_EQ(batch.rewards[3], 7.5f);
+  EXPECT_EQ(batch.dones[0], 1.0f);
 }
 
 TEST(JointExperience, DropsTransitionsWhoseSnapshotsWereOverwritten) {
@@ -58,25 +58,25 @@ TEST(JointExperience, DropsTransitionsWhoseSnapshotsWereOverwritten) {
 }
 
 learning::JointBatch random_batch(std::size_t agents, Eigen::Index obs, Eigen::Index b,
-                                  std::mt19937_64& rng, double done) {
-  std::normal_distribution<double> z;
+                                  std::mt19937_64& rng, float done) {
+  std::normal_distribution<float> z;
   auto random = [&](Eigen::Index r, Eigen::Index c) {
-    return Eigen::MatrixXd::NullaryExpr(r, c, [&] { return z(rng); });
+    return Eigen::MatrixXf::NullaryExpr(r, c, [&] { return z(rng); });
   };
   const auto n = static_cast<Eigen::Index>(agents);
-  Eigen::MatrixXd actions = Eigen::MatrixXd::Zero(n * 5, b);
+  Eigen::MatrixXf actions = Eigen::MatrixXf::Zero(n * 5, b);
   for (Eigen::Index c = 0; c < b; ++c) {
-    for (Eigen::Index j = 0; j < n; ++j) actions(j * 5 + (c + j) % 5, c) = 1.0;
+    for (Eigen::Index j = 0; j < n; ++j) actions(j * 5 + (c + j) % 5, c) = 1.0f;
   }
   return {random(n * obs, b), actions, random(1, b), random(n * obs, b), actions.reverse(),
-          Eigen::RowVectorXd::Constant(b, done)};
+          Eigen::RowVectorXf::Constant(b, done)};
 }
 
 TEST(MaddpgLearner, TdTargetIsTheRewardAtTheEndOfAnEpisode) {
   std::mt19937_64 rng(3);
   MaddpgLearner learner(2, 4, 5, MaddpgConfig{}, rng);
-  const auto batch = random_batch(2, 4, 8, rng, 1.0);
-  const Eigen::RowVectorXd y = learner.td_targets(0, batch, rng);
+  const auto batch = random_batch(2, 4, 8, rng, 1.0f);
+  const Eigen::RowVectorXf y = learner.td_targets(0, batch, rng);
   EXPECT_TRUE(y.isApprox(batch.rewards));
 }
 
@@ -84,30 +84,54 @@ TEST(MaddpgLearner, TdTargetAddsTheDiscountedTargetCriticValue) {
   std::mt19937_64 rng(4);
   MaddpgConfig config;
   MaddpgLearner learner(2, 4, 5, config, rng);
-  const auto batch = random_batch(2, 4, 8, rng, 0.0);
+  const auto batch = random_batch(2, 4, 8, rng, 0.0f);
   std::mt19937_64 draw(11), replay(11);
-  const Eigen::RowVectorXd y = learner.td_targets(1, batch, draw);
+  const Eigen::RowVectorXf y = learner.td_targets(1, batch, draw);
   // By hand: the others' stored next actions, agent 1's own from a Gumbel-
   // softmax of its actor (targets equal the online networks before any
   // update), then y = r + gamma * Q_1(x', a').
-  Eigen::MatrixXd next_actions = batch.next_actions;
+  Eigen::MatrixXf next_actions = batch.next_actions;
   next_actions.middleRows(5, 5) = learning::gumbel_softmax(
       learner.actor_logits(1, batch.next_observations.middleRows(4, 4)), config.gumbel_temperature,
       replay);
-  const Eigen::RowVectorXd q = learner.critic_value(1, batch.next_observations, next_actions);
-  EXPECT_TRUE(y.isApprox(batch.rewards + config.discount * q, 1e-12));
+  const Eigen::RowVectorXf q = learner.critic_value(1, batch.next_observations, next_actions);
+  EXPECT_TRUE(y.isApprox(batch.rewards + static_cast<float>(config.discount) * q, 1e-5f));
 }
 
-TEST(MaddpgLearner, RepeatedUpdatesFitTheCriticAndRaiseTheActorsValue) {
-  std::mt19937_64 rng(5);
-  MaddpgConfig config;
-  config.critic_learning_rate = 0.005;
-  MaddpgLearner learner(2, 4, 5, config, rng);
-  const auto batch = random_batch(2, 4, 64, rng, 1.0);  // done: targets are the rewards
-  const double first = learner.update(0, batch, rng).critic_loss;
-  double last = first;
-  for (int k = 0; k < 200; ++k) last = learner.update(0, batch, rng).critic_loss;
-  EXPECT_LT(last, 0.5 * first);
+TEST(MaddpgLearner, RepeatedUpdatesFitTheCritic) {
+  for (const bool shared : {false, true}) {
+    std::mt19937_64 rng(5);
+    MaddpgConfig config;
+    config.critic_learning_rate = 0.005;
+    config.share_parameters = shared;
+    MaddpgLearner learner(2, 4, 5, config, rng);
+    const auto batch = random_batch(2, 4, 64, rng, 1.0f);  // done: targets are the rewards
+    const double first = learner.update(1, batch, rng).critic_loss;
+    double last = first;
+    for (int k = 0; k < 200; ++k) last = learner.update(1, batch, rng).critic_loss;
+    EXPECT_LT(last, 0.5 * first) << "shared " << shared;
+  }
+}
+
+TEST(MaddpgLearner, ActorStepsRaiseTheCriticsValueOfTheActorsActions) {
+  for (const bool shared : {false, true}) {
+    std::mt19937_64 rng(8);
+    MaddpgConfig config;
+    config.critic_learning_rate = 1e-9;  // the critic stays (almost) where it is
+    config.share_parameters = shared;
+    MaddpgLearner learner(2, 4, 5, config, rng);
+    const auto batch = random_batch(2, 4, 256, rng, 1.0f);
+    // Q_0 with agent 0's action the actor's greedy one, the others' as stored.
+    const auto value_of_greedy_actions = [&] {
+      Eigen::MatrixXf actions = batch.actions;
+      actions.topRows(5) =
+          learning::one_hot_argmax(learner.actor_logits(0, batch.observations.topRows(4)));
+      return learner.critic_value(0, batch.observations, actions).mean();
+    };
+    const float before = value_of_greedy_actions();
+    for (int k = 0; k < 100; ++k) learner.update(0, batch, rng);
+    EXPECT_GT(value_of_greedy_actions(), before + 0.05f) << "shared " << shared;
+  }
 }
 
 TEST(MaddpgLearner, SavedModelLoadsBackIntoTheSameSizesOnly) {
@@ -117,7 +141,7 @@ TEST(MaddpgLearner, SavedModelLoadsBackIntoTheSameSizesOnly) {
   a.write(file);
   MaddpgLearner b(3, 4, 5, MaddpgConfig{}, rng);
   b.read(file);
-  const Eigen::MatrixXd obs = Eigen::MatrixXd::Random(4, 2);
+  const Eigen::MatrixXf obs = Eigen::MatrixXf::Random(4, 2);
   EXPECT_EQ(a.actor_logits(2, obs), b.actor_logits(2, obs));
   std::stringstream again;
   a.write(again);

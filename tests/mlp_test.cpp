@@ -12,6 +12,14 @@
 namespace agvsim::learning {
 namespace {
 
+// The checks run on the double instantiation, where central differences are
+// accurate to ~1e-10; the float one (what MADDPG trains) is the same code,
+// compared against it below.
+using Mlp = BasicMlp<double>;
+using Adam = BasicAdam<double>;
+using MlpGradients = BasicMlpGradients<double>;
+using ParameterList = BasicParameterList<double>;
+
 Eigen::MatrixXd random_matrix(Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng) {
   std::normal_distribution<double> draw(0.0, 1.0);
   return Eigen::MatrixXd::NullaryExpr(rows, cols, [&] { return draw(rng); });
@@ -161,7 +169,7 @@ TEST(Mlp, WriteThenReadReproducesOutputsExactly) {
   Mlp loaded_in_place(config, rng);
   std::stringstream copy(file.str());
   loaded_in_place.read(copy);
-  const Mlp built = read_mlp(file);
+  const Mlp built = read_mlp<double>(file);
 
   const Eigen::MatrixXd input = random_matrix(5, 11, rng);
   EXPECT_EQ(loaded_in_place.predict(input), original.predict(input));
@@ -180,12 +188,56 @@ TEST(Mlp, ReadRefusesOtherWidthsTruncatedStreamsAndForeignHeaders) {
 
   const std::string text = file.str();
   std::stringstream truncated(text.substr(0, text.size() / 2));
-  EXPECT_THROW(read_mlp(truncated), MlpFormatError);
+  EXPECT_THROW(read_mlp<double>(truncated), MlpFormatError);
 
   std::stringstream foreign("not-a-model 1\n2 2 1\n");
-  EXPECT_THROW(read_mlp(foreign), MlpFormatError);
+  EXPECT_THROW(read_mlp<double>(foreign), MlpFormatError);
   std::stringstream future("agvsim-mlp 99\n2 2 1\n");
-  EXPECT_THROW(read_mlp(future), MlpFormatError);
+  EXPECT_THROW(read_mlp<double>(future), MlpFormatError);
+}
+
+TEST(Mlp, FloatNetworkComputesWhatTheDoubleOneDoesAndSavesExactly) {
+  std::mt19937_64 rng_float(21), rng_double(21);
+  const MlpConfig config{.input_dim = 6, .output_dim = 3, .hidden_dims = {8, 8}};
+  BasicMlp<float> single(config, rng_float);
+  const Mlp twin(config, rng_double);
+  std::mt19937_64 rng(22);
+  const Eigen::MatrixXd input = random_matrix(6, 5, rng);
+  const Eigen::MatrixXd d_output = random_matrix(3, 5, rng);
+  EXPECT_TRUE(single.predict(input.cast<float>()).cast<double>().isApprox(twin.predict(input), 1e-5));
+  single.forward(input.cast<float>());
+  Mlp twin_cached = twin;
+  twin_cached.forward(input);
+  const auto single_grads = single.parameter_gradients(d_output.cast<float>());
+  const auto twin_grads = twin_cached.parameter_gradients(d_output);
+  for (std::size_t b = 0; b < twin_grads.size(); ++b) {
+    EXPECT_TRUE(single_grads[b].cast<double>().isApprox(twin_grads[b], 1e-4)) << "block " << b;
+  }
+  std::stringstream file;
+  single.write(file);
+  EXPECT_EQ(read_mlp<float>(file).parameters(), single.parameters());
+}
+
+TEST(Mlp, FirstPreactivationPassesAgreeWithTheFullPass) {
+  GradientCase c = small_random_case();
+  const Eigen::MatrixXd& w0 = c.net.parameters()[0];
+  Eigen::MatrixXd z0 = w0 * c.input;
+  z0.colwise() += c.net.parameters()[1].col(0);
+  const Eigen::MatrixXd full = c.net.forward(c.input);
+  const ParameterList full_grads = c.net.parameter_gradients(c.loss_weights);
+  const Eigen::MatrixXd full_input_rows = c.net.input_gradient_rows(c.loss_weights, 1, 2);
+
+  EXPECT_TRUE(c.net.predict_from_first_preactivation(z0).isApprox(full, 1e-12));
+  EXPECT_TRUE(c.net.forward_from_first_preactivation(z0).isApprox(full, 1e-12));
+  ParameterList grads(full_grads.size());
+  const Eigen::MatrixXd delta = c.net.first_layer_delta(c.loss_weights, &grads);
+  // The caller completes the first layer: dW0 = delta x^T, db0 = row sums.
+  EXPECT_TRUE((delta * c.input.transpose()).isApprox(full_grads[0], 1e-12));
+  EXPECT_TRUE(delta.rowwise().sum().isApprox(full_grads[1], 1e-12));
+  for (std::size_t b = 2; b < grads.size(); ++b) {
+    EXPECT_TRUE(grads[b].isApprox(full_grads[b], 1e-12)) << "block " << b;
+  }
+  EXPECT_TRUE(c.net.input_gradient_rows(c.loss_weights, 1, 2).isApprox(full_input_rows, 1e-12));
 }
 
 TEST(Mlp, LearnsXorWithAdam) {

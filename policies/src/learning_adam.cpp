@@ -8,31 +8,40 @@
 
 namespace agvsim::learning {
 
-Adam::Adam(const AdamConfig& config, const ParameterList& parameters) : config_(config) {
+template <typename Scalar>
+BasicAdam<Scalar>::BasicAdam(const AdamConfig& config, const Parameters& parameters) : config_(config) {
   assert(config.learning_rate > 0.0 && config.epsilon > 0.0);
   assert(config.beta1 >= 0.0 && config.beta1 < 1.0 && config.beta2 >= 0.0 && config.beta2 < 1.0);
-  for (const Eigen::MatrixXd& block : parameters) {
-    first_moment_.push_back(Eigen::MatrixXd::Zero(block.rows(), block.cols()));
-    second_moment_.push_back(Eigen::MatrixXd::Zero(block.rows(), block.cols()));
+  for (const auto& block : parameters) {
+    first_moment_.push_back(Matrix::Zero(block.rows(), block.cols()));
+    second_moment_.push_back(Matrix::Zero(block.rows(), block.cols()));
   }
 }
 
-void Adam::step(ParameterList& parameters, const ParameterList& gradients) {
+template <typename Scalar>
+void BasicAdam<Scalar>::step(Parameters& parameters, const Parameters& gradients) {
   assert(parameters.size() == first_moment_.size() && gradients.size() == first_moment_.size());
   ++step_count_;
   const auto t = static_cast<double>(step_count_);
-  const double bias_correction1 = 1.0 - std::pow(config_.beta1, t);
-  const double bias_correction2 = 1.0 - std::pow(config_.beta2, t);
+  const auto bias_correction1 = static_cast<Scalar>(1.0 - std::pow(config_.beta1, t));
+  const auto bias_correction2 = static_cast<Scalar>(1.0 - std::pow(config_.beta2, t));
+  const auto beta1 = static_cast<Scalar>(config_.beta1);
+  const auto beta2 = static_cast<Scalar>(config_.beta2);
+  const auto learning_rate = static_cast<Scalar>(config_.learning_rate);
+  const auto epsilon = static_cast<Scalar>(config_.epsilon);
   for (std::size_t b = 0; b < parameters.size(); ++b) {
-    const Eigen::MatrixXd& g = gradients[b];
+    const auto& g = gradients[b];
     assert(g.rows() == parameters[b].rows() && g.cols() == parameters[b].cols());
-    Eigen::MatrixXd& m = first_moment_[b];
-    Eigen::MatrixXd& v = second_moment_[b];
-    m = config_.beta1 * m + (1.0 - config_.beta1) * g;
-    v = config_.beta2 * v + (1.0 - config_.beta2) * g.cwiseAbs2();
-    parameters[b].array() -= config_.learning_rate * (m.array() / bias_correction1) /
-                             ((v.array() / bias_correction2).sqrt() + config_.epsilon);
+    auto& m = first_moment_[b];
+    auto& v = second_moment_[b];
+    m = beta1 * m + (Scalar{1} - beta1) * g;
+    v = beta2 * v + (Scalar{1} - beta2) * g.cwiseAbs2();
+    parameters[b].array() -= learning_rate * (m.array() / bias_correction1) /
+                             ((v.array() / bias_correction2).sqrt() + epsilon);
   }
 }
+
+template class BasicAdam<float>;
+template class BasicAdam<double>;
 
 }  // namespace agvsim::learning

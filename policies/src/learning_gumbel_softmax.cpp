@@ -10,50 +10,72 @@
 
 namespace agvsim::learning {
 
-Eigen::MatrixXd softmax_columns(const Eigen::MatrixXd& logits) {
+template <typename Scalar>
+GumbelMatrix<Scalar> softmax_columns(const GumbelMatrix<Scalar>& logits) {
   // Subtracting each column's maximum keeps exp() from overflowing.
-  Eigen::MatrixXd shifted = logits.rowwise() - logits.colwise().maxCoeff();
-  Eigen::MatrixXd exps = shifted.array().exp().matrix();
-  const Eigen::RowVectorXd sums = exps.colwise().sum();
+  const GumbelMatrix<Scalar> shifted = logits.rowwise() - logits.colwise().maxCoeff();
+  const GumbelMatrix<Scalar> exps = shifted.array().exp().matrix();
+  const Eigen::Matrix<Scalar, 1, Eigen::Dynamic> sums = exps.colwise().sum();
   return exps.array().rowwise() / sums.array();
 }
 
-Eigen::MatrixXd sample_gumbel(Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng) {
+template <typename Scalar>
+GumbelMatrix<Scalar> sample_gumbel(Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng) {
   // u = 0 would give an infinite draw; the smallest normal double keeps
   // -log(-log u) finite (between about -6.6 and 37) with no visible bias.
   std::uniform_real_distribution<double> uniform(std::numeric_limits<double>::min(), 1.0);
-  return Eigen::MatrixXd::NullaryExpr(rows, cols, [&] { return -std::log(-std::log(uniform(rng))); });
+  return GumbelMatrix<Scalar>::NullaryExpr(
+      rows, cols, [&] { return static_cast<Scalar>(-std::log(-std::log(uniform(rng)))); });
 }
 
-Eigen::MatrixXd gumbel_softmax_with_noise(const Eigen::MatrixXd& logits,
-                                          const Eigen::MatrixXd& noise, double temperature) {
+template <typename Scalar>
+GumbelMatrix<Scalar> gumbel_softmax_with_noise(const GumbelMatrix<Scalar>& logits,
+                                               const GumbelMatrix<Scalar>& noise, double temperature) {
   assert(temperature > 0.0);
   assert(logits.rows() == noise.rows() && logits.cols() == noise.cols());
-  return softmax_columns((logits + noise) / temperature);
+  return softmax_columns<Scalar>((logits + noise) / static_cast<Scalar>(temperature));
 }
 
-Eigen::MatrixXd gumbel_softmax(const Eigen::MatrixXd& logits, double temperature,
-                               std::mt19937_64& rng) {
-  return gumbel_softmax_with_noise(logits, sample_gumbel(logits.rows(), logits.cols(), rng),
-                                   temperature);
+template <typename Scalar>
+GumbelMatrix<Scalar> gumbel_softmax(const GumbelMatrix<Scalar>& logits, double temperature,
+                                    std::mt19937_64& rng) {
+  return gumbel_softmax_with_noise<Scalar>(
+      logits, sample_gumbel<Scalar>(logits.rows(), logits.cols(), rng), temperature);
 }
 
-Eigen::MatrixXd gumbel_softmax_backward(const Eigen::MatrixXd& sample,
-                                        const Eigen::MatrixXd& d_sample, double temperature) {
+template <typename Scalar>
+GumbelMatrix<Scalar> gumbel_softmax_backward(const GumbelMatrix<Scalar>& sample,
+                                             const GumbelMatrix<Scalar>& d_sample, double temperature) {
   assert(temperature > 0.0);
   assert(sample.rows() == d_sample.rows() && sample.cols() == d_sample.cols());
-  const Eigen::RowVectorXd inner = sample.cwiseProduct(d_sample).colwise().sum();
-  return (sample.array() * (d_sample.rowwise() - inner).array()).matrix() / temperature;
+  const Eigen::Matrix<Scalar, 1, Eigen::Dynamic> inner = sample.cwiseProduct(d_sample).colwise().sum();
+  return (sample.array() * (d_sample.rowwise() - inner).array()).matrix() /
+         static_cast<Scalar>(temperature);
 }
 
-Eigen::MatrixXd one_hot_argmax(const Eigen::MatrixXd& values) {
-  Eigen::MatrixXd hot = Eigen::MatrixXd::Zero(values.rows(), values.cols());
+template <typename Scalar>
+GumbelMatrix<Scalar> one_hot_argmax(const GumbelMatrix<Scalar>& values) {
+  GumbelMatrix<Scalar> hot = GumbelMatrix<Scalar>::Zero(values.rows(), values.cols());
   for (Eigen::Index c = 0; c < values.cols(); ++c) {
     Eigen::Index best = 0;
     values.col(c).maxCoeff(&best);
-    hot(best, c) = 1.0;
+    hot(best, c) = Scalar{1};
   }
   return hot;
 }
+
+#define AGVSIM_GUMBEL_INSTANTIATE(Scalar)                                                          \
+  template GumbelMatrix<Scalar> softmax_columns(const GumbelMatrix<Scalar>&);                      \
+  template GumbelMatrix<Scalar> sample_gumbel(Eigen::Index, Eigen::Index, std::mt19937_64&);       \
+  template GumbelMatrix<Scalar> gumbel_softmax_with_noise(const GumbelMatrix<Scalar>&,             \
+                                                          const GumbelMatrix<Scalar>&, double);    \
+  template GumbelMatrix<Scalar> gumbel_softmax(const GumbelMatrix<Scalar>&, double,                \
+                                               std::mt19937_64&);                                  \
+  template GumbelMatrix<Scalar> gumbel_softmax_backward(const GumbelMatrix<Scalar>&,               \
+                                                        const GumbelMatrix<Scalar>&, double);      \
+  template GumbelMatrix<Scalar> one_hot_argmax(const GumbelMatrix<Scalar>&);
+AGVSIM_GUMBEL_INSTANTIATE(float)
+AGVSIM_GUMBEL_INSTANTIATE(double)
+#undef AGVSIM_GUMBEL_INSTANTIATE
 
 }  // namespace agvsim::learning

@@ -21,8 +21,8 @@ JointExperience::SnapshotId JointExperience::add_snapshot(const Eigen::MatrixXd&
   assert(actions.rows() == config_.action_dim && actions.cols() == observations.cols());
   const SnapshotId id = next_id_++;
   // Column-major: reshaping stacks agent 0's observation first.
-  observations_.col(slot(id)) = observations.reshaped();
-  actions_.col(slot(id)) = actions.reshaped();
+  observations_.col(slot(id)) = observations.reshaped().cast<float>();
+  actions_.col(slot(id)) = actions.reshaped().cast<float>();
   return id;
 }
 
@@ -49,17 +49,17 @@ JointBatch JointExperience::sample(std::size_t agent, std::size_t batch, std::mt
   assert(!list.empty());
   std::uniform_int_distribution<std::size_t> pick(0, list.size() - 1);
   const auto b = static_cast<Eigen::Index>(batch);
-  JointBatch out{Eigen::MatrixXd(observations_.rows(), b), Eigen::MatrixXd(actions_.rows(), b),
-                 Eigen::RowVectorXd(b), Eigen::MatrixXd(observations_.rows(), b),
-                 Eigen::MatrixXd(actions_.rows(), b), Eigen::RowVectorXd(b)};
+  JointBatch out{Eigen::MatrixXf(observations_.rows(), b), Eigen::MatrixXf(actions_.rows(), b),
+                 Eigen::RowVectorXf(b), Eigen::MatrixXf(observations_.rows(), b),
+                 Eigen::MatrixXf(actions_.rows(), b), Eigen::RowVectorXf(b)};
   for (Eigen::Index c = 0; c < b; ++c) {
     const Transition& t = list[pick(rng)];
     out.observations.col(c) = observations_.col(slot(t.from));
     out.actions.col(c) = actions_.col(slot(t.from));
     out.next_observations.col(c) = observations_.col(slot(t.to));
     out.next_actions.col(c) = actions_.col(slot(t.to));
-    out.rewards[c] = t.reward;
-    out.dones[c] = t.done ? 1.0 : 0.0;
+    out.rewards[c] = static_cast<float>(t.reward);
+    out.dones[c] = t.done ? 1.0f : 0.0f;
   }
   return out;
 }

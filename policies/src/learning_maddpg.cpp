@@ -35,47 +35,78 @@ MaddpgLearner::MaddpgLearner(std::size_t agents, Eigen::Index observation_dim,
   }
 }
 
-Eigen::MatrixXd MaddpgLearner::with_identity(std::size_t agent, const Eigen::MatrixXd& input) const {
+Eigen::MatrixXf MaddpgLearner::with_identity(std::size_t agent, const Eigen::MatrixXf& input) const {
   if (!config_.share_parameters) return input;
   const auto n = static_cast<Eigen::Index>(agents_);
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(input.rows() + n, input.cols());
+  Eigen::MatrixXf out = Eigen::MatrixXf::Zero(input.rows() + n, input.cols());
   out.topRows(input.rows()) = input;
   out.row(input.rows() + static_cast<Eigen::Index>(agent)).setOnes();
   return out;
 }
 
-Eigen::MatrixXd MaddpgLearner::critic_input(std::size_t agent, const Eigen::MatrixXd& x,
-                                            const Eigen::MatrixXd& a) const {
-  Eigen::MatrixXd joint(x.rows() + a.rows(), x.cols());
-  joint << x, a;
-  return with_identity(agent, joint);
+Eigen::MatrixXf MaddpgLearner::critic_first_preactivation(const Mlp& critic, std::size_t agent,
+                                                          const Eigen::MatrixXf& x,
+                                                          const Eigen::MatrixXf& a) const {
+  assert(x.rows() == static_cast<Eigen::Index>(agents_) * observation_dim_ && a.cols() == x.cols());
+  const Eigen::MatrixXf& w = critic.parameters()[0];
+  Eigen::MatrixXf z;
+  z.noalias() = w.leftCols(x.rows()) * x;
+  z.noalias() += w.middleCols(x.rows(), a.rows()) * a;
+  Eigen::VectorXf shift = critic.parameters()[1].col(0);
+  // The one-hot identity row of a shared critic selects one column of W0.
+  if (config_.share_parameters) shift += w.col(x.rows() + a.rows() + static_cast<Eigen::Index>(agent));
+  z.colwise() += shift;
+  return z;
 }
 
-Eigen::MatrixXd MaddpgLearner::actor_logits(std::size_t agent,
-                                            const Eigen::MatrixXd& observations) const {
+void MaddpgLearner::critic_first_layer_gradients(std::size_t agent, const Eigen::MatrixXf& delta,
+                                                 const Eigen::MatrixXf& x, const Eigen::MatrixXf& a,
+                                                 ParameterList& gradients) const {
+  const Eigen::Index joint_rows = x.rows() + a.rows();
+  const Eigen::Index identity = config_.share_parameters ? static_cast<Eigen::Index>(agents_) : 0;
+  Eigen::MatrixXf& dw = gradients[0];
+  dw.resize(delta.rows(), joint_rows + identity);
+  dw.leftCols(x.rows()).noalias() = delta * x.transpose();
+  dw.middleCols(x.rows(), a.rows()).noalias() = delta * a.transpose();
+  gradients[1] = delta.rowwise().sum();
+  if (identity > 0) {
+    dw.rightCols(identity).setZero();
+    dw.col(joint_rows + static_cast<Eigen::Index>(agent)) = gradients[1].col(0);
+  }
+}
+
+Eigen::MatrixXf MaddpgLearner::actor_logits(std::size_t agent,
+                                            const Eigen::MatrixXf& observations) const {
   return nets(agent).actor.predict(with_identity(agent, observations));
 }
 
-Eigen::RowVectorXd MaddpgLearner::critic_value(std::size_t agent, const Eigen::MatrixXd& x,
-                                               const Eigen::MatrixXd& a) const {
-  return nets(agent).critic.predict(critic_input(agent, x, a));
+Eigen::RowVectorXf MaddpgLearner::critic_value(std::size_t agent, const Eigen::MatrixXf& x,
+                                               const Eigen::MatrixXf& a) const {
+  const Mlp& critic = nets(agent).critic;
+  return critic.predict_from_first_preactivation(critic_first_preactivation(critic, agent, x, a));
 }
 
-Eigen::RowVectorXd MaddpgLearner::td_targets(std::size_t agent, const JointBatch& batch,
+Eigen::RowVectorXf MaddpgLearner::td_targets(std::size_t agent, const JointBatch& batch,
                                              std::mt19937_64& rng) const {
   const Eigen::Index d = observation_dim_, k = action_dim_;
+  const Eigen::Index own_actions = static_cast<Eigen::Index>(agents_) * d + static_cast<Eigen::Index>(agent) * k;
   const auto i = static_cast<Eigen::Index>(agent);
+  const Networks& net = nets(agent);
   // The others are mid-move at o' (they decide on their own clocks), so their
   // part of a' is what they are doing then: the stored latest actions. Only
-  // agent i decides at o', with its target actor (one forward, not N).
-  Eigen::MatrixXd next_actions = batch.next_actions;
-  const Eigen::MatrixXd logits =
-      nets(agent).target_actor.predict(with_identity(agent, batch.next_observations.middleRows(i * d, d)));
-  next_actions.middleRows(i * k, k) = gumbel_softmax(logits, config_.gumbel_temperature, rng);
-  const Eigen::RowVectorXd next_q =
-      nets(agent).target_critic.predict(critic_input(agent, batch.next_observations, next_actions));
-  return batch.rewards.array() +
-         config_.discount * (1.0 - batch.dones.array()) * next_q.array();
+  // agent i decides at o', with its target actor (one forward, not N); its
+  // stored action is swapped for the sample in the pre-activation, W0 being
+  // linear in the input.
+  const Eigen::MatrixXf logits =
+      net.target_actor.predict(with_identity(agent, batch.next_observations.middleRows(i * d, d)));
+  const Eigen::MatrixXf sample = gumbel_softmax(logits, config_.gumbel_temperature, rng);
+  Eigen::MatrixXf z0 =
+      critic_first_preactivation(net.target_critic, agent, batch.next_observations, batch.next_actions);
+  z0.noalias() += net.target_critic.parameters()[0].middleCols(own_actions, k) *
+                  (sample - batch.next_actions.middleRows(i * k, k));
+  const Eigen::RowVectorXf next_q = net.target_critic.predict_from_first_preactivation(std::move(z0));
+  const auto discount = static_cast<float>(config_.discount);
+  return batch.rewards.array() + discount * (1.0f - batch.dones.array()) * next_q.array();
 }
 
 MaddpgUpdateStats MaddpgLearner::update(std::size_t agent, const JointBatch& batch,
@@ -83,34 +114,40 @@ MaddpgUpdateStats MaddpgLearner::update(std::size_t agent, const JointBatch& bat
   const Eigen::Index d = observation_dim_, k = action_dim_, b = batch.rewards.cols();
   const auto n = static_cast<Eigen::Index>(agents_);
   const auto i = static_cast<Eigen::Index>(agent);
-  const double inv_b = 1.0 / static_cast<double>(b);
+  const float inv_b = 1.0f / static_cast<float>(b);
   Networks& net = nets(agent);
   MaddpgUpdateStats stats;
 
   // Critic: minimise the mean squared TD error (Eq. 2).
-  const Eigen::RowVectorXd y = td_targets(agent, batch, rng);
-  const Eigen::RowVectorXd q = net.critic.forward(critic_input(agent, batch.observations, batch.actions));
-  const Eigen::RowVectorXd error = q - y;
-  stats.critic_loss = error.squaredNorm() * inv_b;
-  ParameterList critic_grads = net.critic.parameter_gradients(2.0 * inv_b * error);
-  clip_by_global_norm(critic_grads, config_.gradient_clip_norm);
-  net.critic_optimizer.step(net.critic.parameters(), critic_grads);
+  const Eigen::RowVectorXf y = td_targets(agent, batch, rng);
+  Eigen::MatrixXf z0 = critic_first_preactivation(net.critic, agent, batch.observations, batch.actions);
+  const Eigen::RowVectorXf error = net.critic.forward_from_first_preactivation(z0) - y;
+  stats.critic_loss = static_cast<double>(error.squaredNorm() * inv_b);
+  ParameterList critic_grads(net.critic.parameters().size());
+  const Eigen::MatrixXf critic_delta = net.critic.first_layer_delta(2.0f * inv_b * error, &critic_grads);
+  critic_first_layer_gradients(agent, critic_delta, batch.observations, batch.actions, critic_grads);
 
   // Actor: climb Q_i with agent i's action replaced by its relaxed sample (Eq. 3).
-  const Eigen::MatrixXd logits =
+  const Eigen::MatrixXf logits =
       net.actor.forward(with_identity(agent, batch.observations.middleRows(i * d, d)));
-  const Eigen::MatrixXd noise = sample_gumbel(k, b, rng);
-  const Eigen::MatrixXd sample = gumbel_softmax_with_noise(logits, noise, config_.gumbel_temperature);
-  Eigen::MatrixXd actions = batch.actions;
-  actions.middleRows(i * k, k) = sample;
-  const Eigen::RowVectorXd q_actor = net.critic.forward(critic_input(agent, batch.observations, actions));
-  const double penalty_scale = config_.actor_logit_penalty / static_cast<double>(logits.size());
-  stats.actor_loss = -q_actor.mean() + penalty_scale * logits.squaredNorm();
-  const Eigen::MatrixXd d_sample =
-      net.critic.input_gradient_rows(Eigen::RowVectorXd::Constant(b, -inv_b), n * d + i * k, k);
-  const Eigen::MatrixXd d_logits =
-      gumbel_softmax_backward(sample, d_sample, config_.gumbel_temperature) + 2.0 * penalty_scale * logits;
+  const Eigen::MatrixXf noise = sample_gumbel<float>(k, b, rng);
+  const Eigen::MatrixXf sample = gumbel_softmax_with_noise(logits, noise, config_.gumbel_temperature);
+  const auto own_weights = net.critic.parameters()[0].middleCols(n * d + i * k, k);
+  z0.noalias() += own_weights * (sample - batch.actions.middleRows(i * k, k));
+  const Eigen::RowVectorXf q_actor = net.critic.forward_from_first_preactivation(std::move(z0));
+  const float penalty_scale =
+      static_cast<float>(config_.actor_logit_penalty) / static_cast<float>(logits.size());
+  stats.actor_loss = static_cast<double>(-q_actor.mean() + penalty_scale * logits.squaredNorm());
+  const Eigen::MatrixXf actor_delta =
+      net.critic.first_layer_delta(Eigen::RowVectorXf::Constant(b, -inv_b), nullptr);
+  const Eigen::MatrixXf d_sample = own_weights.transpose() * actor_delta;
+  const Eigen::MatrixXf d_logits = gumbel_softmax_backward(sample, d_sample, config_.gumbel_temperature) +
+                                   2.0f * penalty_scale * logits;
   ParameterList actor_grads = net.actor.parameter_gradients(d_logits);
+
+  // Steps only now: both gradients above read the critic's current weights.
+  clip_by_global_norm(critic_grads, config_.gradient_clip_norm);
+  net.critic_optimizer.step(net.critic.parameters(), critic_grads);
   clip_by_global_norm(actor_grads, config_.gradient_clip_norm);
   net.actor_optimizer.step(net.actor.parameters(), actor_grads);
 

@@ -31,112 +31,149 @@ std::vector<Eigen::Index> layer_dims_of(const MlpConfig& config) {
   return dims;
 }
 
-ParameterList zero_parameters(const std::vector<Eigen::Index>& dims) {
-  ParameterList blocks;
+template <typename Scalar>
+BasicParameterList<Scalar> zero_parameters(const std::vector<Eigen::Index>& dims) {
+  using Matrix = typename BasicParameterList<Scalar>::value_type;
+  BasicParameterList<Scalar> blocks;
   for (std::size_t l = 0; l + 1 < dims.size(); ++l) {
-    blocks.push_back(Eigen::MatrixXd::Zero(dims[l + 1], dims[l]));
-    blocks.push_back(Eigen::MatrixXd::Zero(dims[l + 1], 1));
+    blocks.push_back(Matrix::Zero(dims[l + 1], dims[l]));
+    blocks.push_back(Matrix::Zero(dims[l + 1], 1));
   }
   return blocks;
 }
 
-// Affine map of a batch: W * x + b for every column x.
-Eigen::MatrixXd affine(const Eigen::MatrixXd& weights, const Eigen::MatrixXd& bias,
-                       const Eigen::MatrixXd& input) {
-  Eigen::MatrixXd out = weights * input;
-  out.colwise() += bias.col(0);
-  return out;
-}
-
 }  // namespace
 
-Mlp::Mlp(std::vector<Eigen::Index> layer_dims)
-    : layer_dims_(std::move(layer_dims)), parameters_(zero_parameters(layer_dims_)) {
+template <typename Scalar>
+BasicMlp<Scalar>::BasicMlp(std::vector<Eigen::Index> layer_dims)
+    : layer_dims_(std::move(layer_dims)), parameters_(zero_parameters<Scalar>(layer_dims_)) {
   assert(layer_dims_.size() >= 2);
   assert(std::all_of(layer_dims_.begin(), layer_dims_.end(), [](Eigen::Index dim) { return dim > 0; }));
 }
 
-Mlp::Mlp(const MlpConfig& config, std::mt19937_64& rng) : Mlp(layer_dims_of(config)) {
+template <typename Scalar>
+BasicMlp<Scalar>::BasicMlp(const MlpConfig& config, std::mt19937_64& rng) : BasicMlp(layer_dims_of(config)) {
   for (std::size_t l = 0; l < layer_count(); ++l) {
     const auto fan_in = static_cast<double>(layer_dims_[l]);
     const auto fan_out = static_cast<double>(layer_dims_[l + 1]);
-    Eigen::MatrixXd& weights = parameters_[2 * l];
+    Matrix& weights = parameters_[2 * l];
     const bool is_output = l + 1 == layer_count();
+    // Draws in double whatever the scalar, so float and double networks of
+    // one seed start from the same weights (up to rounding).
     if (is_output) {
       const double limit = std::sqrt(6.0 / (fan_in + fan_out));
       std::uniform_real_distribution<double> draw(-limit, limit);
-      weights = weights.unaryExpr([&](double) { return draw(rng); });
+      weights = weights.unaryExpr([&](Scalar) { return static_cast<Scalar>(draw(rng)); });
     } else {
       std::normal_distribution<double> draw(0.0, std::sqrt(2.0 / fan_in));
-      weights = weights.unaryExpr([&](double) { return draw(rng); });
+      weights = weights.unaryExpr([&](Scalar) { return static_cast<Scalar>(draw(rng)); });
     }
   }
 }
 
-const Eigen::MatrixXd& Mlp::forward(const Eigen::MatrixXd& input) {
-  assert(input.rows() == input_dim());
+template <typename Scalar>
+void BasicMlp<Scalar>::run_from_first_preactivation(Matrix z0) {
+  assert(z0.rows() == layer_dims_[1]);
   activations_.resize(layer_count() + 1);
-  activations_[0] = input;
-  for (std::size_t l = 0; l < layer_count(); ++l) {
-    activations_[l + 1] = affine(parameters_[2 * l], parameters_[2 * l + 1], activations_[l]);
-    if (l + 1 < layer_count()) activations_[l + 1] = activations_[l + 1].cwiseMax(0.0);
+  activations_[1] = std::move(z0);
+  for (std::size_t l = 1; l < layer_count(); ++l) {
+    activations_[l] = activations_[l].cwiseMax(Scalar{0});
+    activations_[l + 1].noalias() = parameters_[2 * l] * activations_[l];
+    activations_[l + 1].colwise() += parameters_[2 * l + 1].col(0);
   }
+}
+
+template <typename Scalar>
+auto BasicMlp<Scalar>::forward(const Matrix& input) -> const Matrix& {
+  assert(input.rows() == input_dim());
+  Matrix z0 = parameters_[0] * input;
+  z0.colwise() += parameters_[1].col(0);
+  run_from_first_preactivation(std::move(z0));
+  activations_[0] = input;
   return activations_.back();
 }
 
-Eigen::MatrixXd Mlp::predict(const Eigen::MatrixXd& input) const {
+template <typename Scalar>
+auto BasicMlp<Scalar>::forward_from_first_preactivation(Matrix z0) -> const Matrix& {
+  run_from_first_preactivation(std::move(z0));
+  activations_[0].resize(0, 0);
+  return activations_.back();
+}
+
+template <typename Scalar>
+auto BasicMlp<Scalar>::predict(const Matrix& input) const -> Matrix {
   assert(input.rows() == input_dim());
-  Eigen::MatrixXd x = input;
-  for (std::size_t l = 0; l < layer_count(); ++l) {
-    x = affine(parameters_[2 * l], parameters_[2 * l + 1], x);
-    if (l + 1 < layer_count()) x = x.cwiseMax(0.0);
+  Matrix z0 = parameters_[0] * input;
+  z0.colwise() += parameters_[1].col(0);
+  return predict_from_first_preactivation(std::move(z0));
+}
+
+template <typename Scalar>
+auto BasicMlp<Scalar>::predict_from_first_preactivation(Matrix z0) const -> Matrix {
+  assert(z0.rows() == layer_dims_[1]);
+  Matrix x = std::move(z0);
+  for (std::size_t l = 1; l < layer_count(); ++l) {
+    x = x.cwiseMax(Scalar{0});
+    Matrix z = parameters_[2 * l] * x;
+    z.colwise() += parameters_[2 * l + 1].col(0);
+    x = std::move(z);
   }
   return x;
 }
 
-MlpGradients Mlp::backward(const Eigen::MatrixXd& d_output) const {
-  MlpGradients grads;
+template <typename Scalar>
+auto BasicMlp<Scalar>::backward(const Matrix& d_output) const -> Gradients {
+  Gradients grads;
   grads.parameters = parameter_gradients(d_output);
   grads.input = input_gradient_rows(d_output, 0, input_dim());
   return grads;
 }
 
-ParameterList Mlp::parameter_gradients(const Eigen::MatrixXd& d_output) const {
-  assert(activations_.size() == layer_count() + 1 && "backward needs a forward() first");
+template <typename Scalar>
+auto BasicMlp<Scalar>::first_layer_delta(const Matrix& d_output, Parameters* gradients) const -> Matrix {
+  assert(activations_.size() == layer_count() + 1 && "backward needs a forward pass first");
   assert(d_output.rows() == output_dim() && d_output.cols() == activations_.back().cols());
-  ParameterList grads(parameters_.size());
+  assert(gradients == nullptr || gradients->size() == parameters_.size());
   // delta: dLoss/d(pre-activation) of the current layer.
-  Eigen::MatrixXd delta = d_output;
-  for (std::size_t l = layer_count(); l-- > 0;) {
-    const Eigen::MatrixXd& layer_input = activations_[l];
-    grads[2 * l].noalias() = delta * layer_input.transpose();
-    grads[2 * l + 1] = delta.rowwise().sum();
-    if (l == 0) break;
+  Matrix delta = d_output;
+  for (std::size_t l = layer_count(); l-- > 1;) {
+    const Matrix& layer_input = activations_[l];
+    if (gradients != nullptr) {
+      (*gradients)[2 * l].noalias() = delta * layer_input.transpose();
+      (*gradients)[2 * l + 1] = delta.rowwise().sum();
+    }
     // ReLU passes gradient only where its output was positive.
-    const Eigen::MatrixXd d_layer_input = parameters_[2 * l].transpose() * delta;
-    delta = (layer_input.array() > 0.0).select(d_layer_input, 0.0);
+    const Matrix d_layer_input = parameters_[2 * l].transpose() * delta;
+    delta = (layer_input.array() > Scalar{0}).select(d_layer_input, Scalar{0});
   }
+  return delta;
+}
+
+template <typename Scalar>
+auto BasicMlp<Scalar>::parameter_gradients(const Matrix& d_output) const -> Parameters {
+  assert(activations_.size() == layer_count() + 1 && activations_[0].size() > 0 &&
+         "parameter gradients need a forward() with the input first");
+  Parameters grads(parameters_.size());
+  const Matrix delta = first_layer_delta(d_output, &grads);
+  grads[0].noalias() = delta * activations_[0].transpose();
+  grads[1] = delta.rowwise().sum();
   return grads;
 }
 
-Eigen::MatrixXd Mlp::input_gradient_rows(const Eigen::MatrixXd& d_output, Eigen::Index first_row,
-                                         Eigen::Index rows) const {
-  assert(activations_.size() == layer_count() + 1 && "backward needs a forward() first");
+template <typename Scalar>
+auto BasicMlp<Scalar>::input_gradient_rows(const Matrix& d_output, Eigen::Index first_row,
+                                           Eigen::Index rows) const -> Matrix {
   assert(first_row >= 0 && rows >= 0 && first_row + rows <= input_dim());
-  Eigen::MatrixXd delta = d_output;
-  for (std::size_t l = layer_count(); l-- > 1;) {
-    const Eigen::MatrixXd d_layer_input = parameters_[2 * l].transpose() * delta;
-    delta = (activations_[l].array() > 0.0).select(d_layer_input, 0.0);
-  }
-  return parameters_[0].middleCols(first_row, rows).transpose() * delta;
+  return parameters_[0].middleCols(first_row, rows).transpose() * first_layer_delta(d_output, nullptr);
 }
 
-void Mlp::write(std::ostream& out) const {
+template <typename Scalar>
+void BasicMlp<Scalar>::write(std::ostream& out) const {
   out << kMlpFileMagic << ' ' << kMlpFileVersion << '\n' << layer_dims_.size();
   for (Eigen::Index dim : layer_dims_) out << ' ' << dim;
   out << '\n';
   // Shortest round-trip representation, so read() restores every bit.
-  for (const Eigen::MatrixXd& block : parameters_) {
+  for (const Matrix& block : parameters_) {
     for (Eigen::Index r = 0; r < block.rows(); ++r) {
       for (Eigen::Index c = 0; c < block.cols(); ++c) {
         out << (c == 0 ? "" : " ") << fmt::format("{}", block(r, c));
@@ -168,9 +205,10 @@ std::vector<Eigen::Index> read_header(std::istream& in) {
   return dims;
 }
 
-void read_blocks(std::istream& in, ParameterList& blocks) {
+template <typename Scalar>
+void read_blocks(std::istream& in, BasicParameterList<Scalar>& blocks) {
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    Eigen::MatrixXd& block = blocks[b];
+    auto& block = blocks[b];
     for (Eigen::Index r = 0; r < block.rows(); ++r) {
       for (Eigen::Index c = 0; c < block.cols(); ++c) {
         if (!(in >> block(r, c)) || !std::isfinite(block(r, c))) {
@@ -184,32 +222,44 @@ void read_blocks(std::istream& in, ParameterList& blocks) {
 
 }  // namespace
 
-void Mlp::read(std::istream& in) {
+template <typename Scalar>
+void BasicMlp<Scalar>::read(std::istream& in) {
   const std::vector<Eigen::Index> dims = read_header(in);
   if (dims != layer_dims_) {
     throw MlpFormatError(fmt::format("MLP stream has layer widths {} but the network has {}",
                                      fmt::join(dims, "-"), fmt::join(layer_dims_, "-")));
   }
-  ParameterList loaded = zero_parameters(dims);
+  Parameters loaded = zero_parameters<Scalar>(dims);
   read_blocks(in, loaded);
   parameters_ = std::move(loaded);
   activations_.clear();
 }
 
-Mlp read_mlp(std::istream& in) {
-  Mlp net(read_header(in));
+template <typename Scalar>
+BasicMlp<Scalar> read_mlp(std::istream& in) {
+  BasicMlp<Scalar> net(read_header(in));
   read_blocks(in, net.parameters_);
   return net;
 }
 
-void soft_update(Mlp& target, const Mlp& source, double tau) {
+template <typename Scalar>
+void soft_update(BasicMlp<Scalar>& target, const BasicMlp<Scalar>& source, double tau) {
   assert(target.layer_dims() == source.layer_dims());
   assert(tau >= 0.0 && tau <= 1.0);
-  ParameterList& theta_target = target.parameters();
-  const ParameterList& theta = source.parameters();
+  auto& theta_target = target.parameters();
+  const auto& theta = source.parameters();
+  const auto keep = static_cast<Scalar>(1.0 - tau);
+  const auto take = static_cast<Scalar>(tau);
   for (std::size_t b = 0; b < theta.size(); ++b) {
-    theta_target[b] = tau * theta[b] + (1.0 - tau) * theta_target[b];
+    theta_target[b] = take * theta[b] + keep * theta_target[b];
   }
 }
+
+template class BasicMlp<float>;
+template class BasicMlp<double>;
+template BasicMlp<float> read_mlp<float>(std::istream&);
+template BasicMlp<double> read_mlp<double>(std::istream&);
+template void soft_update(BasicMlp<float>&, const BasicMlp<float>&, double);
+template void soft_update(BasicMlp<double>&, const BasicMlp<double>&, double);
 
 }  // namespace agvsim::learning

@@ -10,20 +10,27 @@
 
 namespace agvsim::learning {
 
-double global_norm(const ParameterList& blocks) {
+template <typename Scalar>
+double global_norm(const BasicParameterList<Scalar>& blocks) {
   double sum_of_squares = 0.0;
-  for (const Eigen::MatrixXd& block : blocks) sum_of_squares += block.squaredNorm();
+  for (const auto& block : blocks) sum_of_squares += block.template cast<double>().squaredNorm();
   return std::sqrt(sum_of_squares);
 }
 
-double clip_by_global_norm(ParameterList& gradients, double max_norm) {
+template <typename Scalar>
+double clip_by_global_norm(BasicParameterList<Scalar>& gradients, double max_norm) {
   assert(max_norm > 0.0);
   const double norm = global_norm(gradients);
   if (norm > max_norm) {
-    const double scale = max_norm / std::max(norm, max_norm);
-    for (Eigen::MatrixXd& block : gradients) block *= scale;
+    const auto scale = static_cast<Scalar>(max_norm / std::max(norm, max_norm));
+    for (auto& block : gradients) block *= scale;
   }
   return norm;
 }
+
+template double global_norm(const BasicParameterList<float>&);
+template double global_norm(const BasicParameterList<double>&);
+template double clip_by_global_norm(BasicParameterList<float>&, double);
+template double clip_by_global_norm(BasicParameterList<double>&, double);
 
 }  // namespace agvsim::learning

@@ -55,7 +55,7 @@ void MaddpgPolicy::refresh_observation(std::size_t agent) {
 Decision MaddpgPolicy::decide(const DecisionContext& ctx) {
   const auto i = static_cast<Eigen::Index>(ctx.agv);
   refresh_observation(ctx.agv);
-  const Eigen::MatrixXd logits = learner_->actor_logits(ctx.agv, joint_observation_.col(i));
+  const Eigen::MatrixXf logits = learner_->actor_logits(ctx.agv, joint_observation_.col(i).cast<float>());
   Eigen::Index choice = 0;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   if (training_ && config_.epsilon > 0.0 && unit(rng_) < config_.epsilon) {

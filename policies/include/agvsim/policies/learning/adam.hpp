@@ -18,23 +18,28 @@ struct AdamConfig {
   double epsilon = 1e-8;        // keeps the step finite where the variance is ~0
 };
 
-class Adam {
+template <typename Scalar>
+class BasicAdam {
  public:
+  using Parameters = BasicParameterList<Scalar>;
+  using Matrix = typename Parameters::value_type;
   // Moments start at zero, shaped like `parameters`.
-  Adam(const AdamConfig& config, const ParameterList& parameters);
+  BasicAdam(const AdamConfig& config, const Parameters& parameters);
 
   // One update theta <- theta - lr * m_hat / (sqrt(v_hat) + eps), gradients
   // being of the loss to minimise, in the layout of `parameters`.
-  void step(ParameterList& parameters, const ParameterList& gradients);
+  void step(Parameters& parameters, const Parameters& gradients);
 
   const AdamConfig& config() const { return config_; }
   std::int64_t step_count() const { return step_count_; }
 
  private:
   AdamConfig config_;
-  ParameterList first_moment_;
-  ParameterList second_moment_;
+  Parameters first_moment_;
+  Parameters second_moment_;
   std::int64_t step_count_ = 0;
 };
+
+using Adam = BasicAdam<float>;
 
 }  // namespace agvsim::learning

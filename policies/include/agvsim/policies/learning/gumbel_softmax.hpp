@@ -16,31 +16,42 @@
 
 namespace agvsim::learning {
 
-// Numerically stable softmax of each column.
-Eigen::MatrixXd softmax_columns(const Eigen::MatrixXd& logits);
+// Every function is instantiated for float (training, acting) and double.
+template <typename Scalar>
+using GumbelMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
 
-// Standard Gumbel noise -log(-log u), u uniform in (0, 1), drawn from rng.
-Eigen::MatrixXd sample_gumbel(Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng);
+// Numerically stable softmax of each column.
+template <typename Scalar>
+GumbelMatrix<Scalar> softmax_columns(const GumbelMatrix<Scalar>& logits);
+
+// Standard Gumbel noise -log(-log u), u uniform in (0, 1), drawn from rng
+// (in double, so both scalars see the same noise for one seed).
+template <typename Scalar = double>
+GumbelMatrix<Scalar> sample_gumbel(Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng);
 
 // softmax((logits + noise) / temperature): the relaxed sample for a given
 // noise draw, deterministic so it can be differentiated and tested.
-Eigen::MatrixXd gumbel_softmax_with_noise(const Eigen::MatrixXd& logits,
-                                          const Eigen::MatrixXd& noise, double temperature);
+template <typename Scalar>
+GumbelMatrix<Scalar> gumbel_softmax_with_noise(const GumbelMatrix<Scalar>& logits,
+                                               const GumbelMatrix<Scalar>& noise, double temperature);
 
 // Soft sample with fresh noise from rng (training).
-Eigen::MatrixXd gumbel_softmax(const Eigen::MatrixXd& logits, double temperature,
-                               std::mt19937_64& rng);
+template <typename Scalar>
+GumbelMatrix<Scalar> gumbel_softmax(const GumbelMatrix<Scalar>& logits, double temperature,
+                                    std::mt19937_64& rng);
 
 // dLoss/dLogits from dLoss/dSample, for sample = gumbel_softmax(...) at
 // `temperature`: the vector-Jacobian product of the softmax,
 // (1/T) * s .* (d - sum(s .* d)), per column. The straight-through estimator
 // feeds the hard sample forward and uses this same gradient of the soft one.
-Eigen::MatrixXd gumbel_softmax_backward(const Eigen::MatrixXd& sample,
-                                        const Eigen::MatrixXd& d_sample, double temperature);
+template <typename Scalar>
+GumbelMatrix<Scalar> gumbel_softmax_backward(const GumbelMatrix<Scalar>& sample,
+                                             const GumbelMatrix<Scalar>& d_sample, double temperature);
 
 // One-hot of each column's largest entry (ties to the lowest index): the
 // hard sample of the straight-through estimator, or the executed action
 // when applied to logits.
-Eigen::MatrixXd one_hot_argmax(const Eigen::MatrixXd& values);
+template <typename Scalar>
+GumbelMatrix<Scalar> one_hot_argmax(const GumbelMatrix<Scalar>& values);
 
 }  // namespace agvsim::learning

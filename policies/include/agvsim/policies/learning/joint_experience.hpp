@@ -29,14 +29,16 @@ struct JointExperienceConfig {
 };
 
 // A sampled batch for one agent's critic, one column per transition; the
-// joint blocks stack agent 0's rows first.
+// joint blocks stack agent 0's rows first. Float, as the networks are: a
+// sample gathers 2 x N x (observation + action) numbers per column, and the
+// critic's products read them again.
 struct JointBatch {
-  Eigen::MatrixXd observations;       // (N * observation_dim) x batch
-  Eigen::MatrixXd actions;            // (N * action_dim) x batch
-  Eigen::RowVectorXd rewards;         // 1 x batch
-  Eigen::MatrixXd next_observations;  // (N * observation_dim) x batch
-  Eigen::MatrixXd next_actions;       // (N * action_dim) x batch: the latest actions at o'
-  Eigen::RowVectorXd dones;           // 1 x batch: 1 where the episode ended
+  Eigen::MatrixXf observations;       // (N * observation_dim) x batch
+  Eigen::MatrixXf actions;            // (N * action_dim) x batch
+  Eigen::RowVectorXf rewards;         // 1 x batch
+  Eigen::MatrixXf next_observations;  // (N * observation_dim) x batch
+  Eigen::MatrixXf next_actions;       // (N * action_dim) x batch: the latest actions at o'
+  Eigen::RowVectorXf dones;           // 1 x batch: 1 where the episode ended
 };
 
 class JointExperience {
@@ -44,7 +46,7 @@ class JointExperience {
   using SnapshotId = std::uint64_t;
   explicit JointExperience(const JointExperienceConfig& config);
 
-  // observations: observation_dim x N, actions: action_dim x N.
+  // observations: observation_dim x N, actions: action_dim x N (stored as float).
   SnapshotId add_snapshot(const Eigen::MatrixXd& observations, const Eigen::MatrixXd& actions);
   void add_transition(std::size_t agent, SnapshotId from, SnapshotId to, double reward, bool done);
   // Transitions of the agent whose snapshots are still stored.
@@ -67,8 +69,8 @@ class JointExperience {
   void drop_expired(std::size_t agent);
 
   JointExperienceConfig config_;
-  Eigen::MatrixXd observations_;  // (N * observation_dim) x capacity
-  Eigen::MatrixXd actions_;       // (N * action_dim) x capacity
+  Eigen::MatrixXf observations_;  // (N * observation_dim) x capacity
+  Eigen::MatrixXf actions_;       // (N * action_dim) x capacity
   SnapshotId next_id_ = 0;
   std::vector<std::deque<Transition>> transitions_;
 };

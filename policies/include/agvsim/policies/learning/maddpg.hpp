@@ -53,18 +53,22 @@ class MaddpgLearner {
   const MaddpgConfig& config() const { return config_; }
 
   // Logits of agent i's actor (online network) for observations (obs_dim x B).
-  Eigen::MatrixXd actor_logits(std::size_t agent, const Eigen::MatrixXd& observations) const;
+  Eigen::MatrixXf actor_logits(std::size_t agent, const Eigen::MatrixXf& observations) const;
   // Q_i of the online critic for a joint batch.
-  Eigen::RowVectorXd critic_value(std::size_t agent, const Eigen::MatrixXd& joint_observations,
-                                  const Eigen::MatrixXd& joint_actions) const;
+  Eigen::RowVectorXf critic_value(std::size_t agent, const Eigen::MatrixXf& joint_observations,
+                                  const Eigen::MatrixXf& joint_actions) const;
   // The TD targets y = r + gamma * (1 - done) * Q'_i(x', a'). In the
   // reference a'_j = mu'_j(o'_j) for every j; here the AGVs decide
   // asynchronously, so at agent i's next decision the others are executing
   // their latest actions: a'_j is that stored action for j != i, and a'_i a
   // Gumbel-softmax sample of i's target actor at o'_i (noise from rng).
-  Eigen::RowVectorXd td_targets(std::size_t agent, const JointBatch& batch, std::mt19937_64& rng) const;
+  Eigen::RowVectorXf td_targets(std::size_t agent, const JointBatch& batch, std::mt19937_64& rng) const;
   // One critic step towards the TD targets and one actor step up the critic's
-  // gradient (Eqs. 2 and 3), then soft updates of both targets.
+  // gradient (Eqs. 2 and 3), then soft updates of both targets. Both
+  // gradients are taken at the critic's parameters before its step (the
+  // reference steps the critic first): the actor's critic pass then differs
+  // from the critic's own only in agent i's action rows, so it reuses the
+  // first layer's product over the joint input, most of the update's work.
   MaddpgUpdateStats update(std::size_t agent, const JointBatch& batch, std::mt19937_64& rng);
 
   void write(std::ostream& out) const;
@@ -79,9 +83,16 @@ class MaddpgLearner {
   Networks& nets(std::size_t agent) { return nets_[config_.share_parameters ? 0 : agent]; }
   const Networks& nets(std::size_t agent) const { return nets_[config_.share_parameters ? 0 : agent]; }
   // Appends the agent's one-hot index when parameters are shared.
-  Eigen::MatrixXd with_identity(std::size_t agent, const Eigen::MatrixXd& input) const;
-  Eigen::MatrixXd critic_input(std::size_t agent, const Eigen::MatrixXd& joint_observations,
-                               const Eigen::MatrixXd& joint_actions) const;
+  Eigen::MatrixXf with_identity(std::size_t agent, const Eigen::MatrixXf& input) const;
+  // The critic's first-layer pre-activation W0 [x; a; e_i] + b0, from the
+  // column blocks of W0 one by one, never building the joint input.
+  Eigen::MatrixXf critic_first_preactivation(const Mlp& critic, std::size_t agent,
+                                             const Eigen::MatrixXf& joint_observations,
+                                             const Eigen::MatrixXf& joint_actions) const;
+  // dLoss/dW0 and dLoss/db0 of a critic from dLoss/dz0, block by block likewise.
+  void critic_first_layer_gradients(std::size_t agent, const Eigen::MatrixXf& delta,
+                                    const Eigen::MatrixXf& joint_observations,
+                                    const Eigen::MatrixXf& joint_actions, ParameterList& gradients) const;
 
   std::size_t agents_;
   Eigen::Index observation_dim_;

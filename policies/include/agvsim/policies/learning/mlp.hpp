@@ -39,65 +39,95 @@ struct MlpFormatError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-struct MlpGradients {
-  ParameterList parameters;  // same layout as Mlp::parameters()
-  Eigen::MatrixXd input;     // dLoss/dInput, input_dim x batch
+template <typename Scalar>
+struct BasicMlpGradients {
+  BasicParameterList<Scalar> parameters;  // same layout as Mlp::parameters()
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> input;  // dLoss/dInput, input_dim x batch
 };
 
-class Mlp {
+template <typename Scalar>
+class BasicMlp;
+// Builds a network of the widths stored in the stream; throws MlpFormatError.
+template <typename Scalar = float>
+BasicMlp<Scalar> read_mlp(std::istream& in);
+
+// Instantiated for float (training and acting) and double (gradient checks).
+template <typename Scalar>
+class BasicMlp {
  public:
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Parameters = BasicParameterList<Scalar>;
+  using Gradients = BasicMlpGradients<Scalar>;
+
   // Draws initial weights from rng: He-normal for ReLU layers, Xavier-uniform
   // for the output layer; biases start at zero.
-  Mlp(const MlpConfig& config, std::mt19937_64& rng);
+  BasicMlp(const MlpConfig& config, std::mt19937_64& rng);
 
   // Forward pass that caches the activations backward() needs.
-  const Eigen::MatrixXd& forward(const Eigen::MatrixXd& input);
+  const Matrix& forward(const Matrix& input);
   // Forward pass without touching the cache (target networks, execution).
-  Eigen::MatrixXd predict(const Eigen::MatrixXd& input) const;
+  Matrix predict(const Matrix& input) const;
+  // Forward passes from a given first-layer pre-activation z0 = W0 x + b0
+  // (layer_dims()[1] x batch), for callers that can form z0 cheaper than
+  // W0 * x: a joint input whose blocks live in separate matrices, or an
+  // input that differs from an earlier one in a few rows. The cached variant
+  // keeps no input, so only first_layer_delta() and input_gradient_rows()
+  // may follow it.
+  const Matrix& forward_from_first_preactivation(Matrix z0);
+  Matrix predict_from_first_preactivation(Matrix z0) const;
+
   // Backpropagates dLoss/dOutput (output_dim x batch) through the batch of
   // the last forward() call.
-  MlpGradients backward(const Eigen::MatrixXd& d_output) const;
-  // Only the parameter gradients (MlpGradients::input left empty): a critic
+  Gradients backward(const Matrix& d_output) const;
+  // Only the parameter gradients (Gradients::input left empty): a critic
   // update needs no gradient w.r.t. its joint input, the largest product.
-  ParameterList parameter_gradients(const Eigen::MatrixXd& d_output) const;
+  Parameters parameter_gradients(const Matrix& d_output) const;
   // Only dLoss/dInput for input rows [first_row, first_row + rows), without
   // parameter gradients: the MADDPG actor update needs the critic's gradient
   // w.r.t. one agent's action block of the joint input, nothing else.
-  Eigen::MatrixXd input_gradient_rows(const Eigen::MatrixXd& d_output, Eigen::Index first_row,
-                                      Eigen::Index rows) const;
+  Matrix input_gradient_rows(const Matrix& d_output, Eigen::Index first_row, Eigen::Index rows) const;
+  // dLoss/dz0 (z0 the first layer's pre-activation) through the last forward
+  // pass; with `gradients` (shaped like parameters()) also the gradients of
+  // W1, b1, ... written into it, W0 and b0 left to the caller, who knows how
+  // the input is made up: dW0 = delta x^T, db0 = the row sums of delta.
+  Matrix first_layer_delta(const Matrix& d_output, Parameters* gradients) const;
 
   // Blocks in order W0, b0, W1, b1, ...; W_l is out x in, b_l is out x 1.
-  const ParameterList& parameters() const { return parameters_; }
-  ParameterList& parameters() { return parameters_; }
+  const Parameters& parameters() const { return parameters_; }
+  Parameters& parameters() { return parameters_; }
   // Layer widths, input first and output last.
   const std::vector<Eigen::Index>& layer_dims() const { return layer_dims_; }
   Eigen::Index input_dim() const { return layer_dims_.front(); }
   Eigen::Index output_dim() const { return layer_dims_.back(); }
   std::size_t layer_count() const { return layer_dims_.size() - 1; }
 
-  // Text format, exact for doubles: header line, layer widths, then every
-  // parameter block row by row.
+  // Text format, exact for the scalar type (shortest round-trip digits):
+  // header line, layer widths, then every parameter block row by row.
   void write(std::ostream& out) const;
   // Replaces the parameters by those in the stream; throws MlpFormatError if
   // the header or the layer widths do not match this network.
   void read(std::istream& in);
 
  private:
-  explicit Mlp(std::vector<Eigen::Index> layer_dims);
-  friend Mlp read_mlp(std::istream& in);
+  explicit BasicMlp(std::vector<Eigen::Index> layer_dims);
+  friend BasicMlp read_mlp<Scalar>(std::istream& in);
+  // Fills activations_[1..] from the first layer's pre-activation.
+  void run_from_first_preactivation(Matrix z0);
 
   std::vector<Eigen::Index> layer_dims_;
-  ParameterList parameters_;
-  // activations_[0] is the input, activations_[l] the output of layer l
-  // (after ReLU for hidden layers); empty until the first forward().
-  std::vector<Eigen::MatrixXd> activations_;
+  Parameters parameters_;
+  // activations_[0] is the input (empty after forward_from_first_preactivation),
+  // activations_[l] the output of layer l (after ReLU for hidden layers);
+  // empty until the first forward pass.
+  std::vector<Matrix> activations_;
 };
 
-// Builds a network of the widths stored in the stream; throws MlpFormatError.
-Mlp read_mlp(std::istream& in);
+using Mlp = BasicMlp<float>;
+using MlpGradients = BasicMlpGradients<float>;
 
 // Polyak averaging of target networks: theta' <- tau*theta + (1-tau)*theta'.
 // Both networks must have the same layer widths.
-void soft_update(Mlp& target, const Mlp& source, double tau);
+template <typename Scalar>
+void soft_update(BasicMlp<Scalar>& target, const BasicMlp<Scalar>& source, double tau);
 
 }  // namespace agvsim::learning

@@ -15,15 +15,23 @@ namespace agvsim::learning {
 
 // Parameters or gradients, one matrix per weight or bias block. A gradient
 // list always has the same shapes, in the same order, as its parameter list.
-using ParameterList = std::vector<Eigen::MatrixXd>;
+// Networks train in float (half the memory traffic and twice the SIMD width
+// of double in the critic's large products); the double instantiation keeps
+// finite-difference checks of the same code meaningful.
+template <typename Scalar>
+using BasicParameterList = std::vector<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>;
+using ParameterList = BasicParameterList<float>;
 
-// Euclidean norm of all entries of all matrices taken together.
-double global_norm(const ParameterList& blocks);
+// Euclidean norm of all entries of all matrices taken together (summed in
+// double whatever the scalar).
+template <typename Scalar>
+double global_norm(const BasicParameterList<Scalar>& blocks);
 
 // Scales every block by max_norm / max(global_norm, max_norm), as
 // tf.clip_by_global_norm does: gradients already within max_norm are left
 // untouched, larger ones keep their direction and end with norm max_norm.
 // Returns the global norm before clipping (worth logging during training).
-double clip_by_global_norm(ParameterList& gradients, double max_norm);
+template <typename Scalar>
+double clip_by_global_norm(BasicParameterList<Scalar>& gradients, double max_norm);
 
 }  // namespace agvsim::learning
