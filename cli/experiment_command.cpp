@@ -26,11 +26,22 @@
 namespace agvsim::cli {
 namespace {
 
+// Per episode and evaluation: about 3x the slowest classical makespan on the
+// paper scenario (dstar-lite, 416 s), so a learner that wanders is cut off
+// early; MADDPG episodes that run to the limit dominate the cost.
+inline constexpr double kExperimentMaxSimTimeS = 1200.0;
+
+ScenarioArguments experiment_scenario() {
+  ScenarioArguments s;
+  s.max_sim_time_s = kExperimentMaxSimTimeS;
+  return s;
+}
+
 struct ExperimentArguments {
-  ScenarioArguments scenario;
+  ScenarioArguments scenario = experiment_scenario();
   std::size_t seeds = 3;
   // Small enough that the defaults finish in minutes on 2 cores (README).
-  std::size_t episodes = 20;
+  std::size_t episodes = 3;
   std::string db;
   std::vector<std::string> policies;  // empty: all
 };
