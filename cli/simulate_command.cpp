@@ -75,6 +75,11 @@ int run_simulate(const SimulateArguments& args) {
     fmt::print("model            {} (greedy)\n", args.model);
     policy = std::move(learner);
   } else {
+    if (is_learning_policy(args.policy)) {
+      fmt::print("note             {} is untrained; train it with `agvsim train --save FILE` and pass "
+                 "--model FILE\n",
+                 args.policy);
+    }
     policy = make_policy(args.policy, layout, args.seed);
   }
   Simulation sim(layout, tasks, config, *policy);
