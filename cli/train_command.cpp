@@ -6,6 +6,7 @@
 #include "interrupt_flag.hpp"
 #include "learner_training.hpp"
 
+#include "agvsim/io/input_error.hpp"
 #include "agvsim/policies/registry.hpp"
 
 #include <fmt/format.h>
@@ -14,6 +15,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <deque>
+#include <filesystem>
 #include <memory>
 #include <numeric>
 #include <string>
@@ -44,6 +46,13 @@ int run_train(const TrainArguments& args) {
   // A bad --db path or --save folder fails before hours of training, not after.
   std::unique_ptr<ResultStore> store;
   if (!args.db.empty()) store = std::make_unique<ResultStore>(args.db);
+  if (!args.save.empty()) {
+    const std::filesystem::path save(args.save);
+    const auto folder = save.has_parent_path() ? save.parent_path() : std::filesystem::path(".");
+    if (!std::filesystem::is_directory(folder)) {
+      throw InputError(args.save, 0, fmt::format("cannot write the model: folder {} does not exist", folder.string()));
+    }
+  }
 
   LearnerRun run;
   run.policy = args.policy;

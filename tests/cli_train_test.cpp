@@ -127,6 +127,15 @@ TEST_F(AgvsimTrainCli, SimulateRefusesAFileThatIsNotAModel) {
   EXPECT_NE(run.err.find("not an agvsim model file"), std::string::npos) << run.err;
 }
 
+TEST_F(AgvsimTrainCli, TrainRefusesAMissingSaveFolderBeforeTraining) {
+  const std::string model = path("no-such-folder/q.model");
+  const auto run = agvsim("train --episodes 1 " + kTinyArgs + " --save '" + model + "'");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find(model), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("does not exist"), std::string::npos) << run.err;
+  EXPECT_EQ(run.out.find("episode"), std::string::npos) << run.out;
+}
+
 TEST_F(AgvsimTrainCli, TrainRefusesAPolicyThatDoesNotLearn) {
   const auto run = agvsim("train --policy shortest --episodes 1 " + kTinyArgs);
   EXPECT_EQ(run.exit_code, 2);
