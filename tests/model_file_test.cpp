@@ -79,6 +79,12 @@ TEST(LayoutFingerprint, EqualLayoutsAgreeAndAnyChangeShowsUp) {
   EXPECT_NE(layout_fingerprint(one.layout), layout_fingerprint(a));
 }
 
+TEST(LayoutFingerprint, IsPinnedSoThatSavedModelsStayValid) {
+  // Changing how the fingerprint is computed makes every saved model "for
+  // another layout"; such a change needs a new model format version.
+  EXPECT_EQ(layout_fingerprint(load_layout(kTiny)), 0x2851c31561af9b09ULL);
+}
+
 TEST(CheckModelFits, AModelForAnotherLayoutIsAClearError) {
   ScratchFolder scratch;
   const Layout tiny = load_layout(kTiny);
