@@ -138,9 +138,10 @@ void BM_MaddpgFullUpdate30Agents(benchmark::State& state) {
     if (s > 0) store.add_transition(static_cast<std::size_t>(s) % kAgents, previous, id, z(rng), false);
     previous = id;
   }
+  agvsim::learning::JointBatch batch;
   for (auto _ : state) {
     for (std::size_t i = 0; i < kAgents; ++i) {
-      const auto batch = store.sample(i, batch_size, rng);
+      store.sample(i, batch_size, rng, batch);
       benchmark::DoNotOptimize(learner.update(i, batch, rng));
     }
   }

@@ -24,8 +24,9 @@ GumbelMatrix<Scalar> sample_gumbel(Eigen::Index rows, Eigen::Index cols, std::mt
   // u = 0 would give an infinite draw; the smallest normal double keeps
   // -log(-log u) finite (between about -6.6 and 37) with no visible bias.
   std::uniform_real_distribution<double> uniform(std::numeric_limits<double>::min(), 1.0);
-  return GumbelMatrix<Scalar>::NullaryExpr(
-      rows, cols, [&] { return static_cast<Scalar>(-std::log(-std::log(uniform(rng)))); });
+  // Draws first, logarithms after: Eigen vectorises the array logarithm.
+  const Eigen::ArrayXXd u = Eigen::ArrayXXd::NullaryExpr(rows, cols, [&] { return uniform(rng); });
+  return (-(-u.log()).log()).matrix().template cast<Scalar>();
 }
 
 template <typename Scalar>

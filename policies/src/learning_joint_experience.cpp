@@ -44,14 +44,25 @@ std::size_t JointExperience::transition_count(std::size_t agent) {
 }
 
 JointBatch JointExperience::sample(std::size_t agent, std::size_t batch, std::mt19937_64& rng) {
+  JointBatch out;
+  sample(agent, batch, rng, out);
+  return out;
+}
+
+void JointExperience::sample(std::size_t agent, std::size_t batch, std::mt19937_64& rng,
+                             JointBatch& out) {
   drop_expired(agent);
   const auto& list = transitions_.at(agent);
   assert(!list.empty());
   std::uniform_int_distribution<std::size_t> pick(0, list.size() - 1);
   const auto b = static_cast<Eigen::Index>(batch);
-  JointBatch out{Eigen::MatrixXf(observations_.rows(), b), Eigen::MatrixXf(actions_.rows(), b),
-                 Eigen::RowVectorXf(b), Eigen::MatrixXf(observations_.rows(), b),
-                 Eigen::MatrixXf(actions_.rows(), b), Eigen::RowVectorXf(b)};
+  // resize() keeps the allocation when the size does not change.
+  out.observations.resize(observations_.rows(), b);
+  out.actions.resize(actions_.rows(), b);
+  out.rewards.resize(b);
+  out.next_observations.resize(observations_.rows(), b);
+  out.next_actions.resize(actions_.rows(), b);
+  out.dones.resize(b);
   for (Eigen::Index c = 0; c < b; ++c) {
     const Transition& t = list[pick(rng)];
     out.observations.col(c) = observations_.col(slot(t.from));
@@ -61,7 +72,6 @@ JointBatch JointExperience::sample(std::size_t agent, std::size_t batch, std::mt
     out.rewards[c] = static_cast<float>(t.reward);
     out.dones[c] = t.done ? 1.0f : 0.0f;
   }
-  return out;
 }
 
 }  // namespace agvsim::learning

@@ -116,9 +116,10 @@ void MaddpgPolicy::close_transition(std::size_t agent, bool done) {
 
 void MaddpgPolicy::train_round() {
   transitions_since_update_ = 0;
+  learning::JointBatch batch;
   for (std::size_t j = 0; j < agents_.size(); ++j) {
     if (experience_->transition_count(j) < config_.min_transitions) continue;
-    const auto batch = experience_->sample(j, config_.maddpg.batch_size, rng_);
+    experience_->sample(j, config_.maddpg.batch_size, rng_, batch);
     last_update_ = learner_->update(j, batch, rng_);
     ++updates_;
   }

@@ -53,6 +53,9 @@ class JointExperience {
   std::size_t transition_count(std::size_t agent);
   // batch transitions of the agent, uniformly with replacement; needs transition_count > 0.
   JointBatch sample(std::size_t agent, std::size_t batch, std::mt19937_64& rng);
+  // The same draw into `out`, reusing its storage: a 30-agent batch of 1024
+  // is about 10 MB, and fresh pages for it cost as much as filling them.
+  void sample(std::size_t agent, std::size_t batch, std::mt19937_64& rng, JointBatch& out);
 
   const JointExperienceConfig& config() const { return config_; }
 
