@@ -142,32 +142,42 @@ TEST_F(AgvsimTrainCli, TrainRefusesAPolicyThatDoesNotLearn) {
   EXPECT_NE(run.err.find("does not learn"), std::string::npos) << run.err;
 }
 
-TEST_F(AgvsimTrainCli, CtrlCStopsBetweenEpisodesAndKeepsRowsAndModel) {
-  const std::string db = path("r.db"), model = path("q.model"), out = path("out.txt");
-  const std::string command = "exec '" + kCli + "' train --episodes 100000000 " + kTinyArgs + " --db '" + db +
-                              "' --save '" + model + "' >'" + out + "' 2>&1";
+// Starts `agvsim <arguments>`, sends SIGINT once `db` holds a few training
+// episodes (waiting on that condition, not on a duration) and returns how the
+// process ended: its exit code, or -1 when it did not exit by itself.
+struct Interrupted {
+  bool episodes_written = false;
+  int exit_code = -1;
+};
+Interrupted interrupt_once_training(const std::string& arguments, const std::string& db, const std::string& out) {
+  const std::string command = "exec '" + kCli + "' " + arguments + " >'" + out + "' 2>&1";
   std::vector<char*> argv{const_cast<char*>("/bin/sh"), const_cast<char*>("-c"), const_cast<char*>(command.c_str()),
                           nullptr};
+  Interrupted result;
   pid_t child = 0;
-  ASSERT_EQ(posix_spawn(&child, "/bin/sh", nullptr, nullptr, argv.data(), environ), 0);
-  // Wait until some episodes are in the store (a condition, not a duration).
-  bool episodes_written = false;
-  for (int attempt = 0; attempt < 600 && !episodes_written; ++attempt) {
+  if (posix_spawn(&child, "/bin/sh", nullptr, nullptr, argv.data(), environ) != 0) return result;
+  for (int attempt = 0; attempt < 600 && !result.episodes_written; ++attempt) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     if (!fs::exists(db)) continue;
     try {
       const agvsim::ResultStore store(db);
-      episodes_written = store.query("SELECT count(*) >= 5 FROM training_episodes") == Rows{{"1"}};
+      result.episodes_written = store.query("SELECT count(*) >= 5 FROM training_episodes") == Rows{{"1"}};
     } catch (const agvsim::StoreError&) {
       // the child may be creating the schema right now
     }
   }
   ::kill(child, SIGINT);
   int status = 0;
-  ASSERT_EQ(::waitpid(child, &status, 0), child);
-  ASSERT_TRUE(episodes_written) << read_text(out);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed instead of stopping cleanly";
-  EXPECT_EQ(WEXITSTATUS(status), 130) << read_text(out);
+  if (::waitpid(child, &status, 0) == child && WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
+  return result;
+}
+
+TEST_F(AgvsimTrainCli, CtrlCStopsBetweenEpisodesAndKeepsRowsAndModel) {
+  const std::string db = path("r.db"), model = path("q.model"), out = path("out.txt");
+  const Interrupted run = interrupt_once_training(
+      "train --episodes 100000000 " + kTinyArgs + " --db '" + db + "' --save '" + model + "'", db, out);
+  ASSERT_TRUE(run.episodes_written) << read_text(out);
+  EXPECT_EQ(run.exit_code, 130) << "not a clean stop:\n" << read_text(out);
   const std::string printed = read_text(out);
   EXPECT_NE(printed.find("interrupted after"), std::string::npos) << printed;
 
@@ -179,6 +189,23 @@ TEST_F(AgvsimTrainCli, CtrlCStopsBetweenEpisodesAndKeepsRowsAndModel) {
   const auto simulated = agvsim("simulate --policy qlearning --model '" + model + "' " + kTinyArgs +
                                 " --max-sim-time 2000");
   EXPECT_TRUE(simulated.exit_code == 0 || simulated.exit_code == 3) << simulated.err;
+}
+
+TEST_F(AgvsimTrainCli, CtrlCStopsAnExperimentAndPrintsWhatFinished) {
+  const std::string db = path("r.db"), out = path("out.txt");
+  const Interrupted run = interrupt_once_training("experiment --seeds 2 --episodes 100000000 "
+                                                  "--policies qlearning,shortest --max-sim-time 2000 " +
+                                                      kTinyArgs + " --db '" + db + "'",
+                                                  db, out);
+  ASSERT_TRUE(run.episodes_written) << read_text(out);
+  EXPECT_EQ(run.exit_code, 130) << "not a clean stop:\n" << read_text(out);
+  const std::string printed = read_text(out);
+  EXPECT_NE(printed.find("interrupted: the table covers the runs finished so far"), std::string::npos) << printed;
+  EXPECT_NE(printed.find("energy kJ"), std::string::npos) << printed;
+  const agvsim::ResultStore store(db);
+  EXPECT_EQ(store.query("SELECT policy, status FROM training_runs"), (Rows{{"qlearning", "interrupted"}}));
+  // The learner never finished training, so nothing was evaluated.
+  EXPECT_EQ(store.query("SELECT count(*) FROM runs"), (Rows{{"0"}}));
 }
 
 TEST_F(AgvsimTrainCli, ExperimentPrintsATableWithEveryChosenPolicyAndStoresEveryRun) {
