@@ -20,6 +20,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -167,37 +169,101 @@ void print_table(const std::vector<PolicyRows>& rows, std::size_t task_count) {
   for (std::size_t i = 0; i < table.size(); ++i) {
     std::string text;
     for (std::size_t c = 0; c < table[i].size(); ++c) {
-      text += c == 0 ? fmt::format("{:<{}}", table[i][c], widths[c]) : fmt::format("  {:>{}}", table[i][c], widths[c]);
+      text += c == 0 ? fmt::format("{:<{}}", table[i][c], widths[c])
+                     : fmt::format("  {:>{}}", table[i][c], widths[c]);
     }
     fmt::print("{}\n", text);
     if (i == 0) fmt::print("{}\n", std::string(text.size(), '-'));
   }
 }
 
-int run_experiment(const ExperimentArguments& args) {
-  const Scenario scenario = load_scenario(args.scenario);
-  std::vector<PolicyVariant> variants;
-  for (const PolicyVariant& v : all_variants()) {
-    const bool wanted = args.policies.empty() ||
-                        std::find_if(args.policies.begin(), args.policies.end(), [&v](const std::string& p) {
-                          return p == v.policy || p == v.label;
-                        }) != args.policies.end();
+bool names_variant(const std::string& name, const PolicyVariant& v) { return name == v.policy || name == v.label; }
+
+// The variants --policies asks for that this build has (all when empty);
+// std::invalid_argument for a name it does not know.
+std::vector<PolicyVariant> choose_variants(const std::vector<std::string>& names, const Layout& layout) {
+  const auto known = all_variants();
+  for (const std::string& name : names) {
+    if (std::none_of(known.begin(), known.end(), [&name](const PolicyVariant& v) { return names_variant(name, v); })) {
+      std::string labels;
+      for (const auto& v : known) labels += (labels.empty() ? "" : ", ") + v.label;
+      throw std::invalid_argument(fmt::format("experiment does not know policy '{}' (known: {})", name, labels));
+    }
+  }
+  std::vector<PolicyVariant> chosen;
+  for (const PolicyVariant& v : known) {
+    const bool wanted = names.empty() || std::any_of(names.begin(), names.end(), [&v](const std::string& name) {
+                          return names_variant(name, v);
+                        });
     if (!wanted) continue;
-    if (v.learner && !learner_available(v.policy, scenario.layout)) {
+    if (v.learner && !learner_available(v.policy, layout)) {
       fmt::print("note: {} is not in this build's policy factory yet; skipped\n", v.label);
       continue;
     }
-    variants.push_back(v);
+    chosen.push_back(v);
   }
-  for (const std::string& p : args.policies) {
-    const auto known = all_variants();
-    if (std::none_of(known.begin(), known.end(),
-                     [&p](const PolicyVariant& v) { return p == v.policy || p == v.label; })) {
-      std::string names;
-      for (const auto& v : known) names += (names.empty() ? "" : ", ") + v.label;
-      fmt::print(stderr, "agvsim: experiment does not know policy '{}' (known: {})\n", p, names);
-      return kExitUsage;
+  return chosen;
+}
+
+struct ExperimentContext {
+  const ExperimentArguments& args;
+  const Scenario& scenario;
+  ResultStore* store;  // null without --db
+  const InterruptFlag& interrupt;
+  ProgressLine& progress;
+};
+
+// One variant and seed: train and evaluate a learner, or run a classical
+// policy; stores the evaluation. Nothing when Ctrl-C stopped the training.
+std::optional<Evaluation> run_variant(const ExperimentContext& c, const PolicyVariant& v, std::uint64_t seed) {
+  const ExperimentArguments& args = c.args;
+  RunInfo info;
+  info.policy = v.policy;
+  info.layout = args.scenario.layout;
+  info.tasks_file = args.scenario.tasks;
+  info.seed = seed;
+  info.energy_preset = args.scenario.energy;
+  info.scenario = "experiment";
+  info.params = {{"role", "evaluation"}, {"seed", fmt::format("{}", seed)}};
+  Evaluation evaluation;
+  if (v.learner) {
+    auto policy = make_learning_policy(v.policy, c.scenario.layout, seed, v.options);
+    const LearnerRun run{v.policy, v.options, seed, args.episodes, args.scenario.max_sim_time_s};
+    const auto on_episode = [&](const EpisodeStats& s) {
+      c.progress.step(
+          fmt::format("seed {}/{} {} episode {}/{}", seed, args.seeds, v.label, s.episode + 1, args.episodes),
+          s.episode + 1 == args.episodes);
+    };
+    const TrainingOutcome outcome = train_learner(c.scenario, args.scenario.layout, args.scenario.tasks, *policy,
+                                                  run, c.store, &c.interrupt, on_episode);
+    if (c.store != nullptr) {
+      c.store->finish_training_run(outcome.training_run, outcome.interrupted ? "interrupted" : "completed", "");
     }
+    if (outcome.interrupted) return std::nullopt;
+    policy->set_training(false);
+    evaluation = evaluate_once(c.scenario, *policy, seed);
+    info.params.emplace_back("episodes", fmt::format("{}", args.episodes));
+    info.params.emplace_back("epsilon", fmt::format("{}", v.options.epsilon));
+    if (c.store != nullptr) info.params.emplace_back("training_run", fmt::format("{}", outcome.training_run));
+  } else {
+    auto policy = make_policy(v.policy, c.scenario.layout, seed);
+    evaluation = evaluate_once(c.scenario, *policy, seed);
+  }
+  c.progress.step(fmt::format("seed {}/{} {} evaluated: {}/{} tasks", seed, args.seeds, v.label,
+                              evaluation.result.tasks_completed, c.scenario.tasks.size()),
+                  true);
+  if (c.store != nullptr) c.store->write_run(info, evaluation.result, c.scenario.layout, c.scenario.tasks);
+  return evaluation;
+}
+
+int run_experiment(const ExperimentArguments& args) {
+  const Scenario scenario = load_scenario(args.scenario);
+  std::vector<PolicyVariant> variants;
+  try {
+    variants = choose_variants(args.policies, scenario.layout);
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "agvsim: {}\n", e.what());
+    return kExitUsage;
   }
   if (variants.empty()) {
     fmt::print(stderr, "agvsim: no policy left to run\n");
@@ -213,45 +279,12 @@ int run_experiment(const ExperimentArguments& args) {
   for (const auto& v : variants) rows.push_back({v.label, {}, {}, {}, {}, {}, {}, 0, 0});
 
   const InterruptFlag interrupt;
+  const ExperimentContext context{args, scenario, store.get(), interrupt, progress};
   for (std::uint64_t seed = 1; seed <= args.seeds && !interrupt.raised(); ++seed) {
     for (std::size_t i = 0; i < variants.size() && !interrupt.raised(); ++i) {
-      const PolicyVariant& v = variants[i];
-      RunInfo info;
-      info.policy = v.policy;
-      info.layout = args.scenario.layout;
-      info.tasks_file = args.scenario.tasks;
-      info.seed = seed;
-      info.energy_preset = args.scenario.energy;
-      info.scenario = "experiment";
-      info.params = {{"role", "evaluation"}, {"seed", fmt::format("{}", seed)}};
-      Evaluation evaluation;
-      if (v.learner) {
-        auto policy = make_learning_policy(v.policy, scenario.layout, seed, v.options);
-        LearnerRun run{v.policy, v.options, seed, args.episodes, args.scenario.max_sim_time_s};
-        const auto on_episode = [&](const EpisodeStats& s) {
-          progress.step(fmt::format("seed {}/{} {} episode {}/{}", seed, args.seeds, v.label, s.episode + 1,
-                                    args.episodes),
-                        s.episode + 1 == args.episodes);
-        };
-        const TrainingOutcome outcome =
-            train_learner(scenario, args.scenario.layout, args.scenario.tasks, *policy, run, store.get(), &interrupt,
-                          on_episode);
-        if (store) store->finish_training_run(outcome.training_run, outcome.interrupted ? "interrupted" : "completed", "");
-        if (outcome.interrupted) break;
-        policy->set_training(false);
-        evaluation = evaluate_once(scenario, *policy, seed);
-        info.params.emplace_back("episodes", fmt::format("{}", args.episodes));
-        info.params.emplace_back("epsilon", fmt::format("{}", v.options.epsilon));
-        if (store) info.params.emplace_back("training_run", fmt::format("{}", outcome.training_run));
-      } else {
-        auto policy = make_policy(v.policy, scenario.layout, seed);
-        evaluation = evaluate_once(scenario, *policy, seed);
+      if (const auto evaluation = run_variant(context, variants[i], seed)) {
+        rows[i].add(evaluation->result, evaluation->violations);
       }
-      progress.step(fmt::format("seed {}/{} {} evaluated: {}/{} tasks", seed, args.seeds, v.label,
-                                evaluation.result.tasks_completed, scenario.tasks.size()),
-                    true);
-      if (store) store->write_run(info, evaluation.result, scenario.layout, scenario.tasks);
-      rows[i].add(evaluation.result, evaluation.violations);
     }
   }
   progress.finish();
