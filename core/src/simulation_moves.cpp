@@ -259,10 +259,20 @@ void SimulationEngine::detect_deadlock(std::size_t agv) {
   rec.node = agvs_[agv].node;
   const auto backoff = resolver_->resolve(chain, *this);
   if (!backoff) {
-    rec.resolution = "none";
+    const auto retry = config_.unresolvable_deadlock_retry_s;
+    rec.resolution = retry ? "none: the cycle decides again later" : "none";
     result_.deadlocks.push_back(rec);
     for (auto* o : observers_) o->on_deadlock(rec);
-    stop_ = RunStatus::unresolvable_deadlock;
+    if (!retry) {
+      stop_ = RunStatus::unresolvable_deadlock;
+      return;
+    }
+    for (std::size_t member : chain) {
+      if (!agvs_[member].decide_scheduled) {
+        agvs_[member].decide_scheduled = true;
+        schedule(now_s() + *retry, EventKind::decide, member);
+      }
+    }
     return;
   }
   rec.mover = backoff->agv;

@@ -11,6 +11,7 @@ std::vector<EpisodeStats> run_episodes(const Layout& layout, const std::vector<T
                                        LearningPolicy& policy, const TrainingConfig& config,
                                        const EpisodeProgressFn& progress,
                                        const EpisodeStopFn& should_stop) {
+  const bool training = policy.training();
   std::vector<EpisodeStats> stats;
   stats.reserve(config.episodes);
   for (std::size_t e = 0; e < config.episodes; ++e) {
@@ -19,6 +20,7 @@ std::vector<EpisodeStats> run_episodes(const Layout& layout, const std::vector<T
     SimulationConfig episode_config = simulation;
     episode_config.max_sim_time_s = config.max_sim_time_s;
     episode_config.seed = config.seed + e;
+    if (training) episode_config.unresolvable_deadlock_retry_s = config.training_deadlock_retry_s;
     Simulation sim(layout, tasks, episode_config, policy);
     const RunResult result = sim.run();
     EpisodeStats s;

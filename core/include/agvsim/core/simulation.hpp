@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace agvsim {
@@ -31,6 +32,11 @@ struct SimulationConfig {
   // Parked AGVs with no more work are switched off: the paper charges energy
   // until an AGV is back at its park spot, not while it waits for the others.
   bool charge_parked_after_last_task = false;
+  // A wait-for cycle no AGV can back out of ends the run (status
+  // unresolvable_deadlock) when unset. Set, its AGVs decide again after this
+  // long instead: a learner that caused the gridlock may choose otherwise,
+  // and its episode goes on producing experience (training uses 10 s).
+  std::optional<double> unresolvable_deadlock_retry_s;
 };
 
 class SimulationEngine;

@@ -24,6 +24,11 @@ struct TrainingConfig {
   // Episode e runs with SimulationConfig::seed = seed + e (for resolvers that
   // draw); the policy's own stream is seeded by the policy's config.
   std::uint64_t seed = 1;
+  // While training, a gridlock the resolver cannot break does not end the
+  // episode: its AGVs decide again after this long (SimulationConfig::
+  // unresolvable_deadlock_retry_s), so exploration keeps producing experience.
+  // Evaluation keeps the caller's setting (by default the run ends there).
+  double training_deadlock_retry_s = 10.0;
 };
 
 struct EpisodeStats {
