@@ -44,6 +44,9 @@ struct ExperimentArguments {
   std::size_t seeds = 3;
   // Small enough that the defaults finish in minutes on 2 cores (README).
   std::size_t episodes = 3;
+  // A tabular episode costs ~0.03 s against seconds for a MADDPG one, so
+  // Q-learning gets a budget of its own.
+  std::size_t qlearning_episodes = 300;
   std::string db;
   std::vector<std::string> policies;  // empty: all
 };
@@ -54,6 +57,10 @@ struct PolicyVariant {
   bool learner = false;
   LearnerOptions options;
 };
+
+std::size_t episodes_for(const ExperimentArguments& args, const PolicyVariant& v) {
+  return v.policy == "qlearning" ? args.qlearning_episodes : args.episodes;
+}
 
 std::vector<PolicyVariant> all_variants() {
   std::vector<PolicyVariant> v{{"qlearning", "qlearning", true, {}}, {"maddpg", "maddpg", true, {}}};
@@ -228,11 +235,12 @@ std::optional<Evaluation> run_variant(const ExperimentContext& c, const PolicyVa
   Evaluation evaluation;
   if (v.learner) {
     auto policy = make_learning_policy(v.policy, c.scenario.layout, seed, v.options);
-    const LearnerRun run{v.policy, v.options, seed, args.episodes, args.scenario.max_sim_time_s};
+    const std::size_t episodes = episodes_for(args, v);
+    const LearnerRun run{v.policy, v.options, seed, episodes, args.scenario.max_sim_time_s};
     const auto on_episode = [&](const EpisodeStats& s) {
       c.progress.step(
-          fmt::format("seed {}/{} {} episode {}/{}", seed, args.seeds, v.label, s.episode + 1, args.episodes),
-          s.episode + 1 == args.episodes);
+          fmt::format("seed {}/{} {} episode {}/{}", seed, args.seeds, v.label, s.episode + 1, episodes),
+          s.episode + 1 == episodes);
     };
     const TrainingOutcome outcome = train_learner(c.scenario, args.scenario.layout, args.scenario.tasks, *policy,
                                                   run, c.store, &c.interrupt, on_episode);
@@ -242,7 +250,7 @@ std::optional<Evaluation> run_variant(const ExperimentContext& c, const PolicyVa
     if (outcome.interrupted) return std::nullopt;
     policy->set_training(false);
     evaluation = evaluate_once(c.scenario, *policy, seed);
-    info.params.emplace_back("episodes", fmt::format("{}", args.episodes));
+    info.params.emplace_back("episodes", fmt::format("{}", episodes));
     info.params.emplace_back("epsilon", fmt::format("{}", v.options.epsilon));
     if (c.store != nullptr) info.params.emplace_back("training_run", fmt::format("{}", outcome.training_run));
   } else {
@@ -273,7 +281,7 @@ int run_experiment(const ExperimentArguments& args) {
   if (!args.db.empty()) store = std::make_unique<ResultStore>(args.db);
 
   std::size_t steps_per_seed = 0;
-  for (const auto& v : variants) steps_per_seed += v.learner ? args.episodes + 1 : 1;
+  for (const auto& v : variants) steps_per_seed += v.learner ? episodes_for(args, v) + 1 : 1;
   ProgressLine progress(steps_per_seed * args.seeds);
   std::vector<PolicyRows> rows;
   for (const auto& v : variants) rows.push_back({v.label, {}, {}, {}, {}, {}, {}, 0, 0});
@@ -306,7 +314,11 @@ void add_experiment_command(CLI::App& app, CommandActions& actions) {
       "experiment", "Train and evaluate every learner and run every classical policy over several seeds");
   add_scenario_options(*cmd, args->scenario);
   cmd->add_option("--seeds", args->seeds, "Seeds 1..N per policy")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--episodes", args->episodes, "Training episodes per learner and seed")
+  cmd->add_option("--episodes", args->episodes, "Training episodes per MADDPG learner and seed")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--qlearning-episodes", args->qlearning_episodes,
+                  "Training episodes for Q-learning per seed (its episodes are cheap)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--db", args->db, "SQLite file for runs and training episodes");

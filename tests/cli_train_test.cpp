@@ -193,7 +193,7 @@ TEST_F(AgvsimTrainCli, CtrlCStopsBetweenEpisodesAndKeepsRowsAndModel) {
 
 TEST_F(AgvsimTrainCli, CtrlCStopsAnExperimentAndPrintsWhatFinished) {
   const std::string db = path("r.db"), out = path("out.txt");
-  const Interrupted run = interrupt_once_training("experiment --seeds 2 --episodes 100000000 "
+  const Interrupted run = interrupt_once_training("experiment --seeds 2 --qlearning-episodes 100000000 "
                                                   "--policies qlearning,shortest --max-sim-time 2000 " +
                                                       kTinyArgs + " --db '" + db + "'",
                                                   db, out);
@@ -209,7 +209,7 @@ TEST_F(AgvsimTrainCli, CtrlCStopsAnExperimentAndPrintsWhatFinished) {
 }
 
 TEST_F(AgvsimTrainCli, ExperimentPrintsATableWithEveryChosenPolicyAndStoresEveryRun) {
-  const auto run = agvsim("experiment --seeds 2 --episodes 2 --policies qlearning,shortest --max-sim-time 2000 " +
+  const auto run = agvsim("experiment --seeds 2 --qlearning-episodes 2 --policies qlearning,shortest --max-sim-time 2000 " +
                           kTinyArgs + " --db '" + path("r.db") + "'");
   ASSERT_EQ(run.exit_code, 0) << run.err << run.out;
   EXPECT_NE(run.out.find("energy kJ"), std::string::npos) << run.out;
