@@ -7,7 +7,9 @@ add_library(agvsim::warnings ALIAS agvsim_warnings)
 target_compile_options(agvsim_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual
-  -Wimplicit-fallthrough)
+  -Wimplicit-fallthrough
+  # GCC 12 at -O3 reports "literal" + std::string as overlapping memcpy (GCC bug 105651).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 add_library(agvsim_options INTERFACE)
 add_library(agvsim::options ALIAS agvsim_options)
