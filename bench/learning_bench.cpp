@@ -13,6 +13,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -116,10 +117,14 @@ BENCHMARK(BM_ReplaySample)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-// The whole MADDPG update of a 30-AGV fleet: for every agent one critic
-// step and one actor step on a batch of 1024 from the joint experience
-// (observation of 37 numbers, as ObservationBuilder builds with 3 neighbours).
-void BM_MaddpgFullUpdate30Agents(benchmark::State& state) {
+namespace {
+
+// 30 AGVs, observations of 37 numbers (ObservationBuilder with 3 neighbours),
+// 4096 snapshots; each agent decides at every agent_stride-th snapshot, its
+// transitions running from one of its decisions to the next, as in
+// MaddpgPolicy (so most snapshots of a batch are o of one sample and o' of
+// another).
+void run_full_update(benchmark::State& state, std::size_t agent_stride) {
   constexpr std::size_t kAgents = 30;
   constexpr Eigen::Index kObs = 37, kAct = 5;
   const auto batch_size = static_cast<std::size_t>(state.range(0));
@@ -129,14 +134,19 @@ void BM_MaddpgFullUpdate30Agents(benchmark::State& state) {
   agvsim::learning::MaddpgLearner learner(kAgents, kObs, kAct, config, rng);
   agvsim::learning::JointExperience store({kAgents, kObs, kAct, 4096});
   std::normal_distribution<double> z;
-  std::uint64_t previous = 0;
-  for (int s = 0; s < 4096; ++s) {
+  std::vector<std::optional<std::uint64_t>> last_decision(kAgents);
+  for (std::size_t s = 0; s < 4096; ++s) {
     const Eigen::MatrixXd obs = Eigen::MatrixXd::NullaryExpr(kObs, kAgents, [&] { return z(rng); });
     Eigen::MatrixXd act = Eigen::MatrixXd::Zero(kAct, kAgents);
-    for (Eigen::Index j = 0; j < static_cast<Eigen::Index>(kAgents); ++j) act((s + j) % kAct, j) = 1.0;
+    for (Eigen::Index j = 0; j < static_cast<Eigen::Index>(kAgents); ++j) {
+      act((static_cast<Eigen::Index>(s) + j) % kAct, j) = 1.0;
+    }
     const auto id = store.add_snapshot(obs, act);
-    if (s > 0) store.add_transition(static_cast<std::size_t>(s) % kAgents, previous, id, z(rng), false);
-    previous = id;
+    for (std::size_t j = 0; j < kAgents; ++j) {
+      if ((s + j) % agent_stride != 0) continue;
+      if (last_decision[j]) store.add_transition(j, *last_decision[j], id, z(rng), false);
+      last_decision[j] = id;
+    }
   }
   agvsim::learning::JointBatch batch;
   for (auto _ : state) {
@@ -145,7 +155,22 @@ void BM_MaddpgFullUpdate30Agents(benchmark::State& state) {
       benchmark::DoNotOptimize(learner.update(i, batch, rng));
     }
   }
+  state.counters["distinct_snapshots"] = static_cast<double>(batch.snapshot_observations.cols());
 }
+
+}  // namespace
+
+// The whole MADDPG update of a 30-AGV fleet: for every agent one critic
+// step and one actor step on a batch from the joint experience. Here each
+// agent holds 136 transitions, so a batch repeats them (~137 distinct
+// snapshots per batch of 1024).
+void BM_MaddpgFullUpdate30Agents(benchmark::State& state) { run_full_update(state, 30); }
 BENCHMARK(BM_MaddpgFullUpdate30Agents)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);
+
+// The same with 2048 transitions per agent, as when every agent holds at
+// least a batch (MaddpgPolicyConfig::min_transitions): about 1200 distinct
+// snapshots per batch of 1024 (of 2048 columns, o and o', without sharing).
+void BM_MaddpgFullUpdate30AgentsLargeStore(benchmark::State& state) { run_full_update(state, 2); }
+BENCHMARK(BM_MaddpgFullUpdate30AgentsLargeStore)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -2,6 +2,13 @@
 //
 // E. Jang, S. Gu, B. Poole, "Categorical Reparameterization with
 // Gumbel-Softmax", ICLR 2017; R. Lowe et al., NeurIPS 2017.
+// GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics
+// (the _mm512_undefined_* idiom) when Eigen vectorises exp and log with
+// -march=native (AGVSIM_NATIVE); nothing in this file is uninitialised.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 #include "agvsim/policies/learning/gumbel_softmax.hpp"
 
 #include <cassert>

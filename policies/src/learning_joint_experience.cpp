@@ -1,6 +1,11 @@
+// Joint experience replay for MADDPG with asynchronous decisions.
+//
+// R. Lowe et al., "Multi-Agent Actor-Critic for Mixed Cooperative-Competitive
+// Environments", NeurIPS 2017 (uniform replay, sampled with replacement).
 #include "agvsim/policies/learning/joint_experience.hpp"
 
 #include <cassert>
+#include <numeric>
 
 namespace agvsim::learning {
 
@@ -10,7 +15,9 @@ JointExperience::JointExperience(const JointExperienceConfig& config)
                     static_cast<Eigen::Index>(config.snapshot_capacity)),
       actions_(static_cast<Eigen::Index>(config.agents) * config.action_dim,
                static_cast<Eigen::Index>(config.snapshot_capacity)),
-      transitions_(config.agents) {
+      transitions_(config.agents),
+      slot_use_(config.snapshot_capacity, 0),
+      slot_column_(config.snapshot_capacity, 0) {
   assert(config.snapshot_capacity > 0 && config.agents > 0);
 }
 
@@ -56,22 +63,88 @@ void JointExperience::sample(std::size_t agent, std::size_t batch, std::mt19937_
   assert(!list.empty());
   std::uniform_int_distribution<std::size_t> pick(0, list.size() - 1);
   const auto b = static_cast<Eigen::Index>(batch);
+  constexpr std::uint8_t kSeenAsFrom = 1, kSeenAsTo = 2;
+  picked_.resize(batch);
+  std::vector<Eigen::Index> slots;  // distinct, in first-use order
+  for (Eigen::Index& t : picked_) {
+    t = static_cast<Eigen::Index>(pick(rng));
+    const Transition& tr = list[static_cast<std::size_t>(t)];
+    for (const auto& [id, use] : {std::pair{tr.from, kSeenAsFrom}, std::pair{tr.to, kSeenAsTo}}) {
+      const auto s = static_cast<std::size_t>(slot(id));
+      if (slot_use_[s] == 0) slots.push_back(static_cast<Eigen::Index>(s));
+      slot_use_[s] = static_cast<std::uint8_t>(slot_use_[s] | use);
+    }
+  }
+  // Columns [o only | o and o' | o' only].
+  std::vector<Eigen::Index> order;
+  order.reserve(slots.size());
+  for (const std::uint8_t group : {kSeenAsFrom, std::uint8_t{kSeenAsFrom | kSeenAsTo}, kSeenAsTo}) {
+    if (group == kSeenAsTo) out.from_columns = static_cast<Eigen::Index>(order.size());
+    if (group == (kSeenAsFrom | kSeenAsTo)) out.first_to_column = static_cast<Eigen::Index>(order.size());
+    for (const Eigen::Index s : slots) {
+      if (slot_use_[static_cast<std::size_t>(s)] == group) order.push_back(s);
+    }
+  }
+  for (std::size_t c = 0; c < order.size(); ++c) {
+    slot_column_[static_cast<std::size_t>(order[c])] = static_cast<Eigen::Index>(c);
+  }
+  const auto columns = static_cast<Eigen::Index>(order.size());
   // resize() keeps the allocation when the size does not change.
-  out.observations.resize(observations_.rows(), b);
-  out.actions.resize(actions_.rows(), b);
+  out.snapshot_observations.resize(observations_.rows(), columns);
+  out.snapshot_actions.resize(actions_.rows(), columns);
+  for (Eigen::Index c = 0; c < columns; ++c) {
+    out.snapshot_observations.col(c) = observations_.col(order[static_cast<std::size_t>(c)]);
+    out.snapshot_actions.col(c) = actions_.col(order[static_cast<std::size_t>(c)]);
+  }
+  out.from.resize(batch);
+  out.to.resize(batch);
   out.rewards.resize(b);
-  out.next_observations.resize(observations_.rows(), b);
-  out.next_actions.resize(actions_.rows(), b);
   out.dones.resize(b);
   for (Eigen::Index c = 0; c < b; ++c) {
-    const Transition& t = list[pick(rng)];
-    out.observations.col(c) = observations_.col(slot(t.from));
-    out.actions.col(c) = actions_.col(slot(t.from));
-    out.next_observations.col(c) = observations_.col(slot(t.to));
-    out.next_actions.col(c) = actions_.col(slot(t.to));
+    const auto k = static_cast<std::size_t>(c);
+    const Transition& t = list[static_cast<std::size_t>(picked_[k])];
+    out.from[k] = slot_column_[static_cast<std::size_t>(slot(t.from))];
+    out.to[k] = slot_column_[static_cast<std::size_t>(slot(t.to))] - out.first_to_column;
     out.rewards[c] = static_cast<float>(t.reward);
     out.dones[c] = t.done ? 1.0f : 0.0f;
   }
+  for (const Eigen::Index s : slots) slot_use_[static_cast<std::size_t>(s)] = 0;
+}
+
+Eigen::MatrixXf JointBatch::observations() const {
+  return snapshot_observations(Eigen::all, from);
+}
+
+Eigen::MatrixXf JointBatch::actions() const { return snapshot_actions(Eigen::all, from); }
+
+Eigen::MatrixXf JointBatch::next_observations() const {
+  return snapshot_observations.rightCols(to_columns())(Eigen::all, to);
+}
+
+Eigen::MatrixXf JointBatch::next_actions() const {
+  return snapshot_actions.rightCols(to_columns())(Eigen::all, to);
+}
+
+JointBatch dense_joint_batch(const Eigen::MatrixXf& observations, const Eigen::MatrixXf& actions,
+                             const Eigen::RowVectorXf& rewards,
+                             const Eigen::MatrixXf& next_observations,
+                             const Eigen::MatrixXf& next_actions, const Eigen::RowVectorXf& dones) {
+  const Eigen::Index b = rewards.cols();
+  assert(observations.cols() == b && actions.cols() == b && next_observations.cols() == b &&
+         next_actions.cols() == b && dones.cols() == b);
+  JointBatch out;
+  out.snapshot_observations.resize(observations.rows(), 2 * b);
+  out.snapshot_observations << observations, next_observations;
+  out.snapshot_actions.resize(actions.rows(), 2 * b);
+  out.snapshot_actions << actions, next_actions;
+  out.from_columns = b;
+  out.first_to_column = b;
+  out.from.resize(static_cast<std::size_t>(b));
+  std::iota(out.from.begin(), out.from.end(), Eigen::Index{0});
+  out.to = out.from;
+  out.rewards = rewards;
+  out.dones = dones;
+  return out;
 }
 
 }  // namespace agvsim::learning

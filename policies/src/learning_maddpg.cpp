@@ -45,8 +45,8 @@ Eigen::MatrixXf MaddpgLearner::with_identity(std::size_t agent, const Eigen::Mat
 }
 
 Eigen::MatrixXf MaddpgLearner::critic_first_preactivation(const Mlp& critic, std::size_t agent,
-                                                          const Eigen::MatrixXf& x,
-                                                          const Eigen::MatrixXf& a) const {
+                                                          const Eigen::Ref<const Eigen::MatrixXf>& x,
+                                                          const Eigen::Ref<const Eigen::MatrixXf>& a) const {
   assert(x.rows() == static_cast<Eigen::Index>(agents_) * observation_dim_ && a.cols() == x.cols());
   const Eigen::MatrixXf& w = critic.parameters()[0];
   Eigen::MatrixXf z;
@@ -60,7 +60,8 @@ Eigen::MatrixXf MaddpgLearner::critic_first_preactivation(const Mlp& critic, std
 }
 
 void MaddpgLearner::critic_first_layer_gradients(std::size_t agent, const Eigen::MatrixXf& delta,
-                                                 const Eigen::MatrixXf& x, const Eigen::MatrixXf& a,
+                                                 const Eigen::Ref<const Eigen::MatrixXf>& x,
+                                                 const Eigen::Ref<const Eigen::MatrixXf>& a,
                                                  ParameterList& gradients) const {
   const Eigen::Index joint_rows = x.rows() + a.rows();
   const Eigen::Index identity = config_.share_parameters ? static_cast<Eigen::Index>(agents_) : 0;
@@ -89,21 +90,24 @@ Eigen::RowVectorXf MaddpgLearner::critic_value(std::size_t agent, const Eigen::M
 Eigen::RowVectorXf MaddpgLearner::td_targets(std::size_t agent, const JointBatch& batch,
                                              std::mt19937_64& rng) const {
   const Eigen::Index d = observation_dim_, k = action_dim_;
-  const Eigen::Index own_actions = static_cast<Eigen::Index>(agents_) * d + static_cast<Eigen::Index>(agent) * k;
+  const auto n = static_cast<Eigen::Index>(agents_);
   const auto i = static_cast<Eigen::Index>(agent);
   const Networks& net = nets(agent);
+  const Eigen::Index to_columns = batch.to_columns();
+  const auto next_x = batch.snapshot_observations.rightCols(to_columns);
+  const auto next_a = batch.snapshot_actions.rightCols(to_columns);
   // The others are mid-move at o' (they decide on their own clocks), so their
   // part of a' is what they are doing then: the stored latest actions. Only
   // agent i decides at o', with its target actor (one forward, not N); its
   // stored action is swapped for the sample in the pre-activation, W0 being
   // linear in the input.
   const Eigen::MatrixXf logits =
-      net.target_actor.predict(with_identity(agent, batch.next_observations.middleRows(i * d, d)));
+      net.target_actor.predict(with_identity(agent, next_x.middleRows(i * d, d)(Eigen::all, batch.to)));
   const Eigen::MatrixXf sample = gumbel_softmax(logits, config_.gumbel_temperature, rng);
   Eigen::MatrixXf z0 =
-      critic_first_preactivation(net.target_critic, agent, batch.next_observations, batch.next_actions);
-  z0.noalias() += net.target_critic.parameters()[0].middleCols(own_actions, k) *
-                  (sample - batch.next_actions.middleRows(i * k, k));
+      critic_first_preactivation(net.target_critic, agent, next_x, next_a)(Eigen::all, batch.to);
+  z0.noalias() += net.target_critic.parameters()[0].middleCols(n * d + i * k, k) *
+                  (sample - next_a.middleRows(i * k, k)(Eigen::all, batch.to));
   const Eigen::RowVectorXf next_q = net.target_critic.predict_from_first_preactivation(std::move(z0));
   const auto discount = static_cast<float>(config_.discount);
   return batch.rewards.array() + discount * (1.0f - batch.dones.array()) * next_q.array();
@@ -111,29 +115,37 @@ Eigen::RowVectorXf MaddpgLearner::td_targets(std::size_t agent, const JointBatch
 
 MaddpgUpdateStats MaddpgLearner::update(std::size_t agent, const JointBatch& batch,
                                         std::mt19937_64& rng) {
-  const Eigen::Index d = observation_dim_, k = action_dim_, b = batch.rewards.cols();
+  const Eigen::Index d = observation_dim_, k = action_dim_, b = batch.size();
   const auto n = static_cast<Eigen::Index>(agents_);
   const auto i = static_cast<Eigen::Index>(agent);
   const float inv_b = 1.0f / static_cast<float>(b);
   Networks& net = nets(agent);
   MaddpgUpdateStats stats;
 
-  // Critic: minimise the mean squared TD error (Eq. 2).
+  // Critic: minimise the mean squared TD error (Eq. 2). The first layer
+  // runs over the batch's distinct o columns, the samples then pick theirs.
   const Eigen::RowVectorXf y = td_targets(agent, batch, rng);
-  Eigen::MatrixXf z0 = critic_first_preactivation(net.critic, agent, batch.observations, batch.actions);
+  const auto x = batch.snapshot_observations.leftCols(batch.from_columns);
+  const auto a = batch.snapshot_actions.leftCols(batch.from_columns);
+  Eigen::MatrixXf z0 = critic_first_preactivation(net.critic, agent, x, a)(Eigen::all, batch.from);
   const Eigen::RowVectorXf error = net.critic.forward_from_first_preactivation(z0) - y;
   stats.critic_loss = static_cast<double>(error.squaredNorm() * inv_b);
   ParameterList critic_grads(net.critic.parameters().size());
   const Eigen::MatrixXf critic_delta = net.critic.first_layer_delta(2.0f * inv_b * error, &critic_grads);
-  critic_first_layer_gradients(agent, critic_delta, batch.observations, batch.actions, critic_grads);
+  // A column used by several samples gets the sum of their deltas.
+  Eigen::MatrixXf column_delta = Eigen::MatrixXf::Zero(critic_delta.rows(), batch.from_columns);
+  for (Eigen::Index c = 0; c < b; ++c) {
+    column_delta.col(batch.from[static_cast<std::size_t>(c)]) += critic_delta.col(c);
+  }
+  critic_first_layer_gradients(agent, column_delta, x, a, critic_grads);
 
   // Actor: climb Q_i with agent i's action replaced by its relaxed sample (Eq. 3).
   const Eigen::MatrixXf logits =
-      net.actor.forward(with_identity(agent, batch.observations.middleRows(i * d, d)));
+      net.actor.forward(with_identity(agent, x.middleRows(i * d, d)(Eigen::all, batch.from)));
   const Eigen::MatrixXf noise = sample_gumbel<float>(k, b, rng);
   const Eigen::MatrixXf sample = gumbel_softmax_with_noise(logits, noise, config_.gumbel_temperature);
   const auto own_weights = net.critic.parameters()[0].middleCols(n * d + i * k, k);
-  z0.noalias() += own_weights * (sample - batch.actions.middleRows(i * k, k));
+  z0.noalias() += own_weights * (sample - a.middleRows(i * k, k)(Eigen::all, batch.from));
   const Eigen::RowVectorXf q_actor = net.critic.forward_from_first_preactivation(std::move(z0));
   const float penalty_scale =
       static_cast<float>(config_.actor_logit_penalty) / static_cast<float>(logits.size());

@@ -28,18 +28,39 @@ struct JointExperienceConfig {
   std::size_t snapshot_capacity = 20'000;
 };
 
-// A sampled batch for one agent's critic, one column per transition; the
-// joint blocks stack agent 0's rows first. Float, as the networks are: a
-// sample gathers 2 x N x (observation + action) numbers per column, and the
-// critic's products read them again.
+// A sampled batch for one agent's critic. Samples drawn with replacement
+// from a store that holds about as many transitions of the agent as a batch
+// repeat snapshots, so the batch keeps each distinct snapshot once and says
+// per sample which column to read: the critic's first layer, most of the
+// work, then runs over distinct columns only (exactly: it is linear). The
+// columns are ordered [o only | o and o' | o' only], so the snapshots seen as
+// o and those seen as o' are each one contiguous block. Joint blocks stack
+// agent 0's rows first; float, as the networks are.
 struct JointBatch {
-  Eigen::MatrixXf observations;       // (N * observation_dim) x batch
-  Eigen::MatrixXf actions;            // (N * action_dim) x batch
-  Eigen::RowVectorXf rewards;         // 1 x batch
-  Eigen::MatrixXf next_observations;  // (N * observation_dim) x batch
-  Eigen::MatrixXf next_actions;       // (N * action_dim) x batch: the latest actions at o'
-  Eigen::RowVectorXf dones;           // 1 x batch: 1 where the episode ended
+  Eigen::MatrixXf snapshot_observations;  // (N * observation_dim) x distinct snapshots
+  Eigen::MatrixXf snapshot_actions;       // (N * action_dim) x distinct snapshots
+  Eigen::Index from_columns = 0;          // columns [0, from_columns) are seen as o
+  Eigen::Index first_to_column = 0;       // columns [first_to_column, end) are seen as o'
+  std::vector<Eigen::Index> from;         // per sample: its o, a among the o columns
+  std::vector<Eigen::Index> to;           // per sample: its o', a' among the o' columns
+  Eigen::RowVectorXf rewards;             // 1 x batch
+  Eigen::RowVectorXf dones;               // 1 x batch: 1 where the episode ended
+
+  Eigen::Index size() const { return rewards.cols(); }
+  Eigen::Index to_columns() const { return snapshot_observations.cols() - first_to_column; }
+  // One column per sample (tests and inspection; the learner reads the blocks).
+  Eigen::MatrixXf observations() const;       // (N * observation_dim) x batch
+  Eigen::MatrixXf actions() const;            // (N * action_dim) x batch
+  Eigen::MatrixXf next_observations() const;  // (N * observation_dim) x batch
+  Eigen::MatrixXf next_actions() const;       // (N * action_dim) x batch: the latest actions at o'
 };
+
+// A batch whose samples each have snapshots of their own, from one column
+// per sample of o, a, r, o', a', done.
+JointBatch dense_joint_batch(const Eigen::MatrixXf& observations, const Eigen::MatrixXf& actions,
+                             const Eigen::RowVectorXf& rewards,
+                             const Eigen::MatrixXf& next_observations,
+                             const Eigen::MatrixXf& next_actions, const Eigen::RowVectorXf& dones);
 
 class JointExperience {
  public:
@@ -53,8 +74,8 @@ class JointExperience {
   std::size_t transition_count(std::size_t agent);
   // batch transitions of the agent, uniformly with replacement; needs transition_count > 0.
   JointBatch sample(std::size_t agent, std::size_t batch, std::mt19937_64& rng);
-  // The same draw into `out`, reusing its storage: a 30-agent batch of 1024
-  // is about 10 MB, and fresh pages for it cost as much as filling them.
+  // The same draw into `out`, reusing its storage (fresh pages for a
+  // 30-agent batch cost about as much as filling them).
   void sample(std::size_t agent, std::size_t batch, std::mt19937_64& rng, JointBatch& out);
 
   const JointExperienceConfig& config() const { return config_; }
@@ -76,6 +97,11 @@ class JointExperience {
   Eigen::MatrixXf actions_;       // (N * action_dim) x capacity
   SnapshotId next_id_ = 0;
   std::vector<std::deque<Transition>> transitions_;
+  // sample()'s scratch, per slot: how the batch uses it, then its column;
+  // all zero between calls.
+  std::vector<std::uint8_t> slot_use_;
+  std::vector<Eigen::Index> slot_column_;
+  std::vector<Eigen::Index> picked_;  // sample()'s transition draws
 };
 
 }  // namespace agvsim::learning

@@ -87,12 +87,13 @@ class MaddpgLearner {
   // The critic's first-layer pre-activation W0 [x; a; e_i] + b0, from the
   // column blocks of W0 one by one, never building the joint input.
   Eigen::MatrixXf critic_first_preactivation(const Mlp& critic, std::size_t agent,
-                                             const Eigen::MatrixXf& joint_observations,
-                                             const Eigen::MatrixXf& joint_actions) const;
+                                             const Eigen::Ref<const Eigen::MatrixXf>& joint_observations,
+                                             const Eigen::Ref<const Eigen::MatrixXf>& joint_actions) const;
   // dLoss/dW0 and dLoss/db0 of a critic from dLoss/dz0, block by block likewise.
   void critic_first_layer_gradients(std::size_t agent, const Eigen::MatrixXf& delta,
-                                    const Eigen::MatrixXf& joint_observations,
-                                    const Eigen::MatrixXf& joint_actions, ParameterList& gradients) const;
+                                    const Eigen::Ref<const Eigen::MatrixXf>& joint_observations,
+                                    const Eigen::Ref<const Eigen::MatrixXf>& joint_actions,
+                                    ParameterList& gradients) const;
 
   std::size_t agents_;
   Eigen::Index observation_dim_;
