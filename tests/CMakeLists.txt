@@ -7,7 +7,7 @@ foreach(source IN LISTS test_sources)
   add_executable(${name} "${source}")
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE agvsim::reports agvsim::policies agvsim::io agvsim::core
-                        agvsim::graph GTest::gtest_main agvsim::warnings)
+                        agvsim::graph GTest::gtest_main agvsim::warnings agvsim::options)
   target_compile_definitions(${name} PRIVATE
     AGVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     AGVSIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
