@@ -43,10 +43,10 @@ struct ExperimentArguments {
   ScenarioArguments scenario = experiment_scenario();
   std::size_t seeds = 3;
   // Small enough that the defaults finish in minutes on 2 cores (README).
-  std::size_t episodes = 3;
+  std::size_t episodes = 4;
   // A tabular episode costs ~0.03 s against seconds for a MADDPG one, so
   // Q-learning gets a budget of its own.
-  std::size_t qlearning_episodes = 300;
+  std::size_t qlearning_episodes = 500;
   std::string db;
   std::vector<std::string> policies;  // empty: all
 };

@@ -36,7 +36,9 @@ struct MaddpgPolicyConfig {
     return r;
   }();
   double epsilon = 0.0;  // 0: plain MADDPG; the paper tries 0.01, 0.05, 0.1
-  std::size_t snapshot_capacity = 20'000;
+  // Every AGV's transitions share the snapshots: 65,536 leave ~2,000 per AGV
+  // for 30 AGVs (above min_transitions), ~330 MB of floats.
+  std::size_t snapshot_capacity = 65'536;
   // Update rounds every `update_every` joint steps, a joint step being one
   // transition per AGV (the reference trains every 100 environment steps).
   std::size_t update_every = 100;
