@@ -1,4 +1,6 @@
 // The agvsim program as a user runs it: exit codes, messages, files written.
+#include "support/cli_runner.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,58 +15,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kCli = AGVSIM_CLI_PATH;
 const std::string kSource = AGVSIM_SOURCE_DIR;
 const std::string kPaper = kSource + "/data/paper";
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using agvsim::testing::quoted;
+using agvsim::testing::read_text;
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  std::string text(in ? static_cast<std::size_t>(in.tellg()) : 0, '\0');
-  in.seekg(0);
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  return text;
-}
-
-std::string quoted(const std::string& text) { return "'" + text + "'"; }
-
-// A scratch folder per test, removed afterwards.
-class AgvsimCli : public ::testing::Test {
- protected:
-  AgvsimCli() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    scratch_ = fs::temp_directory_path() /
-               ("agvsim-cli-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(scratch_);
-    fs::create_directories(scratch_);
-  }
-  ~AgvsimCli() override {
-    std::error_code ignored;
-    fs::remove_all(scratch_, ignored);
-  }
-
-  CliRun agvsim(const std::string& arguments) const {
-    const auto out = scratch_ / "stdout.txt", err = scratch_ / "stderr.txt";
-    const std::string command = quoted(kCli) + " " + arguments + " >" + quoted(out.string()) +
-                                " 2>" + quoted(err.string());
-    const int status = std::system(command.c_str());
-    CliRun run;
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    run.out = read_text(out);
-    run.err = read_text(err);
-    return run;
-  }
-
-  const fs::path& scratch() const { return scratch_; }
-
- private:
-  fs::path scratch_;
-};
+class AgvsimCli : public agvsim::testing::CliTest {};
 
 TEST_F(AgvsimCli, HelpExitsZeroAndListsTheLayoutCommand) {
   const auto run = agvsim("--help");

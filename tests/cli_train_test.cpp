@@ -1,5 +1,7 @@
 // `agvsim train`, `agvsim experiment` and `agvsim simulate --model` as a user
 // runs them, on a two-AGV layout of the tests' own (tests/data/train/tiny).
+#include "support/cli_runner.hpp"
+
 #include "agvsim/io/result_store.hpp"
 
 #include <gtest/gtest.h>
@@ -27,50 +29,10 @@ const std::string kCli = AGVSIM_CLI_PATH;
 const std::string kTiny = std::string(AGVSIM_TEST_DATA_DIR) + "/train/tiny";
 const std::string kTinyArgs = "--layout '" + kTiny + "' --tasks '" + kTiny + "/tasks.csv'";
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using agvsim::testing::CliRun;
+using agvsim::testing::read_text;
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  std::string text(in ? static_cast<std::size_t>(in.tellg()) : 0, '\0');
-  in.seekg(0);
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  return text;
-}
-
-class AgvsimTrainCli : public ::testing::Test {
- protected:
-  AgvsimTrainCli() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    scratch_ = fs::temp_directory_path() /
-               ("agvsim-train-cli-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(scratch_);
-    fs::create_directories(scratch_);
-  }
-  ~AgvsimTrainCli() override {
-    std::error_code ignored;
-    fs::remove_all(scratch_, ignored);
-  }
-
-  CliRun agvsim(const std::string& arguments) const {
-    const auto out = scratch_ / "stdout.txt", err = scratch_ / "stderr.txt";
-    const std::string command =
-        "'" + kCli + "' " + arguments + " >'" + out.string() + "' 2>'" + err.string() + "'";
-    const int status = std::system(command.c_str());
-    CliRun run;
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    run.out = read_text(out);
-    run.err = read_text(err);
-    return run;
-  }
-  std::string path(const std::string& name) const { return (scratch_ / name).string(); }
-
- private:
-  fs::path scratch_;
-};
+class AgvsimTrainCli : public agvsim::testing::CliTest {};
 
 TEST_F(AgvsimTrainCli, TrainWritesOneRowPerEpisodeAndAModelThatSimulateLoads) {
   const auto trained = agvsim("train --policy qlearning --episodes 3 " + kTinyArgs + " --db '" + path("r.db") +
