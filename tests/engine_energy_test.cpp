@@ -64,3 +64,33 @@ TEST(EngineEnergy, PhysicalPresetFollowsRollingScrubAndAuxiliaryDraw) {
 
 }  // namespace
 }  // namespace agvsim
+
+namespace agvsim {
+namespace {
+
+TEST(EngineScenario, RefusesATaskThatNoRouteCanServe) {
+  testing::ScenarioBuilder s;
+  s.park("P", 0, -1.5).node("a", 0, 0).node("b", 3, 0).node("island", 9, 9);
+  s.edge("P", "a").edge("a", "b");
+  s.task("a", "island");
+  ShortestPolicy policy(s.layout);
+  try {
+    Simulation sim(s.layout, s.tasks, SimulationConfig{}, policy);
+    FAIL() << "a task to an unreachable node must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("task '1'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("island"), std::string::npos) << e.what();
+  }
+}
+
+TEST(EngineScenario, RefusesAParkSpotAnAgvCannotReturnTo) {
+  testing::ScenarioBuilder s;
+  s.park("P", 0, -1.5).node("a", 0, 0).node("b", 3, 0);
+  s.edge("P", "a", 1, AisleDirection::forward).edge("a", "b");
+  s.task("a", "b");
+  ShortestPolicy policy(s.layout);
+  EXPECT_THROW(Simulation(s.layout, s.tasks, SimulationConfig{}, policy), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace agvsim

@@ -3,6 +3,10 @@
 #include "agvsim/graph/shortest_path.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -80,10 +84,19 @@ double energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks
           if (!inserted) it->second = std::min(it->second, c);
         }
       }
+      if (std::all_of(next.begin(), next.end(), [](const auto& kv) { return !std::isfinite(kv.second); })) {
+        throw std::invalid_argument(fmt::format(
+            "task '{}' cannot be carried out by AGV {}: no route from its park spot {} through {} to {}",
+            task.id, agv + 1, layout.node(homes[agv]).id, task.load_name, task.unload_name));
+      }
       at = std::move(next);
     }
     double best = std::numeric_limits<double>::infinity();
     for (const auto& [from, so_far] : at) best = std::min(best, so_far + legs.cost(from, homes[agv], 0.0));
+    if (!std::isfinite(best)) {
+      throw std::invalid_argument(fmt::format("AGV {} cannot return to its park spot {} after its last task",
+                                              agv + 1, layout.node(homes[agv]).id));
+    }
     total_j += best;
   }
   return total_j;

@@ -47,6 +47,8 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
     result_.tasks[t].task = t;
     result_.tasks[t].release_s = task.release_s;
   }
+  // Also refuses, before anything runs, a task no AGV route can serve.
+  result_.energy_lower_bound_j = energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_);
 }
 
 AgvSnapshot SimulationEngine::agv(std::size_t index) const {
@@ -86,8 +88,6 @@ void SimulationEngine::add_energy(std::size_t agv, double energy_j) {
 
 RunResult SimulationEngine::run() {
   const auto wall_start = std::chrono::steady_clock::now();
-  result_.energy_lower_bound_j =
-      energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_);
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
     AgvRuntime& a = agvs_[i];
     a.node = homes_[i];

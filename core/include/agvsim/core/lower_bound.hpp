@@ -20,6 +20,8 @@
 namespace agvsim {
 
 // homes[i] is AGV i's park spot; tasks without a fixed AGV go to AGV index % fleet.
+// Throws std::invalid_argument naming the task (or AGV) when no route exists:
+// such a scenario can never complete.
 double energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
                             const std::vector<NodeIndex>& homes, const MotionConfig& motion,
                             const EnergyModel& energy);

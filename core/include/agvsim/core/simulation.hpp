@@ -45,7 +45,8 @@ class Simulation {
  public:
   // The layout must outlive the simulation; the policy too. Throws
   // std::invalid_argument when the scenario cannot start (too few park spots,
-  // a task fixed to an AGV beyond the fleet, a task without endpoints).
+  // a task fixed to an AGV beyond the fleet, a task without endpoints, a task
+  // or a way home no route serves).
   Simulation(const Layout& layout, std::vector<Task> tasks, SimulationConfig config,
              RoutingPolicy& policy, std::unique_ptr<DeadlockResolver> resolver = nullptr);
   ~Simulation();
