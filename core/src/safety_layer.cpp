@@ -5,7 +5,7 @@
 
 namespace agvsim {
 
-SafetyLayer::SafetyLayer(const Layout& layout, std::size_t /*agv_count*/)
+SafetyLayer::SafetyLayer(const Layout& layout)
     : layout_(&layout),
       node_holder_(layout.node_count(), kFree),
       aisle_traffic_(layout.aisle_count()),

@@ -24,7 +24,7 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
       policy_(&policy),
       resolver_(resolver ? std::move(resolver) : make_default_resolver()),
       energy_(config.energy),
-      safety_(layout, 0) {
+      safety_(layout) {
   const std::size_t fleet = config_.agv_count ? config_.agv_count : fleet_size_for(tasks_);
   homes_ = default_home_nodes(layout, fleet);
   agvs_.resize(fleet);

@@ -26,7 +26,7 @@ struct Refusal {
 
 class SafetyLayer {
  public:
-  SafetyLayer(const Layout& layout, std::size_t agv_count);
+  explicit SafetyLayer(const Layout& layout);
 
   // Puts an AGV on a node at the start; false when the node is taken.
   bool place(std::size_t agv, NodeIndex node);
