@@ -85,18 +85,11 @@ Decision MaddpgPolicy::decide(const DecisionContext& ctx) {
 void MaddpgPolicy::observe(const Transition& t) {
   AgentState& me = agents_.at(t.agv);
   me.last_speed_mps = t.speed_mps;
-  RewardContext rc;
-  rc.from_position = layout_->node(t.from).position;
-  rc.to_position = layout_->node(t.to).position;
   const NodeIndex goal = t.goal != kNoNode ? t.goal : t.to;
-  rc.goal_position = layout_->node(goal).position;
-  const auto& to_goal = observations_.distances_to(goal);
-  rc.route_from_m = to_goal[t.from];
-  rc.route_to_m = to_goal[t.to];
-  rc.route_speed_mps = world_->motion().max_speed_mps;
-  rc.payload_kg = t.phase == TaskPhase::loaded ? energy_.config().default_payload_kg : 0.0;
-  rc.accelerate = world_->motion().acceleration_mps2 > 0.0;
-  rc.energy = &energy_;
+  const double payload_kg =
+      t.phase == TaskPhase::loaded ? energy_.config().default_payload_kg : 0.0;
+  const RewardContext rc = make_reward_context(*layout_, t, goal, observations_.distances_to(goal),
+                                               world_->motion(), energy_, payload_kg);
   const double r = compute_reward(config_.reward, t, rc).total;
   episode_reward_ += r;
   me.reward = me.reward.value_or(0.0) + r;

@@ -114,16 +114,8 @@ void QLearningPolicy::observe(const Transition& t) {
   AgentStep& step = steps_[t.agv];
   if (!step.open || t.goal == kNoNode) return;
   const std::vector<double>& route_m = route_distances_m(t.goal);
-  RewardContext context;
-  context.from_position = layout_->node(t.from).position;
-  context.to_position = layout_->node(t.to).position;
-  context.goal_position = layout_->node(t.goal).position;
-  context.route_from_m = route_m[t.from];
-  context.route_to_m = route_m[t.to];
-  context.route_speed_mps = motion_.max_speed_mps;
-  context.payload_kg = step.payload_kg;
-  context.accelerate = motion_.acceleration_mps2 > 0.0;
-  context.energy = &energy_;
+  const RewardContext context =
+      make_reward_context(*layout_, t, t.goal, route_m, motion_, energy_, step.payload_kg);
   const RewardTerms terms = compute_reward(config_.reward, t, context);
   last_rewards_[t.agv] = terms;
   episode_reward_ += terms.total;

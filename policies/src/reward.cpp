@@ -38,4 +38,21 @@ RewardTerms compute_reward(const RewardConfig& config, const Transition& transit
   return r;
 }
 
+RewardContext make_reward_context(const Layout& layout, const Transition& t, NodeIndex goal,
+                                  const std::vector<double>& route_to_goal_m,
+                                  const MotionConfig& motion, const EnergyModel& energy,
+                                  double payload_kg) {
+  RewardContext context;
+  context.from_position = layout.node(t.from).position;
+  context.to_position = layout.node(t.to).position;
+  context.goal_position = layout.node(goal).position;
+  context.route_from_m = route_to_goal_m[t.from];
+  context.route_to_m = route_to_goal_m[t.to];
+  context.route_speed_mps = motion.max_speed_mps;
+  context.payload_kg = payload_kg;
+  context.accelerate = motion.acceleration_mps2 > 0.0;
+  context.energy = &energy;
+  return context;
+}
+
 }  // namespace agvsim

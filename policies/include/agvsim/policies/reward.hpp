@@ -14,6 +14,8 @@
 #include "agvsim/core/policy.hpp"
 #include "agvsim/graph/layout.hpp"
 
+#include <vector>
+
 namespace agvsim {
 
 struct RewardConfig {
@@ -48,6 +50,15 @@ struct RewardContext {
   bool accelerate = false;  // drive rest to rest (MotionConfig::acceleration_mps2 > 0)
   const EnergyModel* energy = nullptr;  // non-owning; required
 };
+
+// The context of one transition towards `goal`, from the layout, the route
+// distances to that goal (metres per node, as RoutePlanner::distances_to
+// gives them), the motion limits and the energy model (which must outlive
+// the returned context).
+RewardContext make_reward_context(const Layout& layout, const Transition& transition,
+                                  NodeIndex goal, const std::vector<double>& route_to_goal_m,
+                                  const MotionConfig& motion, const EnergyModel& energy,
+                                  double payload_kg);
 
 // Raw quantities (with units) and their weighted contributions to the total.
 struct RewardTerms {
