@@ -12,6 +12,7 @@ std::string_view to_string(RunStatus status) {
     case RunStatus::stalled: return "stalled";
     case RunStatus::sim_time_limit: return "sim_time_limit";
     case RunStatus::wall_time_limit: return "wall_time_limit";
+    case RunStatus::shift_end: return "shift_end";
   }
   return "?";
 }
@@ -35,6 +36,22 @@ std::string_view to_string(TaskPhase phase) {
   return "?";
 }
 
+std::string_view to_string(AgvState state) {
+  switch (state) {
+    case AgvState::moving: return "moving";
+    case AgvState::loaded: return "loaded";
+    case AgvState::servicing: return "servicing";
+    case AgvState::blocked: return "blocked";
+    case AgvState::halted: return "halted";
+    case AgvState::idle: return "idle";
+    case AgvState::parked: return "parked";
+    case AgvState::charging: return "charging";
+    case AgvState::broken: return "broken";
+    case AgvState::flat: return "flat";
+  }
+  return "?";
+}
+
 std::string_view to_string(TraceKind kind) {
   switch (kind) {
     case TraceKind::place: return "place";
@@ -50,6 +67,13 @@ std::string_view to_string(TraceKind kind) {
     case TraceKind::unload_end: return "unload_end";
     case TraceKind::park: return "park";
     case TraceKind::task_release: return "task_release";
+    case TraceKind::dispatch: return "dispatch";
+    case TraceKind::order_refused: return "order_refused";
+    case TraceKind::charge_begin: return "charge_begin";
+    case TraceKind::charge_end: return "charge_end";
+    case TraceKind::breakdown: return "breakdown";
+    case TraceKind::repaired: return "repaired";
+    case TraceKind::flat_battery: return "flat_battery";
   }
   return "?";
 }

@@ -9,9 +9,10 @@
 namespace agvsim {
 
 Simulation::Simulation(const Layout& layout, std::vector<Task> tasks, SimulationConfig config,
-                       RoutingPolicy& policy, std::unique_ptr<DeadlockResolver> resolver)
+                       RoutingPolicy& policy, std::unique_ptr<DeadlockResolver> resolver,
+                       std::unique_ptr<Dispatcher> dispatcher)
     : engine_(std::make_unique<SimulationEngine>(layout, std::move(tasks), config, policy,
-                                                 std::move(resolver))) {}
+                                                 std::move(resolver), std::move(dispatcher))) {}
 
 Simulation::~Simulation() = default;
 
@@ -20,6 +21,22 @@ void Simulation::add_observer(SimulationObserver& observer) { engine_->add_obser
 const std::vector<NodeIndex>& Simulation::home_nodes() const { return engine_->homes(); }
 
 RunResult Simulation::run() { return engine_->run(); }
+
+std::string_view to_string(IdleRule rule) {
+  switch (rule) {
+    case IdleRule::home: return "home";
+    case IdleRule::nearest_park: return "nearest-park";
+    case IdleRule::stay: return "stay";
+  }
+  return "?";
+}
+
+std::optional<IdleRule> parse_idle_rule(std::string_view text) {
+  for (IdleRule r : {IdleRule::home, IdleRule::nearest_park, IdleRule::stay}) {
+    if (to_string(r) == text) return r;
+  }
+  return std::nullopt;
+}
 
 std::vector<NodeIndex> default_home_nodes(const Layout& layout, std::size_t count) {
   auto parks = layout.nodes_of_kind(NodeKind::park);

@@ -41,17 +41,17 @@ std::vector<TraceViolation> validate(const Layout& layout, const std::vector<Tra
   std::vector<TraceViolation> out;
   std::map<NodeIndex, std::vector<Interval>> at_node;
   std::map<AisleIndex, std::vector<Interval>> on_aisle;
-  struct AgvState {
+  struct AgvTrack {
     NodeIndex node = kNoNode;
     double since_s = 0.0;
     NodeIndex driving_to = kNoNode;
     AisleIndex aisle = kNoAisle;
     int direction = 0;
   };
-  std::map<std::size_t, AgvState> agvs;
+  std::map<std::size_t, AgvTrack> agvs;
 
   for (const TraceEvent& e : trace) {
-    AgvState& s = agvs[e.agv];
+    AgvTrack& s = agvs[e.agv];
     switch (e.kind) {
       case TraceKind::place:
         s.node = e.node;

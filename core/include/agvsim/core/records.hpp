@@ -19,6 +19,7 @@ enum class RunStatus : std::uint8_t {
   stalled,               // nothing left to happen but tasks remain (a policy that never moves)
   sim_time_limit,
   wall_time_limit,
+  shift_end,             // the shift's clock ran out with orders still open (a normal end)
 };
 std::string_view to_string(RunStatus status);
 
@@ -30,6 +31,23 @@ std::string_view to_string(ConflictKind kind);
 enum class TaskPhase : std::uint8_t { idle, to_load, loaded, returning };
 inline constexpr int kTaskPhaseCount = 4;
 std::string_view to_string(TaskPhase phase);
+
+// What an AGV is doing, for utilisation: every second of a run falls in
+// exactly one state.
+enum class AgvState : std::uint8_t {
+  moving,     // driving or turning without goods
+  loaded,     // driving or turning with goods
+  servicing,  // loading or unloading
+  blocked,    // refused by the safety layer, waiting for another AGV
+  halted,     // stopped by its policy (or after an invalid move) on the way somewhere
+  idle,       // nothing to do, standing somewhere other than a park spot
+  parked,     // nothing to do, at a park spot
+  charging,   // on a charger
+  broken,     // failed: waiting for a technician or being repaired
+  flat,       // battery empty: stopped for good
+};
+inline constexpr int kAgvStateCount = 10;
+std::string_view to_string(AgvState state);
 
 struct TaskRecord {
   std::size_t task = 0;  // index into the task list
@@ -43,6 +61,15 @@ struct TaskRecord {
   double distance_m = 0.0;
   double energy_j = 0.0;
   double wait_s = 0.0;  // blocked by other AGVs while serving this task
+  // Where the order's lead time (release -> complete) went; the parts sum to
+  // it for a completed order.
+  double dispatch_wait_s = 0.0;  // released, not yet given to an AGV
+  double travel_empty_s = 0.0;   // driving and turning to the pickup
+  double travel_loaded_s = 0.0;  // driving and turning with the goods
+  double door_wait_s = 0.0;      // the part of wait_s spent waiting to enter a door endpoint
+  double service_s = 0.0;        // loading and unloading
+  double other_s = 0.0;          // halts, breakdowns and repair detours
+  std::optional<std::string> refused;  // why the order was not run (rack stock)
 };
 
 struct AgvRecord {
@@ -60,6 +87,52 @@ struct AgvRecord {
   std::size_t invalid_moves = 0;
   std::size_t refused_moves = 0;
   std::optional<double> finished_s;  // parked after its last task
+  std::array<double, kAgvStateCount> state_s{};  // seconds per AgvState; sums to the run's end_s
+  double final_soc = 1.0;
+  std::size_t charges = 0;
+  std::size_t breakdowns = 0;
+};
+
+// One visit to a charger (queue_s is the wait for a free charger before it).
+struct ChargeRecord {
+  std::size_t agv = 0;
+  NodeIndex charger = kNoNode;
+  double requested_s = 0.0;  // the AGV asked for a charger
+  std::optional<double> start_s;  // plugged in
+  std::optional<double> end_s;    // charged to target
+  double soc_start = 0.0;
+  double soc_end = 0.0;
+};
+
+struct BreakdownRecord {
+  std::size_t agv = 0;
+  double time_s = 0.0;
+  NodeIndex node = kNoNode;         // where it stopped
+  NodeIndex repair_node = kNoNode;  // where it was repaired (kNoNode: in place)
+  std::optional<double> repaired_s;
+};
+
+// An AGV whose battery ran empty: it stopped at `node` for the rest of the run.
+struct FlatBatteryRecord {
+  std::size_t agv = 0;
+  double time_s = 0.0;
+  NodeIndex node = kNoNode;
+  std::optional<std::size_t> order;  // the order it was serving
+};
+
+// Sampled every SimulationConfig::sample_interval_s.
+struct FleetSample {
+  double time_s = 0.0;
+  std::vector<double> soc;       // per AGV, 0..1
+  std::size_t charger_queue = 0;  // AGVs waiting for a free charger
+  std::size_t chargers_busy = 0;
+};
+
+// A rack slot's fill changed (one row per change, plus the initial fill at time 0).
+struct RackFillRecord {
+  double time_s = 0.0;
+  NodeIndex node = kNoNode;
+  int fill = 0;
 };
 
 struct ConflictRecord {
@@ -96,6 +169,15 @@ struct RunResult {
   std::vector<AgvRecord> agvs;
   std::vector<ConflictRecord> conflicts;
   std::vector<DeadlockRecord> deadlocks;
+  // Shifts (empty for the paper's single wave unless batteries or stock act).
+  std::string dispatcher;           // name of the dispatcher used
+  std::optional<double> shift_s;    // the shift's length, when one was set
+  std::size_t orders_refused = 0;
+  std::vector<ChargeRecord> charges;
+  std::vector<BreakdownRecord> breakdowns;
+  std::vector<FlatBatteryRecord> flat_batteries;
+  std::vector<FleetSample> samples;
+  std::vector<RackFillRecord> rack_fill;
   std::size_t conflict_count() const;
 };
 

@@ -2,15 +2,22 @@
 // policy decides each move at a node, the safety layer grants or refuses it,
 // deadlocks are found when they form and handed to a resolver.
 //
-// Dispatch here is the paper's: task i goes to AGV i (or the AGV the task
-// names), AGV i starts at the i-th park spot (by id) and returns there when
-// it has no more work.
+// Orders (tasks) are released over time into a pool; a Dispatcher gives
+// them to free AGVs (the default, `fixed`, is the paper's task i -> AGV i).
+// AGV i starts at the i-th park spot (by id); with nothing to do it parks
+// (IdleRule). Batteries drain by the energy model and are recharged at the
+// layout's chargers; rack slots keep stock; breakdowns are optional.
+// docs/engine.md and docs/shifts.md record the modelling choices.
 #pragma once
 
+#include "agvsim/core/battery.hpp"
+#include "agvsim/core/breakdowns.hpp"
 #include "agvsim/core/deadlock.hpp"
+#include "agvsim/core/dispatch.hpp"
 #include "agvsim/core/energy_model.hpp"
 #include "agvsim/core/motion.hpp"
 #include "agvsim/core/policy.hpp"
+#include "agvsim/core/rack_stock.hpp"
 #include "agvsim/core/records.hpp"
 #include "agvsim/core/task.hpp"
 #include "agvsim/core/trace.hpp"
@@ -18,9 +25,19 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 namespace agvsim {
+
+// Where an AGV with nothing to do goes.
+enum class IdleRule : std::uint8_t {
+  home,          // its own park spot (AGV i -> the i-th park spot): the paper
+  nearest_park,  // the nearest park spot no other AGV stands on or heads for
+  stay,          // stays where it is; moved to a free park spot or halt bay when in the way
+};
+std::string_view to_string(IdleRule rule);
+std::optional<IdleRule> parse_idle_rule(std::string_view text);
 
 struct SimulationConfig {
   MotionConfig motion;
@@ -37,6 +54,18 @@ struct SimulationConfig {
   // long instead: a learner that caused the gridlock may choose otherwise,
   // and its episode goes on producing experience (training uses 10 s).
   std::optional<double> unresolvable_deadlock_retry_s;
+
+  // Shifts.
+  IdleRule idle = IdleRule::home;
+  BatteryConfig battery;
+  BreakdownConfig breakdowns;
+  RackStockConfig stock;
+  // A shift's length: the run ends here (status shift_end when orders are
+  // still open), unless everything is done earlier. Overrides max_sim_time_s.
+  std::optional<double> shift_s;
+  // Battery levels and charger queues are sampled this often (FleetSample),
+  // and observers get on_progress.
+  double sample_interval_s = 60.0;
 };
 
 class SimulationEngine;
@@ -47,8 +76,10 @@ class Simulation {
   // std::invalid_argument when the scenario cannot start (too few park spots,
   // a task fixed to an AGV beyond the fleet, a task without endpoints, a task
   // or a way home no route serves).
+  // Without a dispatcher, the paper's fixed one.
   Simulation(const Layout& layout, std::vector<Task> tasks, SimulationConfig config,
-             RoutingPolicy& policy, std::unique_ptr<DeadlockResolver> resolver = nullptr);
+             RoutingPolicy& policy, std::unique_ptr<DeadlockResolver> resolver = nullptr,
+             std::unique_ptr<Dispatcher> dispatcher = nullptr);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;

@@ -1,4 +1,5 @@
-// A transfer task: pick goods up at one node, drop them at another.
+// A transfer task (an order, in a shift): pick goods up at one node, drop
+// them at another.
 #pragma once
 
 #include "agvsim/graph/layout.hpp"
@@ -26,6 +27,8 @@ struct Task {
   double release_s = 0.0;
   std::optional<double> payload_kg;     // unset: the energy model's default payload
   std::optional<std::size_t> agv;       // 0-based fleet index; the file writes 1-based
+  std::optional<double> due_s;          // when the order should be done (reported, not enforced)
+  int priority = 0;                     // higher first among waiting orders (dynamic dispatch)
 };
 
 }  // namespace agvsim

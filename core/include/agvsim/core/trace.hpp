@@ -24,6 +24,13 @@ enum class TraceKind : std::uint8_t {
   unload_end,
   park,          // back at its park spot with no more work
   task_release,  // value = task index
+  dispatch,      // the AGV takes an order (value = task index)
+  order_refused, // value = task index (rack stock)
+  charge_begin,  // plugged in at node (a charger); value = state of charge
+  charge_end,    // value = state of charge
+  breakdown,     // failed at node
+  repaired,      // repaired at node
+  flat_battery,  // battery empty at node: stopped for good
 };
 std::string_view to_string(TraceKind kind);
 
@@ -37,10 +44,20 @@ struct TraceEvent {
   double value = 0.0;
 };
 
+// How far a run has come, for progress displays.
+struct RunProgress {
+  double now_s = 0.0;
+  double end_s = 0.0;  // the shift's end or the simulated-time limit
+  std::size_t orders_done = 0;  // completed or refused
+  std::size_t orders = 0;
+};
+
 class SimulationObserver {
  public:
   virtual ~SimulationObserver() = default;
   virtual void on_trace(const TraceEvent&) {}
+  // Every SimulationConfig::sample_interval_s of simulated time.
+  virtual void on_progress(const RunProgress&) {}
   virtual void on_conflict(const ConflictRecord&) {}
   virtual void on_deadlock(const DeadlockRecord&) {}
 };

@@ -1,0 +1,84 @@
+// Dispatching: which waiting order goes to which idle AGV. The engine holds a
+// pool of released orders and calls the dispatcher whenever an order is
+// released or an AGV becomes free; any dispatcher combines with any routing
+// policy, because dispatching only sets goals and routing only drives there.
+#pragma once
+
+#include "agvsim/graph/layout.hpp"
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace agvsim {
+
+// A released order nobody serves yet.
+struct DispatchOrder {
+  std::size_t order = 0;       // index into the run's order list
+  double release_s = 0.0;
+  int priority = 0;
+  std::size_t fixed_agv = 0;   // the paper's assignment: the file's agv column, else order % fleet
+};
+
+// An AGV that may take an order now: operational, charged, without an order,
+// standing at a node.
+struct DispatchVehicle {
+  std::size_t agv = 0;
+  NodeIndex node = kNoNode;
+};
+
+// Trip costs the dispatcher may ask for. The engine answers from cached
+// shortest-route distances (never a fresh search per question) and the
+// energy model at cruise speed; kUnreachableCost when there is no route.
+class DispatchCosts {
+ public:
+  static constexpr double kUnreachableCost = 1e300;
+  virtual ~DispatchCosts() = default;
+  // Route length from where the vehicle stands to the order's pickup.
+  virtual double empty_trip_m(const DispatchVehicle& vehicle, const DispatchOrder& order) const = 0;
+  // Energy of that empty trip.
+  virtual double empty_trip_j(const DispatchVehicle& vehicle, const DispatchOrder& order) const = 0;
+  // Energy of driving the order's goods from pickup to drop-off.
+  virtual double loaded_trip_j(const DispatchOrder& order) const = 0;
+};
+
+struct Assignment {
+  std::size_t order = 0;
+  std::size_t agv = 0;
+  bool operator==(const Assignment&) const = default;
+};
+
+struct DispatchConfig {
+  // energy: optimise over the oldest batch_factor x (idle AGVs) waiting
+  // orders, so the batch stays small and old orders stay in it.
+  double batch_factor = 2.0;
+  // energy: orders waiting longer than this go first, oldest first, each to
+  // its nearest idle AGV, before the rest is optimised; without it a far
+  // order could lose every round to cheaper ones and starve.
+  double starvation_limit_s = 900.0;
+};
+
+class Dispatcher {
+ public:
+  virtual ~Dispatcher() = default;
+  virtual std::string_view name() const = 0;
+  // True when orders stay with their fixed AGV (the paper): the engine then
+  // knows per AGV when its work is over.
+  virtual bool uses_fixed_agv() const { return false; }
+  // `waiting` comes highest priority first, then oldest first (then by
+  // index); `idle` by AGV index. Each order and each AGV appears at most once
+  // in the answer; an order left out keeps waiting.
+  virtual std::vector<Assignment> assign(std::span<const DispatchOrder> waiting,
+                                         std::span<const DispatchVehicle> idle,
+                                         const DispatchCosts& costs) = 0;
+};
+
+// "fixed", "fifo-nearest", "energy"; throws std::invalid_argument for another name.
+std::unique_ptr<Dispatcher> make_dispatcher(std::string_view name, DispatchConfig config = {});
+std::vector<std::string> list_dispatchers();
+
+}  // namespace agvsim
