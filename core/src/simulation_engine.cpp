@@ -17,12 +17,14 @@ int priority_of(EventKind kind) { return static_cast<int>(kind); }
 
 SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks,
                                    SimulationConfig config, RoutingPolicy& policy,
-                                   std::unique_ptr<DeadlockResolver> resolver)
+                                   std::unique_ptr<DeadlockResolver> resolver,
+                                   std::unique_ptr<Dispatcher> dispatcher)
     : layout_(&layout),
       tasks_(std::move(tasks)),
       config_(config),
       policy_(&policy),
       resolver_(resolver ? std::move(resolver) : make_default_resolver()),
+      dispatcher_(std::move(dispatcher)),
       energy_(config.energy),
       safety_(layout) {
   const std::size_t fleet = config_.agv_count ? config_.agv_count : fleet_size_for(tasks_);

@@ -49,7 +49,8 @@ struct AgvRuntime {
 class SimulationEngine final : public WorldView {
  public:
   SimulationEngine(const Layout& layout, std::vector<Task> tasks, SimulationConfig config,
-                   RoutingPolicy& policy, std::unique_ptr<DeadlockResolver> resolver);
+                   RoutingPolicy& policy, std::unique_ptr<DeadlockResolver> resolver,
+                   std::unique_ptr<Dispatcher> dispatcher);
 
   void add_observer(SimulationObserver& o) { observers_.push_back(&o); }
   const std::vector<NodeIndex>& homes() const { return homes_; }
@@ -104,6 +105,7 @@ class SimulationEngine final : public WorldView {
   SimulationConfig config_;
   RoutingPolicy* policy_;
   std::unique_ptr<DeadlockResolver> resolver_;
+  std::unique_ptr<Dispatcher> dispatcher_;
   EnergyModel energy_;
   SafetyLayer safety_;
   EventQueue<SimEvent> queue_;
