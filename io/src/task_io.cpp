@@ -1,21 +1,24 @@
 // Reading tasks.csv (docs/formats.md): each task's endpoints are resolved
 // against the layout, must be reachable from the park nodes, and its unload
-// must be reachable from its load.
+// must be reachable from its load. Writing it back, for generated orders.
 #include "agvsim/io/task_io.hpp"
 
 #include "agvsim/graph/connectivity.hpp"
+#include "agvsim/io/csv.hpp"
 #include "agvsim/io/csv_table.hpp"
 #include "agvsim/io/input_error.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <iterator>
+#include <limits>
 #include <unordered_map>
 
 namespace agvsim {
 namespace {
 
 CsvSchema task_schema() {
-  // due_s and priority are read and checked but not yet kept in Task.
   return {{"id", "type", "load", "unload"}, {"release_s", "payload_kg", "agv", "due_s", "priority"}};
 }
 
@@ -117,8 +120,16 @@ std::vector<Task> load_tasks(const std::string& path, const Layout& layout) {
       if (*due < task.release_s) {
         record.report(fmt::format("due_s {} is before release_s {}", *due, task.release_s));
       }
+      task.due_s = *due;
     }
-    static_cast<void>(record.integer("priority", Presence::optional));
+    if (const auto priority = record.integer("priority", Presence::optional)) {
+      if (*priority < std::numeric_limits<int>::min() || *priority > std::numeric_limits<int>::max()) {
+        record.report(fmt::format("priority {} is out of range ({} to {})", *priority,
+                                  std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+      } else {
+        task.priority = static_cast<int>(*priority);
+      }
+    }
     if (!task.load_nodes.empty() && !task.unload_nodes.empty()) {
       check_reachability(layout, from_parks, reachability, task, record);
     }
@@ -126,6 +137,27 @@ std::vector<Task> load_tasks(const std::string& path, const Layout& layout) {
   }
   sink.throw_if_any();
   return tasks;
+}
+
+std::string format_tasks_csv(const std::vector<Task>& tasks) {
+  const bool any_payload =
+      std::any_of(tasks.begin(), tasks.end(), [](const Task& t) { return t.payload_kg.has_value(); });
+  const bool any_agv =
+      std::any_of(tasks.begin(), tasks.end(), [](const Task& t) { return t.agv.has_value(); });
+  std::string text = "id,type,load,unload,release_s,due_s,priority";
+  if (any_payload) text += ",payload_kg";
+  if (any_agv) text += ",agv";
+  text += '\n';
+  auto out = std::back_inserter(text);
+  for (const Task& t : tasks) {
+    fmt::format_to(out, "{},{},{},{},{},{},{}", csv_quoted(t.id), to_string(t.type),
+                   csv_quoted(t.load_name), csv_quoted(t.unload_name), t.release_s,
+                   t.due_s ? fmt::format("{}", *t.due_s) : "", t.priority);
+    if (any_payload) fmt::format_to(out, ",{}", t.payload_kg ? fmt::format("{}", *t.payload_kg) : "");
+    if (any_agv) fmt::format_to(out, ",{}", t.agv ? fmt::format("{}", *t.agv + 1) : "");
+    text += '\n';
+  }
+  return text;
 }
 
 }  // namespace agvsim

@@ -1,4 +1,5 @@
-// tasks.csv (id,type,load,unload[,release_s][,payload_kg][,agv]) and MovingAI .scen files.
+// tasks.csv (id,type,load,unload[,release_s][,payload_kg][,agv][,due_s][,priority])
+// and MovingAI .scen files.
 #pragma once
 
 #include "agvsim/core/task.hpp"
@@ -12,6 +13,11 @@ namespace agvsim {
 // Resolves endpoints against the layout and checks that each can be reached
 // from the park nodes; throws InputError with every problem found.
 std::vector<Task> load_tasks(const std::string& path, const Layout& layout);
+// The tasks as a tasks.csv that load_tasks reads back unchanged (names as in
+// load_name/unload_name, numbers in their shortest round-trip form, agv
+// 1-based): columns id,type,load,unload,release_s,due_s,priority, then
+// payload_kg and agv only when some task has them.
+std::string format_tasks_csv(const std::vector<Task>& tasks);
 // Each scenario line becomes a task from its start cell to its goal cell
 // (node ids "r<row>c<col>", as load_movingai_map names them).
 std::vector<Task> load_movingai_scen(const std::string& path, const Layout& layout,
