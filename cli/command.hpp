@@ -29,5 +29,7 @@ void add_simulate_commands(CLI::App& app, CommandActions& actions);
 void add_train_command(CLI::App& app, CommandActions& actions);
 // `agvsim experiment` (experiment_command.cpp).
 void add_experiment_command(CLI::App& app, CommandActions& actions);
+// `agvsim orders generate` (orders_command.cpp).
+void add_orders_commands(CLI::App& app, CommandActions& actions);
 
 }  // namespace agvsim::cli

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   agvsim::cli::add_simulate_commands(app, actions);
   agvsim::cli::add_train_command(app, actions);
   agvsim::cli::add_experiment_command(app, actions);
+  agvsim::cli::add_orders_commands(app, actions);
 
   try {
     app.parse(argc, argv);
