@@ -52,8 +52,8 @@ Layout small_layout() {
 constexpr NodeIndex kP1 = 0, kP2 = 1, kA = 2, kR1 = 3, kD1 = 4;
 
 std::vector<Task> two_tasks() {
-  Task t1{"T1", TaskType::delivered, "R1", "Door", {kR1}, {kD1}, 0.0, 120.5, std::nullopt};
-  Task t2{"T2", TaskType::relocated, "D1", "R1", {kD1}, {kR1}, 5.5, std::nullopt, std::size_t{1}};
+  Task t1{"T1", TaskType::delivered, "R1", "Door", {kR1}, {kD1}, 0.0, 120.5, std::nullopt, std::nullopt, 0};
+  Task t2{"T2", TaskType::relocated, "D1", "R1", {kD1}, {kR1}, 5.5, std::nullopt, std::size_t{1}, std::nullopt, 0};
   return {t1, t2};
 }
 

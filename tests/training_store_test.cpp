@@ -3,6 +3,7 @@
 #include "agvsim/io/result_store.hpp"
 
 #include "io_test_files.hpp"
+#include "support/old_store_schemas.hpp"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -127,18 +128,15 @@ TEST(TrainingStore, DeletingATrainingRunDeletesItsEpisodes) {
 TEST(TrainingStore, AVersionOneFileIsMigratedAndKeepsItsRuns) {
   ScratchFolder scratch;
   const std::string path = scratch.path("results.db");
-  {
-    ResultStore store(path);  // created at the current version ...
-  }
-  // ... and taken back to what version 1 wrote: no training tables.
+  execute_raw(path, test::kStoreSchemaV1);  // what version 1 wrote: no training tables
   execute_raw(path, "INSERT INTO runs (policy, scenario, seed, layout, tasks_file, energy_preset, agvs, tasks, "
                     "tasks_completed, makespan_s, end_s, total_energy_j, energy_lower_bound_j, conflicts, "
                     "conflicts_vertex, conflicts_head_on, conflicts_following, deadlocks, wait_s, events, status, "
                     "wall_s) VALUES ('shortest', 'old', 1, 'l', 't', 'paper', 1, 1, 1, 1.0, 1.0, 1.0, 1.0, 0, 0, "
                     "0, 0, 0, 0.0, 1, 'completed', 0.1);"
-                    "DROP TABLE training_episodes; DROP TABLE training_runs; PRAGMA user_version = 1;");
+                    "PRAGMA user_version = 1;");
   ResultStore store(path);
-  EXPECT_EQ(store.schema_version(), 2);
+  EXPECT_EQ(store.schema_version(), ResultStore::kSchemaVersion);
   EXPECT_EQ(store.query("SELECT policy, scenario FROM runs"), (Rows{{"shortest", "old"}}));
   const std::int64_t run = store.begin_training_run(qlearning_run());
   store.write_training_episode(run, episode(0, -1.0));

@@ -1,6 +1,10 @@
 #include "agvsim/io/result_store.hpp"
 
+#include "agvsim/core/shift_kpis.hpp"
+
 #include "result_schema.hpp"
+#include "row_writer.hpp"
+#include "shift_rows.hpp"
 #include "sqlite_handle.hpp"
 
 #include <fmt/format.h>
@@ -8,8 +12,6 @@
 
 #include <array>
 #include <cassert>
-#include <cmath>
-#include <limits>
 #include <optional>
 #include <string_view>
 
@@ -19,98 +21,6 @@ StoreError::StoreError(std::string file, const std::string& problem)
     : std::runtime_error(file.empty() ? problem : file + ": " + problem), file_(std::move(file)) {}
 
 namespace {
-
-constexpr auto kIntegerMax = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
-
-// One table's INSERT, compiled once per store and reused for every row.
-struct TableInsert {
-  TableInsert(const sqlite::Database& database, std::string_view table_name,
-              std::vector<std::string_view> column_names)
-      : db(&database),
-        table(table_name),
-        columns(std::move(column_names)),
-        statement(database, fmt::format("INSERT INTO {} ({}) VALUES ({})", table, fmt::join(columns, ", "),
-                                        fmt::join(std::vector<std::string_view>(columns.size(), "?"), ", "))) {}
-  const sqlite::Database* db;
-  std::string_view table;
-  std::vector<std::string_view> columns;
-  sqlite::Statement statement;
-};
-
-// Binds one row column by column, in the order of TableInsert::columns, so
-// that a refused value can name its table and column.
-class RowWriter {
- public:
-  RowWriter(TableInsert& insert, const Layout& layout) : insert_(insert), layout_(&layout) {
-    insert_.statement.reset();  // a failed earlier row may have left it mid-step
-  }
-  // For rows without nodes or aisles (training episodes).
-  explicit RowWriter(TableInsert& insert) : insert_(insert) { insert_.statement.reset(); }
-
-  RowWriter& integer(std::int64_t value) {
-    insert_.statement.bind_integer(next(), value);
-    return *this;
-  }
-  RowWriter& count(std::uint64_t value) {
-    if (value > kIntegerMax) fail(fmt::format("{} is above 2^63 - 1, the largest SQLite INTEGER", value));
-    return integer(static_cast<std::int64_t>(value));
-  }
-  RowWriter& real(double value) {
-    if (std::isnan(value)) fail("the value is NaN");
-    if (std::isinf(value)) fail(fmt::format("the value is infinite ({})", value));
-    insert_.statement.bind_real(next(), value);
-    return *this;
-  }
-  RowWriter& real(const std::optional<double>& value) { return value ? real(*value) : null(); }
-  RowWriter& text(std::string_view value) {
-    insert_.statement.bind_text(next(), value);
-    return *this;
-  }
-  // Fleet indexes are 0-based inside agvsim; users count AGVs from 1.
-  RowWriter& agv(std::size_t index) { return count(std::uint64_t{index} + 1); }
-  RowWriter& agv(const std::optional<std::size_t>& index) { return index ? agv(*index) : null(); }
-  RowWriter& node(NodeIndex index) {
-    assert(layout_ != nullptr);
-    if (index == kNoNode) return null();
-    if (index >= layout_->node_count()) {
-      fail(fmt::format("node index {} is not in the layout ({} nodes)", index, layout_->node_count()));
-    }
-    return text(layout_->node(index).id);
-  }
-  RowWriter& aisle(AisleIndex index) {
-    assert(layout_ != nullptr);
-    if (index == kNoAisle) return null();
-    if (index >= layout_->aisle_count()) {
-      fail(fmt::format("aisle index {} is not in the layout ({} aisles)", index, layout_->aisle_count()));
-    }
-    return integer(index);
-  }
-  RowWriter& null() {
-    insert_.statement.bind_null(next());
-    return *this;
-  }
-
-  void insert() {
-    assert(bound_ == insert_.columns.size());
-    insert_.statement.step(fmt::format("cannot insert into {}, so nothing of the run was written", insert_.table));
-    insert_.statement.reset();
-  }
-
- private:
-  int next() {
-    assert(bound_ < insert_.columns.size());
-    return static_cast<int>(++bound_);
-  }
-  // Called before next(), so bound_ is the index of the refused column.
-  [[noreturn]] void fail(std::string_view problem) const {
-    throw StoreError(insert_.db->path(), fmt::format("{}.{}: {}; nothing of the run was written", insert_.table,
-                                                     insert_.columns[bound_], problem));
-  }
-
-  TableInsert& insert_;
-  const Layout* layout_ = nullptr;  // not owned; null for rows without nodes
-  std::size_t bound_ = 0;
-};
 
 std::string join_agvs(const std::vector<std::size_t>& agvs) {
   std::string text;
@@ -132,18 +42,22 @@ struct ResultStore::Connection {
                    {"policy", "scenario", "seed", "layout", "tasks_file", "energy_preset", "agvs", "tasks",
                     "tasks_completed", "makespan_s", "end_s", "total_energy_j", "energy_lower_bound_j", "conflicts",
                     "conflicts_vertex", "conflicts_head_on", "conflicts_following", "deadlocks", "wait_s", "events",
-                    "status", "wall_s"}};
+                    "status", "wall_s", "dispatcher", "shift_s", "orders_refused", "orders_per_hour", "lead_p50_s",
+                    "lead_p90_s", "lead_p95_s", "lead_max_s", "lead_mean_s", "energy_per_order_j",
+                    "energy_per_hour_j", "late_orders", "max_charger_queue", "flat_batteries", "breakdowns"}};
   TableInsert run_params{db, "run_params", {"run_id", "key", "value"}};
   TableInsert tasks{db,
                     "tasks",
                     {"run_id", "task_index", "task_id", "agv", "type", "load_name", "unload_name", "load", "unload",
                      "payload_kg", "release_s", "start_s", "pickup_s", "complete_s", "distance_m", "energy_j",
-                     "wait_s"}};
+                     "wait_s", "due_s", "priority", "dispatch_wait_s", "travel_empty_s", "travel_loaded_s",
+                     "door_wait_s", "service_s", "other_s", "refused"}};
   TableInsert agvs{db,
                    "agvs",
                    {"run_id", "agv", "home_node", "distance_m", "energy_j", "energy_to_load_j", "energy_loaded_j",
                     "energy_returning_j", "energy_idle_j", "moving_s", "idle_s", "wait_s", "halt_s", "service_s",
-                    "tasks_done", "decisions", "invalid_moves", "refused_moves", "finished_s"}};
+                    "tasks_done", "decisions", "invalid_moves", "refused_moves", "finished_s", "final_soc",
+                    "charges", "breakdowns"}};
   TableInsert conflicts{
       db, "conflicts", {"run_id", "conflict_index", "time_s", "kind", "agv", "blocker", "node", "aisle", "duration_s"}};
   TableInsert deadlocks{
@@ -156,6 +70,7 @@ struct ResultStore::Connection {
                                 "training_episodes",
                                 {"run", "episode", "reward", "energy_j", "makespan_s", "tasks_completed",
                                  "conflicts", "collisions", "epsilon", "status", "wall_s"}};
+  ShiftInserts shift{db};
 };
 
 ResultStore::ResultStore(const std::string& path) : connection_(std::make_unique<Connection>(path)) {}
@@ -175,6 +90,15 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
                                          "nothing of the run was written",
                                          result.tasks.size(), tasks.size()));
   }
+  // Due times in the order of the task records (an index outside the task
+  // list is refused below, when its tasks row is written).
+  std::vector<std::optional<double>> due_s;
+  due_s.reserve(result.tasks.size());
+  for (const TaskRecord& rec : result.tasks) {
+    due_s.push_back(rec.task < tasks.size() ? tasks[rec.task].due_s : std::nullopt);
+  }
+  const ShiftKpis kpis = shift_kpis(result, due_s);
+
   sqlite::ImmediateTransaction transaction(c.db);
 
   const auto& by_kind = result.conflicts_by_kind;
@@ -187,7 +111,10 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
       .count(by_kind[static_cast<std::size_t>(ConflictKind::head_on)])
       .count(by_kind[static_cast<std::size_t>(ConflictKind::following)])
       .count(result.deadlocks.size()).real(result.wait_s).count(result.events).text(to_string(result.status))
-      .real(result.wall_s)
+      .real(result.wall_s).text(result.dispatcher).real(result.shift_s).count(result.orders_refused)
+      .real(kpis.orders_per_hour).real(kpis.lead_p50_s).real(kpis.lead_p90_s).real(kpis.lead_p95_s)
+      .real(kpis.lead_max_s).real(kpis.lead_mean_s).real(kpis.energy_per_order_j).real(kpis.energy_per_hour_j)
+      .count(kpis.late).count(kpis.max_charger_queue).count(kpis.flat_batteries).count(kpis.breakdowns)
       .insert();
   const std::int64_t run_id = sqlite3_last_insert_rowid(c.db.get());
 
@@ -206,7 +133,10 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
         .integer(run_id).count(rec.task).text(task.id).agv(rec.agv).text(to_string(task.type))
         .text(task.load_name).text(task.unload_name).node(rec.load_node).node(rec.unload_node)
         .real(task.payload_kg).real(rec.release_s).real(rec.start_s).real(rec.pickup_s).real(rec.complete_s)
-        .real(rec.distance_m).real(rec.energy_j).real(rec.wait_s)
+        .real(rec.distance_m).real(rec.energy_j).real(rec.wait_s).real(task.due_s).integer(task.priority)
+        .real(rec.dispatch_wait_s).real(rec.travel_empty_s).real(rec.travel_loaded_s).real(rec.door_wait_s)
+        .real(rec.service_s).real(rec.other_s)
+        .text_or_null(rec.refused)
         .insert();
   }
 
@@ -218,7 +148,8 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
         .real(phase_j(TaskPhase::to_load)).real(phase_j(TaskPhase::loaded)).real(phase_j(TaskPhase::returning))
         .real(phase_j(TaskPhase::idle)).real(rec.moving_s).real(rec.idle_s).real(rec.wait_s).real(rec.halt_s)
         .real(rec.service_s).count(rec.tasks_done).count(rec.decisions).count(rec.invalid_moves)
-        .count(rec.refused_moves).real(rec.finished_s)
+        .count(rec.refused_moves).real(rec.finished_s).real(rec.final_soc).count(rec.charges)
+        .count(rec.breakdowns)
         .insert();
   }
 
@@ -237,6 +168,8 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
         .agv(rec.mover).text(rec.resolution)
         .insert();
   }
+
+  write_shift_rows(c.shift, run_id, result, layout, tasks);
 
   if (events != nullptr) {
     for (std::size_t i = 0; i < events->size(); ++i) {
