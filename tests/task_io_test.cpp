@@ -1,5 +1,6 @@
 // tasks.csv: endpoints by id or alias, the 1-based agv column, optional
-// columns, and every problem refused with its line.
+// columns, every problem refused with its line, and writing it back.
+#include "agvsim/core/order_stream.hpp"
 #include "agvsim/io/input_error.hpp"
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/task_io.hpp"
@@ -54,13 +55,25 @@ TEST_F(TaskFileTest, ReadsTasksWithAliasesAndOneBasedAgv) {
   EXPECT_EQ(tasks[2].release_s, 20.0);
 }
 
-TEST_F(TaskFileTest, OptionalColumnsMayBeLeftOutAndDueAndPriorityAreAccepted) {
-  const std::string path =
-      dir_.write("tasks.csv", "unload,id,load,type,due_s,priority\nA2,t1,A1,relocated,30,2\n");
+TEST_F(TaskFileTest, OptionalColumnsMayBeLeftOutAndDueAndPriorityAreKept) {
+  const std::string path = dir_.write(
+      "tasks.csv", "unload,id,load,type,due_s,priority\nA2,t1,A1,relocated,30,2\nA1,t2,A2,relocated,,\n");
   const auto tasks = load_tasks(path, warehouse_);
-  ASSERT_EQ(tasks.size(), 1u);
+  ASSERT_EQ(tasks.size(), 2u);
   EXPECT_EQ(tasks[0].release_s, 0.0);
   EXPECT_EQ(tasks[0].unload_name, "A2");
+  EXPECT_EQ(tasks[0].due_s, 30.0);
+  EXPECT_EQ(tasks[0].priority, 2);
+  EXPECT_FALSE(tasks[1].due_s.has_value());
+  EXPECT_EQ(tasks[1].priority, 0);
+}
+
+TEST_F(TaskFileTest, RefusesAPriorityBeyondTheRangeOfInt) {
+  const auto lines = problems(
+      "id,type,load,unload,priority\nt1,delivered,A1,A2,99999999999\nt2,delivered,A1,A2,-3\n",
+      warehouse_);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_TRUE(has_diagnostic(lines, at(2), "priority 99999999999 is out of range"));
 }
 
 TEST_F(TaskFileTest, HeaderOnlyMeansNoTasks) {
@@ -161,6 +174,60 @@ TEST(TaskFile, MissingFileIsNamedAsGiven) {
   const Layout layout = load_layout_folder(kSmallWarehouse);
   EXPECT_TRUE(has_diagnostic(diagnostics_of([&] { load_tasks("no/such/tasks.csv", layout); }),
                              "no/such/tasks.csv: ", "no such file"));
+}
+
+bool same_tasks(const std::vector<Task>& a, const std::vector<Task>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Task& x = a[i];
+    const Task& y = b[i];
+    if (x.id != y.id || x.type != y.type || x.load_name != y.load_name ||
+        x.unload_name != y.unload_name || x.load_nodes != y.load_nodes ||
+        x.unload_nodes != y.unload_nodes || x.release_s != y.release_s ||
+        x.payload_kg != y.payload_kg || x.agv != y.agv || x.due_s != y.due_s ||
+        x.priority != y.priority) {
+      return false;
+    }
+  }
+  return true;
+}
+
+TEST_F(TaskFileTest, FormattedTasksReadBackUnchanged) {
+  const auto original = load_tasks(kSmallWarehouse + "/tasks.csv", warehouse_);
+  auto tasks = original;
+  tasks[0].id = "t1, \"first\"";  // needs quoting
+  tasks[0].due_s = 0.1 + 0.2;      // no short decimal form
+  tasks[0].priority = -3;
+  tasks[1].due_s = 1e7;
+  tasks[2].priority = 5;
+  tasks[2].release_s = 1.0 / 3.0;
+  const std::string path = dir_.write("written.csv", format_tasks_csv(tasks));
+  EXPECT_TRUE(same_tasks(load_tasks(path, warehouse_), tasks));
+}
+
+TEST_F(TaskFileTest, FormatWritesPayloadAndAgvColumnsOnlyWhenATaskHasThem) {
+  auto tasks = load_tasks(kSmallWarehouse + "/tasks.csv", warehouse_);
+  const std::string with = format_tasks_csv(tasks);
+  EXPECT_EQ(with.substr(0, with.find('\n')), "id,type,load,unload,release_s,due_s,priority,payload_kg,agv");
+  EXPECT_NE(with.find("\nt2,transported,A1,A2,10.5,,0,,2\n"), std::string::npos) << with;
+  for (auto& t : tasks) {
+    t.payload_kg.reset();
+    t.agv.reset();
+  }
+  const std::string without = format_tasks_csv(tasks);
+  EXPECT_EQ(without.substr(0, without.find('\n')), "id,type,load,unload,release_s,due_s,priority");
+  EXPECT_EQ(format_tasks_csv({}), "id,type,load,unload,release_s,due_s,priority\n");
+}
+
+TEST(TaskFile, GeneratedOrdersRoundTripThroughTheFile) {
+  const Layout paper = load_layout_folder(std::string(AGVSIM_SOURCE_DIR) + "/data/paper");
+  OrderStreamConfig config;
+  config.hours = 2.0;
+  const auto orders = generate_orders(paper, config);
+  ASSERT_FALSE(orders.empty());
+  test::ScratchFolder dir;
+  const std::string path = dir.write("orders.csv", format_tasks_csv(orders));
+  EXPECT_TRUE(same_tasks(load_tasks(path, paper), orders));
 }
 
 }  // namespace
