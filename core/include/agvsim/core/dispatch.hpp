@@ -53,8 +53,9 @@ struct Assignment {
 };
 
 struct DispatchConfig {
-  // energy: optimise over the oldest batch_factor x (idle AGVs) waiting
-  // orders, so the batch stays small and old orders stay in it.
+  // energy: optimise over the first ceil(batch_factor x idle AGVs) waiting
+  // orders (never fewer than the idle AGVs), so the batch stays small and old
+  // orders stay in it.
   double batch_factor = 2.0;
   // energy: orders waiting longer than this go first, oldest first, each to
   // its nearest idle AGV, before the rest is optimised; without it a far
@@ -69,15 +70,19 @@ class Dispatcher {
   // True when orders stay with their fixed AGV (the paper): the engine then
   // knows per AGV when its work is over.
   virtual bool uses_fixed_agv() const { return false; }
-  // `waiting` comes highest priority first, then oldest first (then by
-  // index); `idle` by AGV index. Each order and each AGV appears at most once
-  // in the answer; an order left out keeps waiting.
-  virtual std::vector<Assignment> assign(std::span<const DispatchOrder> waiting,
+  // now_s is the simulated time of the round (an order has waited
+  // now_s - release_s). `waiting` comes highest priority first, then oldest
+  // first (then by index); `idle` by AGV index. Each order and each AGV
+  // appears at most once in the answer, never in a pair the costs call
+  // unreachable; an order left out keeps waiting. See docs/dispatch.md.
+  virtual std::vector<Assignment> assign(double now_s, std::span<const DispatchOrder> waiting,
                                          std::span<const DispatchVehicle> idle,
                                          const DispatchCosts& costs) = 0;
 };
 
-// "fixed", "fifo-nearest", "energy"; throws std::invalid_argument for another name.
+// "fixed", "fifo-nearest", "energy"; throws std::invalid_argument for another
+// name (the message lists the known ones) or a config out of range
+// (batch_factor must be finite and > 0, starvation_limit_s >= 0 or infinity).
 std::unique_ptr<Dispatcher> make_dispatcher(std::string_view name, DispatchConfig config = {});
 std::vector<std::string> list_dispatchers();
 
