@@ -427,9 +427,16 @@ TEST(ShiftStore, AVersionTwoFileIsMigratedAndKeepsItsRows) {
   EXPECT_EQ(store.query("SELECT policy, status FROM training_runs"), (Rows{{"qlearning", "completed"}}));
 
   // What version 2 did not record is NULL; what was true then is the default.
-  EXPECT_EQ(store.query("SELECT dispatcher IS NULL, shift_s IS NULL, orders_refused, orders_per_hour IS NULL, "
-                        "lead_p50_s IS NULL, late_orders, max_charger_queue, flat_batteries, breakdowns FROM runs"),
-            (Rows{{"1", "1", "0", "1", "1", "0", "0", "0", "0"}}));
+  EXPECT_EQ(store.query("SELECT dispatcher IS NULL, shift_s IS NULL, orders_refused, late_orders, "
+                        "max_charger_queue, flat_batteries, breakdowns FROM runs"),
+            (Rows{{"1", "1", "0", "0", "0", "0", "0"}}));
+  // The KPIs its rows allow are computed: one order of lead 40.5 s, 900.5 J, a run of 50.5 s.
+  EXPECT_EQ(store.query("SELECT lead_p50_s, lead_p90_s, lead_p95_s, lead_max_s, lead_mean_s, energy_per_order_j "
+                        "FROM runs"),
+            (Rows{{"40.5", "40.5", "40.5", "40.5", "40.5", "900.5"}}));
+  const Rows rates = store.query("SELECT orders_per_hour, energy_per_hour_j FROM runs");
+  EXPECT_DOUBLE_EQ(std::stod(rates.at(0).at(0)), 1.0 / (50.5 / 3600.0));
+  EXPECT_DOUBLE_EQ(std::stod(rates.at(0).at(1)), 900.5 / (50.5 / 3600.0));
   EXPECT_EQ(store.query("SELECT due_s IS NULL, priority, dispatch_wait_s IS NULL, refused IS NULL FROM tasks"),
             (Rows{{"1", "0", "1", "1"}}));
   EXPECT_EQ(store.query("SELECT final_soc, charges, breakdowns FROM agvs"), (Rows{{"1", "0", "0"}}));
@@ -440,6 +447,26 @@ TEST(ShiftStore, AVersionTwoFileIsMigratedAndKeepsItsRows) {
   const std::int64_t run = write_shift(store);
   EXPECT_EQ(run, 2);
   EXPECT_EQ(store.query("SELECT count(*) FROM battery_samples WHERE run_id = 2"), (Rows{{"6"}}));
+}
+
+TEST(ShiftStore, MigrationComputesNearestRankLeadTimesOfOldRuns) {
+  ScratchFolder scratch;
+  const std::string path = scratch.path("results.db");
+  write_version_two_file(path);
+  // Run 1 gets five more completed orders and one never completed: leads 2, 3, 5, 7, 11 and 40.5 s.
+  execute_raw(path,
+              "INSERT INTO tasks (run_id, task_index, task_id, type, load_name, unload_name, release_s, "
+              "complete_s, distance_m, energy_j, wait_s) VALUES "
+              "(1, 1, 'T2', 'delivered', 'R1', 'D1', 10.0, 17.0, 0, 0, 0),"
+              "(1, 2, 'T3', 'delivered', 'R1', 'D1', 10.0, 13.0, 0, 0, 0),"
+              "(1, 3, 'T4', 'delivered', 'R1', 'D1', 10.0, 15.0, 0, 0, 0),"
+              "(1, 4, 'T5', 'delivered', 'R1', 'D1', 10.0, 21.0, 0, 0, 0),"
+              "(1, 5, 'T6', 'delivered', 'R1', 'D1', 10.0, 12.0, 0, 0, 0),"
+              "(1, 6, 'T7', 'delivered', 'R1', 'D1', 10.0, NULL, 0, 0, 0);");
+  const ResultStore store(path);
+  // Sorted 2, 3, 5, 7, 11, 40.5: ranks ceil(3) = 3, ceil(5.4) = 6, ceil(5.7) = 6.
+  EXPECT_EQ(store.query("SELECT lead_p50_s, lead_p90_s, lead_p95_s, lead_max_s, lead_mean_s FROM runs"),
+            (Rows{{"5", "40.5", "40.5", "40.5", "11.416666666666666"}}));
 }
 
 TEST(ShiftStore, AMigratedFileHasTheSchemaOfANewOne) {

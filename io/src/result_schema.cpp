@@ -164,7 +164,8 @@ CREATE TABLE training_episodes (
 // each AGV's battery and breakdown counts, and the tables of charger visits,
 // breakdowns, flat batteries, fleet samples and rack fill. Columns added to
 // rows of version 2 get a default that was true then (no refusals, no
-// charges, a full battery) or NULL where version 2 did not record it.
+// charges, a full battery), the KPIs computed from their rows, or NULL
+// where version 2 did not record it (dispatcher, the lead-time split).
 // battery_samples is by far the largest table (AGVs x samples), so it is
 // WITHOUT ROWID: one B-tree per row instead of a table and its key index.
 constexpr std::string_view kSchemaV3 = R"sql(
@@ -258,6 +259,28 @@ CREATE TABLE rack_fill (
   fill INTEGER NOT NULL,
   PRIMARY KEY (run_id, change_index)
 ) STRICT;
+-- Runs of version 2 get the KPIs their rows allow, as shift_kpis() computes
+-- them (no shift length: rates over end_s; nearest-rank percentiles).
+WITH ranked AS (
+  SELECT run_id, complete_s - release_s AS lead_s,
+         row_number() OVER (PARTITION BY run_id ORDER BY complete_s - release_s) AS rank,
+         count(*) OVER (PARTITION BY run_id) AS n
+  FROM tasks WHERE complete_s IS NOT NULL
+), leads AS (
+  SELECT run_id,
+         max(CASE WHEN rank = (50 * n + 99) / 100 THEN lead_s END) AS p50,
+         max(CASE WHEN rank = (90 * n + 99) / 100 THEN lead_s END) AS p90,
+         max(CASE WHEN rank = (95 * n + 99) / 100 THEN lead_s END) AS p95,
+         max(lead_s) AS lead_max, avg(lead_s) AS lead_mean
+  FROM ranked GROUP BY run_id
+)
+UPDATE runs SET lead_p50_s = leads.p50, lead_p90_s = leads.p90, lead_p95_s = leads.p95,
+                lead_max_s = leads.lead_max, lead_mean_s = leads.lead_mean
+FROM leads WHERE leads.run_id = runs.run_id;
+UPDATE runs SET
+  orders_per_hour = CASE WHEN end_s > 0 THEN tasks_completed / (end_s / 3600.0) ELSE 0.0 END,
+  energy_per_hour_j = CASE WHEN end_s > 0 THEN total_energy_j / (end_s / 3600.0) ELSE 0.0 END,
+  energy_per_order_j = CASE WHEN tasks_completed > 0 THEN total_energy_j / tasks_completed END;
 CREATE VIEW shift_kpis AS
 SELECT run_id, policy, dispatcher, tasks AS orders, tasks_completed AS completed, orders_refused AS refused,
        orders_per_hour, lead_p50_s, lead_p90_s, lead_p95_s, lead_max_s, lead_mean_s,
