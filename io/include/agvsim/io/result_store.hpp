@@ -1,6 +1,7 @@
-// The results store: every run's summary, tasks, AGVs, conflicts, deadlocks
-// and (on request) its trace in one SQLite file, so sweeps can be compared
-// with plain SQL. docs/sql.md lists every table and column with its unit.
+// The results store: every run's summary, tasks, AGVs, conflicts, deadlocks,
+// shift records (KPIs, charges, breakdowns, fleet samples, rack fill) and (on
+// request) its trace in one SQLite file, so sweeps can be compared with
+// plain SQL. docs/sql.md lists every table and column with its unit.
 #pragma once
 
 #include "agvsim/core/records.hpp"
@@ -80,11 +81,14 @@ class ResultStore {
   ResultStore(ResultStore&&) noexcept;
   ResultStore& operator=(ResultStore&&) noexcept;
 
-  // Writes the run in one transaction and returns its run_id. Node indexes
-  // are written as the layout's node ids, AGVs 1-based. A NaN or infinite
-  // value, a node index outside the layout, a duplicate parameter key or
-  // task records that do not match `tasks` throw StoreError (naming table
-  // and column) and leave nothing of the run behind. Trace events are
+  // Writes the run in one transaction and returns its run_id, with the
+  // runs row's ShiftKpis computed from `result` and the tasks' due times.
+  // Node indexes are written as the layout's node ids, AGVs 1-based. A NaN
+  // or infinite value, a node index outside the layout, a duplicate
+  // parameter key, task records that do not match `tasks`, a fleet sample
+  // without one state of charge per AGV or a flat battery's order outside
+  // `tasks` throw StoreError (naming table and column) and leave nothing of
+  // the run behind. Trace events are
   // written only when `events` is given.
   std::int64_t write_run(const RunInfo& info, const RunResult& result, const Layout& layout,
                          const std::vector<Task>& tasks, const std::vector<TraceEvent>* events = nullptr);
