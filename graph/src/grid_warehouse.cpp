@@ -1,0 +1,432 @@
+// The generated warehouse: a geometry derived from the config, then a builder
+// that lays out aisles, spurs and the loop in the order the header describes.
+#include "agvsim/graph/grid_warehouse.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace agvsim {
+namespace {
+
+int digit_count(long long value) {
+  int digits = 1;
+  while (value >= 10) {
+    value /= 10;
+    ++digits;
+  }
+  return digits;
+}
+
+// Readable ids keep at least two digits, as the paper's do (A01, south-07).
+std::string padded(long long value, int width) {
+  std::string digits = std::to_string(value);
+  if (static_cast<int>(digits.size()) < width) {
+    digits.insert(0, static_cast<std::size_t>(width) - digits.size(), '0');
+  }
+  return digits;
+}
+
+int id_width(long long largest) { return std::max(2, digit_count(largest)); }
+
+// Face 0 = A, 25 = Z, 26 = AA, ... (spreadsheet columns), so any number of
+// rack columns keeps letters-then-digits slot codes.
+std::string face_code(int face) {
+  std::string letters;
+  for (int n = face + 1; n > 0; n = (n - 1) / 26) {
+    letters.insert(letters.begin(), static_cast<char>('A' + (n - 1) % 26));
+  }
+  return letters;
+}
+
+// Where everything goes. Grid index g numbers the main-aisle nodes from the
+// west aisle (g = 0) to the east aisle (g = east_g()), half an aisle spacing
+// apart; narrow aisle k sits at g = 2k + 2.
+struct GridGeometry {
+  const GridWarehouseConfig& config;
+
+  int east_g() const { return 2 * config.block_columns + 4; }
+  int aisle_g(int aisle) const { return 2 * aisle + 2; }
+  double step_m() const { return (config.narrow_aisle_width_m + config.rack_depth_m) / 2.0; }
+  double x_m(int g) const { return config.margin_m + g * step_m(); }
+  double rack_length_m() const { return config.slots_per_rack * config.slot_pitch_m; }
+  int slots_per_face() const { return config.block_rows * config.slots_per_rack; }
+
+  double south_y_m() const { return config.margin_m + config.door_spur_m; }
+  double rack_y_m(int block) const {
+    return south_y_m() + config.main_aisle_gap_m +
+           block * (rack_length_m() + config.cross_aisle_width_m);
+  }
+  double slot_y_m(int slot) const {  // 1-based from the south
+    const int block = (slot - 1) / config.slots_per_rack;
+    const int within = (slot - 1) % config.slots_per_rack;
+    return rack_y_m(block) + (within + 0.5) * config.slot_pitch_m;
+  }
+  double cross_y_m(int cross) const {
+    return rack_y_m(cross) + rack_length_m() + config.cross_aisle_width_m / 2.0;
+  }
+  double north_y_m() const {
+    return rack_y_m(config.block_rows - 1) + rack_length_m() + config.main_aisle_gap_m;
+  }
+
+  // Park spots sit beside the lane nodes strictly between the two strips.
+  int parks_per_lane() const { return 2 * (east_g() - 1); }
+  int lane_count() const { return (config.park_count + parks_per_lane() - 1) / parks_per_lane(); }
+  double lane_y_m(int lane) const { return north_y_m() + (lane + 1) * config.park_lane_spacing_m; }
+  double strip_top_y_m() const {
+    return lane_count() > 0 ? lane_y_m(lane_count() - 1) : north_y_m();
+  }
+
+  // Door d at one of the g = 1 .. east_g() - 1 positions, spread evenly.
+  int door_positions() const { return east_g() - 1; }
+  int door_g(int door) const {
+    return 1 + (2 * door + 1) * door_positions() / (2 * config.door_count);
+  }
+
+  // Within-rack slot (1-based) of halt h; spread evenly along the rack.
+  int halt_within(int halt) const {
+    return (2 * halt + 1) * config.slots_per_rack / (2 * config.halts_per_rack) + 1;
+  }
+
+  // Junction ys for the chargers then the repair bays on the east aisle, from
+  // the south end of the racks northward; a spot closer than half a spacing
+  // to a crossing aisle is skipped so junctions never crowd each other.
+  // Fewer than asked when the east aisle is too short.
+  std::vector<double> facility_ys() const {
+    std::vector<double> crossings;
+    for (int c = 0; c + 1 < config.block_rows; ++c) crossings.push_back(cross_y_m(c));
+    crossings.push_back(north_y_m());
+    for (int lane = 0; lane < lane_count(); ++lane) crossings.push_back(lane_y_m(lane));
+    const auto wanted = static_cast<std::size_t>(config.charger_count + config.repair_count);
+    const double clearance_m = config.facility_spacing_m / 2.0;
+    std::vector<double> ys;
+    for (double y = rack_y_m(0); ys.size() < wanted && y < strip_top_y_m() - clearance_m;
+         y += config.facility_spacing_m) {
+      const bool crowded = std::any_of(crossings.begin(), crossings.end(), [&](double c) {
+        return std::abs(c - y) < clearance_m;
+      });
+      if (!crowded) ys.push_back(y);
+    }
+    return ys;
+  }
+
+  double width_m() const { return x_m(east_g()) + config.facility_spur_m + config.margin_m; }
+  double height_m() const {
+    return strip_top_y_m() + (lane_count() > 0 ? config.park_spur_m : 0.0) + config.margin_m;
+  }
+};
+
+void require(bool condition, const std::string& what) {
+  if (!condition) throw std::invalid_argument("grid warehouse: " + what);
+}
+
+void validate(const GridWarehouseConfig& c) {
+  require(c.block_rows >= 1 && c.block_columns >= 1 && c.slots_per_rack >= 1,
+          "block_rows, block_columns and slots_per_rack must be at least 1");
+  require(c.halts_per_rack >= 0 && c.halts_per_rack <= c.slots_per_rack,
+          "halts_per_rack must be between 0 and slots_per_rack");
+  require(c.park_count >= 0 && c.door_count >= 0 && c.charger_count >= 0 && c.repair_count >= 0,
+          "park, door, charger and repair counts must not be negative");
+  for (const double length_m : {c.slot_pitch_m, c.rack_depth_m, c.narrow_aisle_width_m,
+                                c.cross_aisle_width_m, c.main_aisle_gap_m, c.door_spur_m,
+                                c.park_spur_m, c.facility_spur_m, c.facility_spacing_m}) {
+    require(length_m > 0.0, "lengths and spacings must be positive");
+  }
+  require(c.margin_m >= 0.0, "margin_m must not be negative");
+  require(c.park_lane_spacing_m > 2.0 * c.park_spur_m,
+          "park_lane_spacing_m must exceed twice park_spur_m (spots of adjacent lanes)");
+  require(c.narrow_lanes >= 1 && c.wide_lanes >= 1, "lanes must be at least 1");
+  const GridGeometry geometry{c};
+  require(c.door_count <= geometry.door_positions(),
+          "door_count " + std::to_string(c.door_count) + " exceeds the " +
+              std::to_string(geometry.door_positions()) + " places on the south main aisle");
+  require(geometry.facility_ys().size() ==
+              static_cast<std::size_t>(c.charger_count + c.repair_count),
+          "the chargers and repair bays do not fit along the east aisle; add block_rows");
+}
+
+struct GridBuilder {
+  explicit GridBuilder(const GridWarehouseConfig& grid) : config(grid) {}
+
+  const GridWarehouseConfig& config;
+  GridGeometry geometry{config};
+  Layout layout;
+  int g_width = id_width(geometry.east_g());
+  int slot_width = id_width(geometry.slots_per_face());
+  int aisle_width = id_width(config.block_columns);
+
+  std::vector<NodeIndex> south, north;
+  std::vector<std::vector<NodeIndex>> cross;  // [cross][g / 2]
+  std::vector<std::vector<NodeIndex>> lanes;  // [lane][g]
+
+  NodeIndex node(std::string id, NodeKind kind, Point at, std::vector<std::string> aliases = {}) {
+    return layout.add_node(Node{std::move(id), kind, at, std::move(aliases)});
+  }
+  // Wide aisles are one-way, driven a -> b; narrow aisles and spurs two-way.
+  void join(NodeIndex a, NodeIndex b, bool wide) {
+    Aisle aisle;
+    aisle.from = a;
+    aisle.to = b;
+    aisle.length_m = distance_m(layout.node(a).position, layout.node(b).position);
+    aisle.direction = wide ? AisleDirection::forward : AisleDirection::both;
+    aisle.lanes = wide ? config.wide_lanes : config.narrow_lanes;
+    layout.add_aisle(aisle);
+  }
+  std::string slot_code(int face, int slot) const {
+    return face_code(face) + padded(slot, slot_width);
+  }
+
+  void add_racks() {
+    for (int column = 0; column < config.block_columns; ++column) {
+      const double x = geometry.x_m(geometry.aisle_g(column)) + config.narrow_aisle_width_m / 2.0;
+      for (int block = 0; block < config.block_rows; ++block) {
+        layout.add_obstacle(Obstacle{"R" + padded(column + 1, aisle_width) + "-" +
+                                         std::to_string(block + 1),
+                                     "rack", x, geometry.rack_y_m(block), config.rack_depth_m,
+                                     geometry.rack_length_m()});
+      }
+    }
+  }
+
+  // A westbound (or eastbound) chain of nodes at every g, at height y.
+  std::vector<NodeIndex> add_main_aisle(const std::string& prefix, double y_m, bool eastbound) {
+    std::vector<NodeIndex> nodes;
+    for (int g = 0; g <= geometry.east_g(); ++g) {
+      nodes.push_back(node(prefix + padded(g, g_width), NodeKind::waypoint, {geometry.x_m(g), y_m}));
+      if (g == 0) continue;
+      if (eastbound) join(nodes[nodes.size() - 2], nodes.back(), true);
+      else join(nodes.back(), nodes[nodes.size() - 2], true);
+    }
+    return nodes;
+  }
+
+  void add_wide_aisles() {
+    south = add_main_aisle("south-", geometry.south_y_m(), true);
+    north = add_main_aisle("north-", geometry.north_y_m(), false);
+    for (int c = 0; c + 1 < config.block_rows; ++c) {
+      const std::string prefix = "cross" + std::to_string(c + 1) + "-";
+      std::vector<NodeIndex> nodes;
+      for (int g = 0; g <= geometry.east_g(); g += 2) {
+        nodes.push_back(node(prefix + padded(g, g_width), NodeKind::waypoint,
+                             {geometry.x_m(g), geometry.cross_y_m(c)}));
+        if (g == 0) continue;
+        // Alternating directions: each cross aisle is one leg of a smaller loop.
+        if (c % 2 == 0) join(nodes[nodes.size() - 2], nodes.back(), true);
+        else join(nodes.back(), nodes[nodes.size() - 2], true);
+      }
+      cross.push_back(std::move(nodes));
+    }
+    for (int lane = 0; lane < geometry.lane_count(); ++lane) {
+      lanes.push_back(add_main_aisle("lane" + std::to_string(lane + 1) + "-",
+                                     geometry.lane_y_m(lane), false));
+    }
+  }
+
+  // The chain of narrow aisle k from the south main aisle to the north one.
+  void add_narrow_aisle(int aisle) {
+    const int west_face = 2 * aisle - 1;  // east face of column aisle - 1
+    const int east_face = 2 * aisle;      // west face of column aisle
+    const bool has_west = aisle > 0;
+    const bool has_east = aisle < config.block_columns;
+    const int g = geometry.aisle_g(aisle);
+    const double x = geometry.x_m(g);
+    const double half_m = config.narrow_aisle_width_m / 2.0;
+
+    NodeIndex previous = south[static_cast<std::size_t>(g)];
+    for (int slot = 1; slot <= geometry.slots_per_face(); ++slot) {
+      const int block = (slot - 1) / config.slots_per_rack;
+      const int within = (slot - 1) % config.slots_per_rack + 1;
+      // A pocket on a side without a face (west of aisle 0, east of the last
+      // aisle) takes the aisle's only face's code, as on the paper's map.
+      std::optional<int> halt_face;
+      bool halt_on_west = false;
+      for (int h = 0; h < config.halts_per_rack; ++h) {
+        if (geometry.halt_within(h) != within) continue;
+        halt_on_west = (block + h) % 2 == 1;
+        if (halt_on_west) halt_face = has_west ? west_face : east_face;
+        else halt_face = has_east ? east_face : west_face;
+      }
+      std::vector<std::string> codes;
+      if (has_west && halt_face != west_face) codes.push_back(slot_code(west_face, slot));
+      if (has_east && halt_face != east_face) codes.push_back(slot_code(east_face, slot));
+      const Point at{x, geometry.slot_y_m(slot)};
+      NodeIndex here = 0;
+      if (codes.empty()) {
+        here = node("aisle" + padded(aisle, aisle_width) + "-" + padded(slot, slot_width),
+                    NodeKind::waypoint, at);
+      } else {
+        std::string first = codes.front();
+        codes.erase(codes.begin());
+        here = node(std::move(first), NodeKind::rack, at, std::move(codes));
+      }
+      join(previous, here, false);
+      if (halt_face) {
+        const double side_m = halt_on_west ? -half_m : half_m;
+        const auto bay = node(slot_code(*halt_face, slot), NodeKind::halt, {x + side_m, at.y_m});
+        join(here, bay, false);
+      }
+      previous = here;
+      if (within == config.slots_per_rack) {
+        const NodeIndex next = block + 1 < config.block_rows
+                                   ? cross[static_cast<std::size_t>(block)][static_cast<std::size_t>(g / 2)]
+                                   : north[static_cast<std::size_t>(g)];
+        join(previous, next, false);
+        previous = next;
+      }
+    }
+  }
+
+  // West aisle, southbound: top park lane -> ... -> north aisle -> cross
+  // aisles -> south aisle, through the g = 0 node of each.
+  void add_west_strip() {
+    std::vector<NodeIndex> chain;
+    for (auto lane = lanes.rbegin(); lane != lanes.rend(); ++lane) chain.push_back(lane->front());
+    chain.push_back(north.front());
+    for (auto c = cross.rbegin(); c != cross.rend(); ++c) chain.push_back(c->front());
+    chain.push_back(south.front());
+    for (std::size_t i = 1; i < chain.size(); ++i) join(chain[i - 1], chain[i], true);
+  }
+
+  // East aisle, northbound from the south aisle to the top park lane, through
+  // the crossings and the charger and repair junctions, in order of y.
+  void add_east_strip() {
+    struct Stop {
+      double y_m = 0.0;
+      NodeIndex junction = kNoNode;
+    };
+    std::vector<Stop> stops;
+    const auto east = static_cast<std::size_t>(geometry.east_g());
+    for (const auto& c : cross) stops.push_back({layout.node(c.back()).position.y_m, c.back()});
+    stops.push_back({geometry.north_y_m(), north[east]});
+    for (const auto& lane : lanes) stops.push_back({layout.node(lane[east]).position.y_m, lane[east]});
+
+    const auto ys = geometry.facility_ys();
+    assert(ys.size() == static_cast<std::size_t>(config.charger_count + config.repair_count) &&
+           "validate() checked that the facilities fit");
+    const double x = geometry.x_m(geometry.east_g());
+    const double facility_x = x + config.facility_spur_m;
+    for (std::size_t f = 0; f < ys.size(); ++f) {
+      const bool charger = f < static_cast<std::size_t>(config.charger_count);
+      const std::size_t number = charger ? f + 1 : f + 1 - static_cast<std::size_t>(config.charger_count);
+      const std::string suffix = std::to_string(number);
+      const auto junction = node((charger ? "east-charger" : "east-repair") + suffix,
+                                 NodeKind::waypoint, {x, ys[f]});
+      const auto facility = charger
+          ? node("CHG" + suffix, NodeKind::charger, {facility_x, ys[f]}, {"Charger"})
+          : node("REP" + suffix, NodeKind::repair, {facility_x, ys[f]}, {"Repair"});
+      join(junction, facility, false);
+      stops.push_back({ys[f], junction});
+    }
+    std::stable_sort(stops.begin(), stops.end(),
+                     [](const Stop& a, const Stop& b) { return a.y_m < b.y_m; });
+    NodeIndex previous = south[east];
+    for (const auto& stop : stops) {
+      join(previous, stop.junction, true);
+      previous = stop.junction;
+    }
+  }
+
+  void add_doors_and_parks() {
+    for (int d = 0; d < config.door_count; ++d) {
+      const int g = geometry.door_g(d);
+      const auto door = node("DOOR" + std::to_string(d + 1), NodeKind::door,
+                             {geometry.x_m(g), geometry.south_y_m() - config.door_spur_m}, {"Door"});
+      join(south[static_cast<std::size_t>(g)], door, false);
+    }
+    const int park_width = id_width(config.park_count);
+    for (int p = 0; p < config.park_count; ++p) {
+      const int lane = p / geometry.parks_per_lane();
+      const int within = p % geometry.parks_per_lane();
+      const int g = 1 + within / 2;
+      const double side_m = within % 2 == 0 ? -config.park_spur_m : config.park_spur_m;
+      const auto park = node("PARK" + padded(p + 1, park_width), NodeKind::park,
+                             {geometry.x_m(g), geometry.lane_y_m(lane) + side_m}, {"Park"});
+      join(lanes[static_cast<std::size_t>(lane)][static_cast<std::size_t>(g)], park, false);
+    }
+  }
+};
+
+}  // namespace
+
+Layout make_grid_warehouse(const GridWarehouseConfig& config) {
+  validate(config);
+  GridBuilder builder(config);
+  builder.layout.set_outline({builder.geometry.width_m(), builder.geometry.height_m()});
+  builder.add_racks();
+  builder.add_wide_aisles();
+  for (int aisle = 0; aisle <= config.block_columns; ++aisle) builder.add_narrow_aisle(aisle);
+  builder.add_west_strip();
+  builder.add_east_strip();
+  builder.add_doors_and_parks();
+  return std::move(builder.layout);
+}
+
+std::size_t grid_rack_area_aisle_nodes(const GridWarehouseConfig& config) {
+  const GridGeometry geometry{config};
+  const auto narrow = static_cast<std::size_t>((config.block_columns + 1) * geometry.slots_per_face());
+  const auto cross = static_cast<std::size_t>((config.block_rows - 1) * (geometry.east_g() / 2 + 1));
+  const auto main = static_cast<std::size_t>(2 * (geometry.east_g() + 1));
+  return narrow + cross + main;
+}
+
+GridWarehouseConfig grid_warehouse_for_fleet(std::size_t agvs, const FleetSizing& sizing) {
+  if (agvs == 0) throw std::invalid_argument("grid_warehouse_for_fleet: the fleet is empty");
+  if (!(sizing.agvs_per_aisle_node > 0.0 && sizing.park_spots_per_agv >= 1.0 &&
+        sizing.agvs_per_charger > 0.0 && sizing.agvs_per_door > 0.0 &&
+        sizing.agvs_per_repair > 0.0 && sizing.width_per_height > 0.0)) {
+    throw std::invalid_argument(
+        "grid_warehouse_for_fleet: ratios must be positive, park_spots_per_agv at least 1");
+  }
+  const auto fleet = static_cast<double>(agvs);
+  const auto at_least_one = [](double count) { return std::max(1, static_cast<int>(std::ceil(count))); };
+  GridWarehouseConfig config;
+  config.park_count = at_least_one(fleet * sizing.park_spots_per_agv);
+  config.charger_count = at_least_one(fleet / sizing.agvs_per_charger);
+  config.repair_count = at_least_one(fleet / sizing.agvs_per_repair);
+  const int doors_wanted = at_least_one(fleet / sizing.agvs_per_door);
+  const auto target_nodes = static_cast<std::size_t>(std::ceil(fleet / sizing.agvs_per_aisle_node));
+
+  // Try every number of block rows; for each, the fewest columns that give
+  // the target node count. Keep the one nearest the preferred aspect among
+  // those where the doors and facilities fit; taller ones only get narrower.
+  std::optional<GridWarehouseConfig> best;
+  double best_score = std::numeric_limits<double>::infinity();
+  for (int rows = 1;; ++rows) {
+    GridWarehouseConfig candidate = config;
+    candidate.block_rows = rows;
+    candidate.block_columns = 1;
+    // The node count grows linearly in the columns: count(1) + (columns - 1) * per_column.
+    candidate.block_columns = 2;
+    const auto two = grid_rack_area_aisle_nodes(candidate);
+    candidate.block_columns = 1;
+    const auto one = grid_rack_area_aisle_nodes(candidate);
+    const auto per_column = two - one;
+    if (target_nodes > one) {
+      candidate.block_columns = 1 + static_cast<int>((target_nodes - one + per_column - 1) / per_column);
+    }
+    const GridGeometry geometry{candidate};
+    candidate.door_count = std::min(doors_wanted, geometry.east_g() / 2);
+    const bool fits = geometry.facility_ys().size() ==
+                      static_cast<std::size_t>(candidate.charger_count + candidate.repair_count);
+    if (fits) {
+      const double score =
+          std::abs(std::log(geometry.width_m() / geometry.height_m() / sizing.width_per_height));
+      if (score < best_score) {
+        best_score = score;
+        best = candidate;
+      } else {
+        break;  // the aspect only moves further away from here on
+      }
+    }
+    if (candidate.block_columns == 1 && best) break;
+  }
+  return *best;
+}
+
+}  // namespace agvsim
