@@ -1,15 +1,19 @@
-// `agvsim layout validate PATH [--tasks FILE]` and
-// `agvsim layout render PATH -o map.svg [--tasks FILE]`.
+// `agvsim layout validate PATH [--tasks FILE]`,
+// `agvsim layout render PATH -o map.svg [--tasks FILE]` and
+// `agvsim layout generate --agvs N -o DIR` (a grid warehouse sized for N AGVs).
 #include "atomic_write.hpp"
 #include "command.hpp"
 
 #include "agvsim/graph/connectivity.hpp"
+#include "agvsim/graph/grid_warehouse.hpp"
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/task_io.hpp"
 #include "agvsim/reports/layout_map.hpp"
 
 #include <fmt/format.h>
 
+#include <cstddef>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
@@ -28,6 +32,10 @@ struct RenderArguments {
   std::string output_path;
   LayoutMapOptions map;
 };
+
+// `layout generate` refuses larger fleets: their layouts (about 15 nodes per
+// AGV) would stay within LayoutLimits::max_nodes, but take minutes to simulate.
+constexpr std::size_t kMaxGeneratedFleet = 20'000;
 
 // How many unreachable node ids a failed check names before "...".
 constexpr std::size_t kListedUnreachable = 10;
@@ -138,10 +146,28 @@ int render(const RenderArguments& arguments) {
   return kExitOk;
 }
 
+struct GenerateArguments {
+  std::size_t agvs = 0;
+  std::string output_folder;
+};
+
+int generate(const GenerateArguments& arguments) {
+  const auto config = grid_warehouse_for_fleet(arguments.agvs);
+  const auto layout = make_grid_warehouse(config);
+  std::filesystem::create_directories(arguments.output_folder);
+  write_layout_folder(layout, arguments.output_folder);
+  fmt::print("grid warehouse for {} AGVs: {} x {} rack blocks, {} parks, {} doors, {} chargers, "
+             "{} repair bays\n",
+             arguments.agvs, config.block_rows, config.block_columns, config.park_count,
+             config.door_count, config.charger_count, config.repair_count);
+  print_summary(arguments.output_folder, layout);
+  return check_connectivity(layout) ? kExitOk : kExitInvalidInput;
+}
+
 }  // namespace
 
 void add_layout_commands(CLI::App& app, CommandActions& actions) {
-  auto* layout = app.add_subcommand("layout", "Check or draw a warehouse layout");
+  auto* layout = app.add_subcommand("layout", "Check, draw or generate a warehouse layout");
   layout->require_subcommand(1);
 
   // Arguments live on the heap, shared with the actions, because the parser
@@ -163,6 +189,16 @@ void add_layout_commands(CLI::App& app, CommandActions& actions) {
   render_command->add_flag("--label-waypoints", drawn->map.label_waypoints,
                            "Also print the ids of waypoint (junction) nodes");
   actions.push_back({render_command, [drawn] { return render(*drawn); }});
+
+  auto generated = std::make_shared<GenerateArguments>();
+  auto* generate_command = layout->add_subcommand(
+      "generate", "Write a grid warehouse sized for a fleet (scaling studies) as a layout folder");
+  generate_command->add_option("--agvs", generated->agvs, "Fleet size the warehouse is made for")
+      ->required()
+      ->check(CLI::Range(std::size_t{1}, kMaxGeneratedFleet));
+  generate_command->add_option("-o,--output", generated->output_folder, "Layout folder to write")
+      ->required();
+  actions.push_back({generate_command, [generated] { return generate(*generated); }});
 }
 
 }  // namespace agvsim::cli

@@ -21,7 +21,7 @@
 // the slot number from the south (A01, AB117). As in the paper, a narrow
 // aisle node is named by its west face's code with the east face's code as
 // alias. Waypoints are lower-case (south-07, cross2-12, aisle03-045,
-// lane1-09); PARK001.. (alias "Park"), DOOR1.. ("Door"), CHG1.. ("Charger"),
+// lane1-09); PARK01.. (alias "Park"; zero-padded to the count's width), DOOR1.. ("Door"), CHG1.. ("Charger"),
 // REP1.. ("Repair"). With the defaults the rack area has the paper's shape:
 // 13 columns x 3 blocks x 8 slots, faces A..Z, slots 01..24.
 #pragma once
@@ -88,6 +88,9 @@ struct FleetSizing {
 // A warehouse where `agvs` AGVs fit comfortably: at least one park spot per
 // AGV, chargers and doors in the paper's proportion, and as many rack-area
 // aisle nodes per AGV as the paper has. Throws std::invalid_argument for 0.
+// Large fleets get tall warehouses: the chargers and repair bays line the
+// east aisle one facility_spacing_m apart (1,000 AGVs: 267 of them, 838 m),
+// and the doors stop at one per other south-aisle node.
 GridWarehouseConfig grid_warehouse_for_fleet(std::size_t agvs, const FleetSizing& sizing = {});
 
 // Nodes the AGVs drive through (waypoints and rack slots, not spur stops) in

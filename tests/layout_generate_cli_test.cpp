@@ -1,0 +1,41 @@
+// `agvsim layout generate`: a grid warehouse for a fleet, written as a layout
+// folder that `layout validate` accepts and that holds the fleet.
+#include "support/cli_runner.hpp"
+
+#include "agvsim/graph/connectivity.hpp"
+#include "agvsim/io/layout_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace agvsim::testing {
+namespace {
+
+class LayoutGenerateCli : public CliTest {};
+
+TEST_F(LayoutGenerateCli, WritesAValidLayoutFolderWithAParkSpotPerAgv) {
+  const auto folder = path("grid100");
+  const auto run = agvsim("layout generate --agvs 100 -o " + quoted(folder));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("grid warehouse for 100 AGVs"), std::string::npos) << run.out;
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(folder) / "nodes.csv"));
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(folder) / "edges.csv"));
+
+  const auto layout = load_layout(folder);
+  EXPECT_GE(layout.nodes_of_kind(NodeKind::park).size(), 100u);
+  EXPECT_EQ(strong_component_count(layout), 1u);
+  const auto validated = agvsim("layout validate " + quoted(folder));
+  EXPECT_EQ(validated.exit_code, 0) << validated.out << validated.err;
+  EXPECT_NE(validated.out.find("valid"), std::string::npos);
+}
+
+TEST_F(LayoutGenerateCli, RefusesAnEmptyFleetOrAMissingOutput) {
+  EXPECT_EQ(agvsim("layout generate --agvs 0 -o " + quoted(path("none"))).exit_code, 2);
+  EXPECT_EQ(agvsim("layout generate --agvs 10").exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(path("none")));
+}
+
+}  // namespace
+}  // namespace agvsim::testing
