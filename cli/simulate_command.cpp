@@ -2,7 +2,9 @@
 // on the terminal and written to SQLite; `agvsim policies` lists the policies.
 #include "command.hpp"
 #include "learner_training.hpp"
+#include "shift_options.hpp"
 
+#include "agvsim/core/shift_kpis.hpp"
 #include "agvsim/core/simulation.hpp"
 #include "agvsim/core/trace_check.hpp"
 #include "agvsim/io/layout_io.hpp"
@@ -24,6 +26,8 @@ inline constexpr int kExitRunIncomplete = 3;  // the run ended without finishing
 struct SimulateArguments {
   std::string layout = std::string(AGVSIM_DEFAULT_DATA_DIR) + "/paper";
   std::string tasks = std::string(AGVSIM_DEFAULT_DATA_DIR) + "/paper/tasks.csv";
+  std::string orders;  // a shift's orders (tasks.csv format) instead of --tasks
+  ShiftOptions shift;
   std::string policy = "dstar-lite";
   std::uint64_t seed = 1;
   std::string db;
@@ -35,8 +39,35 @@ struct SimulateArguments {
   double max_wall_time_s = SimulationConfig{}.max_wall_time_s;
 };
 
+void print_shift_summary(const RunResult& r, const std::vector<Task>& tasks) {
+  std::vector<std::optional<double>> due;
+  for (const Task& t : tasks) due.push_back(t.due_s);
+  const ShiftKpis k = shift_kpis(r, due);
+  fmt::print("orders           {} done, {} refused, {} open of {} ({} late)\n", k.completed, k.refused,
+             k.open, k.orders, k.late);
+  fmt::print("throughput       {:.1f} orders/hour over {:.2f} h\n", k.orders_per_hour, k.hours);
+  if (k.lead_p50_s) {
+    fmt::print("lead time        p50 {:.0f} s, p90 {:.0f} s, p95 {:.0f} s, max {:.0f} s\n", *k.lead_p50_s,
+               *k.lead_p90_s, *k.lead_p95_s, *k.lead_max_s);
+  }
+  if (k.energy_per_order_j) {
+    fmt::print("energy           {:.1f} kJ per order, {:.1f} kJ per hour\n", *k.energy_per_order_j / 1e3,
+               k.energy_per_hour_j / 1e3);
+  }
+  std::string use;
+  for (int s = 0; s < kAgvStateCount; ++s) {
+    if (k.utilisation[static_cast<std::size_t>(s)] < 0.0005) continue;
+    use += fmt::format("{}{} {:.1f}%", use.empty() ? "" : ", ", to_string(static_cast<AgvState>(s)),
+                       100.0 * k.utilisation[static_cast<std::size_t>(s)]);
+  }
+  fmt::print("AGV time         {}\n", use);
+  fmt::print("charging         {} charges, longest charger queue {}; {} flat batteries; {} breakdowns\n",
+             r.charges.size(), k.max_charger_queue, k.flat_batteries, k.breakdowns);
+}
+
 void print_run_summary(const SimulateArguments& args, const RunResult& r, std::size_t task_count) {
-  fmt::print("policy {} | seed {} | energy model {}\n", args.policy, args.seed, args.energy);
+  fmt::print("policy {} | dispatch {} | seed {} | energy model {}\n", args.policy, r.dispatcher, args.seed,
+             args.energy);
   fmt::print("status           {}\n", to_string(r.status));
   fmt::print("tasks done       {} / {}\n", r.tasks_completed, task_count);
   fmt::print("makespan         {:.1f} s (last AGV parked at {:.1f} s)\n", r.makespan_s, r.end_s);
@@ -57,8 +88,13 @@ int run_simulate(const SimulateArguments& args) {
     return kExitUsage;
   }
   const Layout layout = load_layout(args.layout);
-  const std::vector<Task> tasks = load_tasks(args.tasks, layout);
+  const bool shift = !args.orders.empty();
+  const std::string& tasks_file = shift ? args.orders : args.tasks;
+  const std::vector<Task> tasks = load_tasks(tasks_file, layout);
   SimulationConfig config;
+  apply_shift_options(args.shift, shift, args.layout, layout, tasks, config);
+  const std::string dispatch =
+      !args.shift.dispatch.empty() ? args.shift.dispatch : (shift ? "fifo-nearest" : "fixed");
   config.seed = args.seed;
   config.max_sim_time_s = args.max_sim_time_s;
   config.max_wall_time_s = args.max_wall_time_s;
@@ -70,7 +106,8 @@ int run_simulate(const SimulateArguments& args) {
   std::unique_ptr<RoutingPolicy> policy;
   if (!args.model.empty()) {
     auto learner = make_learning_policy(args.policy, layout, args.seed);
-    load_model(args.model, args.policy, layout, fleet_size_for(tasks), *learner);
+    load_model(args.model, args.policy, layout, config.agv_count ? config.agv_count : fleet_size_for(tasks),
+               *learner);
     learner->set_training(false);  // greedy: no exploration, no updates
     fmt::print("model            {} (greedy)\n", args.model);
     policy = std::move(learner);
@@ -82,11 +119,15 @@ int run_simulate(const SimulateArguments& args) {
     }
     policy = make_policy(args.policy, layout, args.seed);
   }
-  Simulation sim(layout, tasks, config, *policy);
+  Simulation sim(layout, tasks, config, *policy, nullptr, make_dispatcher(dispatch));
   TraceRecorder trace;
   if (args.trace || args.check) sim.add_observer(trace);
+  ProgressPrinter progress;
+  sim.add_observer(progress);
   const RunResult result = sim.run();
+  progress.finish();
   print_run_summary(args, result, tasks.size());
+  if (shift || !result.charges.empty() || result.orders_refused > 0) print_shift_summary(result, tasks);
 
   if (args.check) {
     const auto violations = validate(layout, trace.events);
@@ -98,21 +139,25 @@ int run_simulate(const SimulateArguments& args) {
     RunInfo info;
     info.policy = args.policy;
     info.layout = args.layout;
-    info.tasks_file = args.tasks;
+    info.tasks_file = tasks_file;
     info.seed = args.seed;
     info.energy_preset = args.energy;
-    info.scenario = "single";
+    info.scenario = shift ? "shift" : "single";
     if (!args.model.empty()) info.params.emplace_back("model", args.model);
     info.params.insert(info.params.end(), {{"energy", args.energy},
                    {"max_speed_mps", fmt::format("{}", config.motion.max_speed_mps)},
                    {"max_turn_rate_radps", fmt::format("{}", config.motion.max_turn_rate_radps)},
                    {"load_duration_s", fmt::format("{}", config.motion.load_duration_s)},
                    {"unload_duration_s", fmt::format("{}", config.motion.unload_duration_s)},
-                   {"following_gap_m", fmt::format("{}", config.motion.following_gap_m)}});
+                   {"following_gap_m", fmt::format("{}", config.motion.following_gap_m)},
+                   {"dispatch", dispatch}});
+    const auto more = shift_params(config);
+    info.params.insert(info.params.end(), more.begin(), more.end());
     const auto run_id = store->write_run(info, result, layout, tasks, args.trace ? &trace.events : nullptr);
     fmt::print("stored           run {} in {}\n", run_id, args.db);
   }
-  return result.status == RunStatus::completed ? kExitOk : kExitRunIncomplete;
+  const bool finished = result.status == RunStatus::completed || result.status == RunStatus::shift_end;
+  return finished ? kExitOk : kExitRunIncomplete;
 }
 
 }  // namespace
@@ -121,7 +166,12 @@ void add_simulate_commands(CLI::App& app, CommandActions& actions) {
   auto args = std::make_shared<SimulateArguments>();
   CLI::App* sim = app.add_subcommand("simulate", "Run one routing policy on a layout and its tasks");
   sim->add_option("--layout", args->layout, "Layout folder or MovingAI .map")->capture_default_str();
-  sim->add_option("--tasks", args->tasks, "tasks.csv")->capture_default_str();
+  auto* tasks_opt = sim->add_option("--tasks", args->tasks, "tasks.csv")->capture_default_str();
+  sim->add_option("--orders", args->orders,
+                  "A shift's orders (tasks.csv format with release_s, due_s, priority; see `agvsim "
+                  "orders generate`)")
+      ->excludes(tasks_opt);
+  add_shift_options(*sim, args->shift);
   sim->add_option("--policy", args->policy, "Routing policy (see `agvsim policies`)")->capture_default_str();
   sim->add_option("--seed", args->seed, "Seed of every random stream of the run")
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}))  // SQLite integers are signed
@@ -135,7 +185,8 @@ void add_simulate_commands(CLI::App& app, CommandActions& actions) {
   sim->add_flag("!--no-check", args->check, "Skip the independent collision checker");
   sim->add_option("--max-sim-time", args->max_sim_time_s, "Simulated-time limit, s")->capture_default_str();
   sim->add_option("--max-wall-time", args->max_wall_time_s, "Wall-time limit, s")->capture_default_str();
-  sim->footer("Exit codes: 0 all tasks done, 1 bad input or a collision, 2 usage, 3 run incomplete.");
+  sim->footer("Exit codes: 0 all tasks done (or the shift ran to its end), 1 bad input or a collision, "
+              "2 usage, 3 run incomplete.");
   actions.push_back({sim, [args] { return run_simulate(*args); }});
 
   CLI::App* list = app.add_subcommand("policies", "List the routing policies");

@@ -102,4 +102,25 @@ double energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks
   return total_j;
 }
 
+double order_energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
+                                  const MotionConfig& motion, const EnergyModel& energy) {
+  LegCosts legs(layout, motion, energy);
+  const double service_j =
+      energy.stationary_j(motion.load_duration_s) + energy.stationary_j(motion.unload_duration_s);
+  double total_j = 0.0;
+  for (const Task& task : tasks) {
+    const double payload = task.payload_kg.value_or(energy.config().default_payload_kg);
+    double best = std::numeric_limits<double>::infinity();
+    for (NodeIndex load : task.load_nodes) {
+      for (NodeIndex unload : task.unload_nodes) best = std::min(best, legs.cost(load, unload, payload));
+    }
+    if (!std::isfinite(best)) {
+      throw std::invalid_argument(fmt::format("task '{}' cannot be carried out: no route from {} to {}",
+                                              task.id, task.load_name, task.unload_name));
+    }
+    total_j += best + service_j;
+  }
+  return total_j;
+}
+
 }  // namespace agvsim

@@ -10,9 +10,13 @@
 
 namespace agvsim {
 namespace {
-// Among events at the same instant, releases of resources run before the
-// decisions that may want them, so a freed node is seen as free.
 int priority_of(EventKind kind) { return static_cast<int>(kind); }
+
+std::vector<NodeIndex> sorted_by_id(const Layout& layout, std::vector<NodeIndex> nodes) {
+  std::sort(nodes.begin(), nodes.end(),
+            [&](NodeIndex a, NodeIndex b) { return layout.node(a).id < layout.node(b).id; });
+  return nodes;
+}
 }  // namespace
 
 SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks,
@@ -21,36 +25,57 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
                                    std::unique_ptr<Dispatcher> dispatcher)
     : layout_(&layout),
       tasks_(std::move(tasks)),
-      config_(config),
+      config_(std::move(config)),
       policy_(&policy),
       resolver_(resolver ? std::move(resolver) : make_default_resolver()),
-      dispatcher_(std::move(dispatcher)),
-      energy_(config.energy),
-      safety_(layout) {
+      dispatcher_(dispatcher ? std::move(dispatcher) : make_dispatcher("fixed")),
+      energy_(config_.energy),
+      safety_(layout),
+      stock_(layout, config_.stock),
+      distances_(layout) {
   const std::size_t fleet = config_.agv_count ? config_.agv_count : fleet_size_for(tasks_);
   homes_ = default_home_nodes(layout, fleet);
+  parks_ = sorted_by_id(layout, layout.nodes_of_kind(NodeKind::park));
+  chargers_ = sorted_by_id(layout, layout.nodes_of_kind(NodeKind::charger));
+  repairs_ = sorted_by_id(layout, layout.nodes_of_kind(NodeKind::repair));
+  charger_holder_.resize(chargers_.size());
+  park_claimer_.resize(layout.node_count());
+  if (config_.idle == IdleRule::home) {
+    for (std::size_t i = 0; i < fleet; ++i) park_claimer_[homes_[i]] = i;  // nobody else rests there
+  }
   agvs_.resize(fleet);
   tasks_left_.assign(fleet, 0);
   result_.agvs.resize(fleet);
   result_.tasks.resize(tasks_.size());
+  result_.dispatcher = std::string(dispatcher_->name());
+  result_.shift_s = config_.shift_s;
+  order_state_.assign(tasks_.size(), OrderState::unreleased);
+  outstanding_ = tasks_.size();
+  const bool fixed = dispatcher_->uses_fixed_agv();
   for (std::size_t t = 0; t < tasks_.size(); ++t) {
     const Task& task = tasks_[t];
     if (task.load_nodes.empty() || task.unload_nodes.empty()) {
       throw std::invalid_argument("task '" + task.id + "' has no load or unload node");
     }
     const std::size_t agv = task.agv.value_or(t % fleet);
-    if (agv >= fleet) {
+    if (fixed && agv >= fleet) {
       throw std::invalid_argument("task '" + task.id + "' is fixed to AGV " +
                                   std::to_string(agv + 1) + " but the fleet has " +
                                   std::to_string(fleet));
     }
-    task_agv_.push_back(agv);
-    ++tasks_left_[agv];
+    fixed_agv_.push_back(agv % fleet);
+    ++tasks_left_[agv % fleet];
     result_.tasks[t].task = t;
     result_.tasks[t].release_s = task.release_s;
   }
+  if (config_.battery.capacity_j <= 0.0 || config_.battery.charge_power_w <= 0.0) {
+    throw std::invalid_argument("battery capacity and charge power must be positive");
+  }
+  for (std::size_t i = 0; i < fleet; ++i) failure_streams_.emplace_back(config_.seed, i);
   // Also refuses, before anything runs, a task no AGV route can serve.
-  result_.energy_lower_bound_j = energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_);
+  result_.energy_lower_bound_j =
+      fixed ? energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_)
+            : order_energy_lower_bound_j(*layout_, tasks_, config_.motion, energy_);
 }
 
 AgvSnapshot SimulationEngine::agv(std::size_t index) const {
@@ -86,6 +111,17 @@ void SimulationEngine::add_energy(std::size_t agv, double energy_j) {
   r.energy_j += energy_j;
   r.energy_by_phase_j[static_cast<std::size_t>(a.phase)] += energy_j;
   if (a.task) result_.tasks[*a.task].energy_j += energy_j;
+  // On a charger the charger supplies the AGV's own draw.
+  if (a.activity == AgvActivity::charging) return;
+  a.soc_j -= energy_j;
+  if (a.soc_j <= 0.0) {
+    a.soc_j = 0.0;
+    a.flat = true;
+  }
+}
+
+double SimulationEngine::end_time_s() const {
+  return config_.shift_s ? *config_.shift_s : config_.max_sim_time_s;
 }
 
 RunResult SimulationEngine::run() {
@@ -93,6 +129,8 @@ RunResult SimulationEngine::run() {
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
     AgvRuntime& a = agvs_[i];
     a.node = homes_[i];
+    a.soc_j = config_.battery.initial_soc * config_.battery.capacity_j;
+    a.state = AgvState::parked;
     result_.agvs[i].home_node = homes_[i];
     const auto arcs = layout_->arcs_from(a.node);
     // Park spots are spurs: start facing the way out, so leaving needs no turn.
@@ -101,42 +139,60 @@ RunResult SimulationEngine::run() {
     assert(placed && "home nodes are distinct");
     static_cast<void>(placed);
     emit(TraceKind::place, i, a.node);
-    if (tasks_left_[i] == 0 && !config_.charge_parked_after_last_task) {
-      result_.agvs[i].finished_s = 0.0;
+    if (no_more_work(i) && !config_.charge_parked_after_last_task) result_.agvs[i].finished_s = 0.0;
+    if (config_.breakdowns.mtbf_s > 0.0) {
+      schedule(failure_streams_[i].next_gap_s(config_.breakdowns.mtbf_s), EventKind::failure, i);
     }
+  }
+  for (NodeIndex n = 0; n < layout_->node_count(); ++n) {
+    if (stock_.tracks(n)) result_.rack_fill.push_back({0.0, n, stock_.fill(n)});
   }
   policy_->start_run(*this);  // after placing the AGVs, so the policy sees where they are
   for (std::size_t t = 0; t < tasks_.size(); ++t) {
     schedule(tasks_[t].release_s, EventKind::release, 0, static_cast<std::uint32_t>(t));
   }
+  schedule(0.0, EventKind::sample, 0);
+  const double end_s = end_time_s();
   constexpr std::uint64_t kWallCheckEvery = 4096;
   while (!queue_.empty() && !stop_) {
-    if (queue_.peek().time_s > config_.max_sim_time_s) {
-      stop_ = RunStatus::sim_time_limit;
+    if (queue_.peek().time_s > end_s) {
+      stop_ = config_.shift_s ? RunStatus::shift_end : RunStatus::sim_time_limit;
       break;
     }
     const auto e = queue_.pop();
     const std::size_t agv = e.payload.agv;
     switch (e.payload.kind) {
       case EventKind::release: on_release(e.payload.value); break;
+      case EventKind::dispatch: on_dispatch(); break;
       case EventKind::decide: on_decide(agv); break;
       case EventKind::turn_done: on_turn_done(agv); break;
       case EventKind::clear_origin: on_clear_origin(agv, e.payload.value); break;
       case EventKind::arrive: on_arrive(agv); break;
       case EventKind::service_done: on_service_done(agv); break;
+      case EventKind::charge_done: on_charge_done(agv); break;
+      case EventKind::failure: on_failure(agv); break;
+      case EventKind::technician_done: on_technician_done(agv); break;
+      case EventKind::repair_done: on_repair_done(agv); break;
+      case EventKind::sample: on_sample(); break;
     }
     if (queue_.processed() % kWallCheckEvery == 0) {
       const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall_start;
       if (wall.count() > config_.max_wall_time_s) stop_ = RunStatus::wall_time_limit;
     }
   }
+  if (stop_ == RunStatus::shift_end) {
+    // The clock runs to the shift's end: AGVs stood (and drew power) until then.
+    queue_.advance_to(end_s);
+  }
   result_.status = stop_ ? *stop_ : (all_done() ? RunStatus::completed : RunStatus::stalled);
   result_.end_s = now_s();
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
     // Close open stationary spells so their energy counts.
     if (agvs_[i].activity != AgvActivity::moving) end_stationary(i);
+    close_state(i);
     finish_pending(i);
     result_.total_energy_j += result_.agvs[i].energy_j;
+    result_.agvs[i].final_soc = current_soc(i);
   }
   for (const auto& c : result_.conflicts) {
     ++result_.conflicts_by_kind[static_cast<std::size_t>(c.kind)];
@@ -150,35 +206,67 @@ RunResult SimulationEngine::run() {
 }
 
 bool SimulationEngine::all_done() const {
-  if (result_.tasks_completed != tasks_.size()) return false;
-  for (std::size_t i = 0; i < agvs_.size(); ++i) {
-    if (agvs_[i].node != homes_[i] || agvs_[i].activity != AgvActivity::idle) return false;
+  if (orders_finished_ != tasks_.size()) return false;
+  for (const AgvRuntime& a : agvs_) {
+    if (a.activity != AgvActivity::idle || a.goal != kNoNode) return false;
   }
   return true;
 }
 
-void SimulationEngine::on_release(std::size_t task) {
-  const std::size_t agv = task_agv_[task];
-  emit(TraceKind::task_release, agv, kNoNode, kNoNode, kNoAisle, static_cast<double>(task));
-  agvs_[agv].queue.push_back(task);
-  if (agvs_[agv].activity == AgvActivity::idle && !agvs_[agv].task) start_next_task(agv);
+bool SimulationEngine::no_more_work(std::size_t agv) const {
+  return dispatcher_->uses_fixed_agv() ? tasks_left_[agv] == 0 : outstanding_ == 0;
 }
 
-void SimulationEngine::start_next_task(std::size_t agv) {
+void SimulationEngine::on_release(std::size_t task) {
+  const Task& order = tasks_[task];
+  emit(TraceKind::task_release, fixed_agv_[task], kNoNode, kNoNode, kNoAisle, static_cast<double>(task));
+  std::string why;
+  const auto pickup = stock_.choose_pickup(order.load_nodes, *layout_, why);
+  const auto dropoff = pickup ? stock_.choose_dropoff(order.unload_nodes, *layout_, why) : std::nullopt;
+  if (!pickup || !dropoff) {
+    order_state_[task] = OrderState::refused;
+    result_.tasks[task].refused = why;
+    ++result_.orders_refused;
+    ++orders_finished_;
+    --outstanding_;
+    --tasks_left_[fixed_agv_[task]];
+    emit(TraceKind::order_refused, fixed_agv_[task], kNoNode, kNoNode, kNoAisle, static_cast<double>(task));
+    return;
+  }
+  // A stocked slot is fixed now: the units were promised from that one.
+  if (stock_.tracks(*pickup)) tasks_[task].load_nodes = {*pickup};
+  if (stock_.tracks(*dropoff)) tasks_[task].unload_nodes = {*dropoff};
+  stock_.promise_pick(*pickup);
+  stock_.promise_drop(*dropoff);
+  order_state_[task] = OrderState::waiting;
+  // Highest priority first, then release order (events come in time order).
+  const auto pos = std::find_if(waiting_.begin(), waiting_.end(), [&](std::size_t w) {
+    return tasks_[w].priority < order.priority;
+  });
+  waiting_.insert(pos, task);
+  request_dispatch();
+}
+
+void SimulationEngine::assign_order(std::size_t agv, std::size_t t) {
   AgvRuntime& a = agvs_[agv];
-  assert(!a.queue.empty());
-  end_stationary(agv);
-  const std::size_t t = a.queue.front();
-  a.queue.pop_front();
+  assert(order_state_[t] == OrderState::waiting && !a.task);
+  // Close the spell before the order: the time until now was not the order's.
+  if (a.activity != AgvActivity::moving) end_stationary(agv);
+  order_state_[t] = OrderState::assigned;
+  waiting_.erase(std::find(waiting_.begin(), waiting_.end(), t));
+  --outstanding_;
+  claim_park(agv, kNoNode);
   a.task = t;
   a.phase = TaskPhase::to_load;
+  a.errand = Errand::order;
   a.goal = choose_endpoint(agv, tasks_[t].load_nodes);
-  result_.tasks[t].agv = agv;
-  result_.tasks[t].start_s = now_s();
-  result_.tasks[t].load_node = a.goal;
-  a.activity = AgvActivity::halted;  // stationary until the first move
-  a.since_s = now_s();
-  at_node(agv);
+  TaskRecord& rec = result_.tasks[t];
+  rec.agv = agv;
+  rec.start_s = now_s();
+  rec.load_node = a.goal;
+  rec.dispatch_wait_s = now_s() - rec.release_s;
+  emit(TraceKind::dispatch, agv, a.node, a.goal, kNoAisle, static_cast<double>(t));
+  start_errand(agv);
 }
 
 NodeIndex SimulationEngine::choose_endpoint(std::size_t agv,
@@ -204,38 +292,59 @@ NodeIndex SimulationEngine::choose_endpoint(std::size_t agv,
 
 void SimulationEngine::at_node(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
+  if (a.flat) {
+    go_flat(agv);
+    return;
+  }
+  if (a.failure_pending) {
+    break_down(agv);
+    return;
+  }
+  if (a.goal == kNoNode) {
+    become_idle(agv);
+    return;
+  }
   if (a.node != a.goal) {
+    // On its way to rest it can take an order: let the dispatcher act first.
+    if (a.errand == Errand::park && !waiting_.empty() && a.paused_for_dispatch_s != now_s() &&
+        available(agv)) {
+      a.paused_for_dispatch_s = now_s();
+      request_dispatch();
+      a.decide_scheduled = true;
+      schedule(now_s(), EventKind::decide, agv);
+      return;
+    }
     decide(agv, kNoNode);
     return;
   }
   finish_pending(agv);
   end_stationary(agv);
+  arrived_at_goal(agv);
+  a.since_s = now_s();
+}
+
+void SimulationEngine::arrived_at_goal(std::size_t agv) {
+  AgvRuntime& a = agvs_[agv];
   const MotionConfig& m = config_.motion;
-  switch (a.phase) {
-    case TaskPhase::to_load:
-      a.activity = AgvActivity::servicing;
-      emit(TraceKind::load_begin, agv, a.node);
-      schedule(now_s() + m.load_duration_s, EventKind::service_done, agv);
-      break;
-    case TaskPhase::loaded:
-      a.activity = AgvActivity::servicing;
-      emit(TraceKind::unload_begin, agv, a.node);
-      schedule(now_s() + m.unload_duration_s, EventKind::service_done, agv);
-      break;
-    case TaskPhase::returning:
-    case TaskPhase::idle:
-      a.activity = AgvActivity::idle;
-      a.phase = TaskPhase::idle;
-      a.goal = kNoNode;
-      emit(TraceKind::park, agv, a.node);
-      if (!a.queue.empty()) {
-        start_next_task(agv);
-      } else if (tasks_left_[agv] == 0 && !config_.charge_parked_after_last_task) {
-        result_.agvs[agv].finished_s = now_s();
+  switch (a.errand) {
+    case Errand::order:
+      set_activity(agv, AgvActivity::servicing);
+      if (a.phase == TaskPhase::to_load) {
+        emit(TraceKind::load_begin, agv, a.node);
+        schedule(now_s() + m.load_duration_s, EventKind::service_done, agv);
+      } else {
+        emit(TraceKind::unload_begin, agv, a.node);
+        schedule(now_s() + m.unload_duration_s, EventKind::service_done, agv);
       }
       break;
+    case Errand::charge: begin_charging(agv); break;
+    case Errand::repair:
+      set_activity(agv, AgvActivity::broken);
+      schedule(now_s() + config_.breakdowns.repair_s, EventKind::repair_done, agv);
+      break;
+    case Errand::park:
+    case Errand::none: become_idle(agv); break;
   }
-  a.since_s = now_s();
 }
 
 void SimulationEngine::on_service_done(std::size_t agv) {
@@ -245,31 +354,33 @@ void SimulationEngine::on_service_done(std::size_t agv) {
   TaskRecord& rec = result_.tasks[t];
   if (a.phase == TaskPhase::to_load) {
     emit(TraceKind::load_end, agv, a.node);
+    stock_.pick(a.node);
+    if (stock_.tracks(a.node)) result_.rack_fill.push_back({now_s(), a.node, stock_.fill(a.node)});
     rec.pickup_s = now_s();
     a.phase = TaskPhase::loaded;
     a.payload_kg = tasks_[t].payload_kg.value_or(config_.energy.default_payload_kg);
     a.goal = choose_endpoint(agv, tasks_[t].unload_nodes);
     rec.unload_node = a.goal;
-  } else {
-    emit(TraceKind::unload_end, agv, a.node);
-    rec.complete_s = now_s();
-    ++result_.tasks_completed;
-    result_.makespan_s = std::max(result_.makespan_s, now_s());
-    ++result_.agvs[agv].tasks_done;
-    --tasks_left_[agv];
-    a.payload_kg = 0.0;
-    a.task.reset();
-    if (!a.queue.empty()) {
-      a.activity = AgvActivity::idle;
-      start_next_task(agv);
-      return;
-    }
-    a.phase = TaskPhase::returning;
-    a.goal = homes_[agv];
+    set_activity(agv, AgvActivity::halted);
+    a.since_s = now_s();
+    at_node(agv);
+    return;
   }
-  a.activity = AgvActivity::halted;
+  emit(TraceKind::unload_end, agv, a.node);
+  stock_.drop(a.node);
+  if (stock_.tracks(a.node)) result_.rack_fill.push_back({now_s(), a.node, stock_.fill(a.node)});
+  rec.complete_s = now_s();
+  order_state_[t] = OrderState::done;
+  ++result_.tasks_completed;
+  ++orders_finished_;
+  result_.makespan_s = std::max(result_.makespan_s, now_s());
+  ++result_.agvs[agv].tasks_done;
+  --tasks_left_[fixed_agv_[t]];
+  a.payload_kg = 0.0;
+  a.task.reset();
+  set_activity(agv, AgvActivity::halted);
   a.since_s = now_s();
-  at_node(agv);
+  after_order(agv);
 }
 
 void SimulationEngine::end_stationary(std::size_t agv) {
@@ -278,18 +389,61 @@ void SimulationEngine::end_stationary(std::size_t agv) {
   a.since_s = now_s();
   if (dt <= 0.0) return;
   AgvRecord& r = result_.agvs[agv];
+  TaskRecord* order = a.task ? &result_.tasks[*a.task] : nullptr;
   switch (a.activity) {
-    case AgvActivity::waiting: r.wait_s += dt; break;
-    case AgvActivity::halted: r.halt_s += dt; break;
-    case AgvActivity::servicing: r.service_s += dt; break;
+    case AgvActivity::waiting:
+      r.wait_s += dt;
+      if (order) {
+        order->wait_s += dt;
+        const bool at_door = a.waiting_to == a.goal && a.goal != kNoNode &&
+                             layout_->node(a.goal).kind == NodeKind::door;
+        if (at_door) order->door_wait_s += dt;
+      }
+      break;
+    case AgvActivity::halted:
+    case AgvActivity::broken:
+      r.halt_s += dt;
+      if (order) order->other_s += dt;
+      break;
+    case AgvActivity::servicing:
+      r.service_s += dt;
+      if (order) order->service_s += dt;
+      break;
     case AgvActivity::idle:
       r.idle_s += dt;
       if (r.finished_s) return;  // switched off at its park spot
       break;
+    case AgvActivity::charging: break;
+    case AgvActivity::flat: return;  // nothing left to draw from
     case AgvActivity::moving: return;
   }
-  if (a.activity == AgvActivity::waiting && a.task) result_.tasks[*a.task].wait_s += dt;
   add_energy(agv, energy_.stationary_j(dt));
+}
+
+void SimulationEngine::set_activity(std::size_t agv, AgvActivity activity) {
+  close_state(agv);
+  AgvRuntime& a = agvs_[agv];
+  a.activity = activity;
+  switch (activity) {
+    case AgvActivity::moving:
+      a.state = a.phase == TaskPhase::loaded ? AgvState::loaded : AgvState::moving;
+      break;
+    case AgvActivity::waiting: a.state = AgvState::blocked; break;
+    case AgvActivity::halted: a.state = AgvState::halted; break;
+    case AgvActivity::servicing: a.state = AgvState::servicing; break;
+    case AgvActivity::charging: a.state = AgvState::charging; break;
+    case AgvActivity::broken: a.state = AgvState::broken; break;
+    case AgvActivity::flat: a.state = AgvState::flat; break;
+    case AgvActivity::idle:
+      a.state = layout_->node(a.node).kind == NodeKind::park ? AgvState::parked : AgvState::idle;
+      break;
+  }
+}
+
+void SimulationEngine::close_state(std::size_t agv) {
+  AgvRuntime& a = agvs_[agv];
+  result_.agvs[agv].state_s[static_cast<std::size_t>(a.state)] += now_s() - a.state_since_s;
+  a.state_since_s = now_s();
 }
 
 }  // namespace agvsim

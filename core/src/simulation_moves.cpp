@@ -35,23 +35,26 @@ void SimulationEngine::finish_pending(std::size_t agv) {
   t.duration_s = now_s() - a.pending_start_s;
   t.energy_j = result_.agvs[agv].energy_j - a.pending_energy_start_j;
   t.reached_goal = a.node == t.goal;
-  t.episode_done = stop_.has_value() || (tasks_left_[agv] == 0 && a.phase == TaskPhase::idle);
+  t.episode_done = stop_.has_value() || (no_more_work(agv) && a.phase == TaskPhase::idle);
   policy_->observe(t);
 }
 
 void SimulationEngine::on_decide(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
   a.decide_scheduled = false;
-  if (a.activity == AgvActivity::waiting) {
-    a.waiting_for.reset();
-    if (a.open_conflict) {
-      result_.conflicts[*a.open_conflict].duration_s = now_s() - a.since_s;
-      a.open_conflict.reset();
-    }
-    emit(TraceKind::wait_end, agv, a.node);
-  }
+  if (a.activity == AgvActivity::waiting) end_wait(agv);
   if (a.activity != AgvActivity::waiting && a.activity != AgvActivity::halted) return;
   at_node(agv);
+}
+
+void SimulationEngine::end_wait(std::size_t agv) {
+  AgvRuntime& a = agvs_[agv];
+  a.waiting_for.reset();
+  if (a.open_conflict) {
+    result_.conflicts[*a.open_conflict].duration_s = now_s() - a.since_s;
+    a.open_conflict.reset();
+  }
+  emit(TraceKind::wait_end, agv, a.node);
 }
 
 void SimulationEngine::decide(std::size_t agv, NodeIndex refused_to) {
@@ -139,7 +142,7 @@ ConflictKind SimulationEngine::classify(std::size_t agv, const Arc& arc,
 void SimulationEngine::halt(std::size_t agv, double until_s) {
   AgvRuntime& a = agvs_[agv];
   end_stationary(agv);
-  a.activity = AgvActivity::halted;
+  set_activity(agv, AgvActivity::halted);
   emit(TraceKind::halt, agv, a.node, kNoNode, kNoAisle, until_s - now_s());
   a.decide_scheduled = true;
   schedule(until_s, EventKind::decide, agv);
@@ -148,11 +151,13 @@ void SimulationEngine::halt(std::size_t agv, double until_s) {
 void SimulationEngine::start_wait(std::size_t agv, const Arc& arc, const Refusal& refusal) {
   AgvRuntime& a = agvs_[agv];
   end_stationary(agv);
-  a.activity = AgvActivity::waiting;
+  set_activity(agv, AgvActivity::waiting);
   a.waiting_for = refusal.blocker;
+  a.waiting_to = arc.to;
   if (refusal.aisle != kNoAisle) safety_.wait_for_aisle(agv, refusal.aisle);
   else safety_.wait_for_node(agv, refusal.node);
   emit(TraceKind::wait_begin, agv, a.node, arc.to, arc.aisle);
+  nudge_if_idle(refusal.blocker);
   detect_deadlock(agv);
 }
 
@@ -173,7 +178,7 @@ void SimulationEngine::begin_maneuver(std::size_t agv, const Maneuver& m) {
   safety_.begin_move(agv, a.node, m.arc);
   a.move = m;
   a.move_from = a.node;
-  a.activity = AgvActivity::moving;
+  set_activity(agv, AgvActivity::moving);
   if (a.pending) {
     a.pending->turn_rad = m.turn_rad;
     a.pending->speed_mps = (m.reverse ? -1.0 : 1.0) * cruise_speed_mps(config_.motion, m.arc, m.reverse);
@@ -191,6 +196,7 @@ void SimulationEngine::on_turn_done(std::size_t agv) {
   const Maneuver& m = *a.move;
   const double dt = turn_duration_s(config_.motion, m.turn_rad);
   result_.agvs[agv].moving_s += dt;
+  add_travel_time(agv, dt);
   add_energy(agv, energy_.turn_j(m.turn_rad, config_.motion.max_turn_rate_radps, a.payload_kg));
   a.heading_rad = m.new_heading_rad;
   depart(agv);
@@ -224,6 +230,7 @@ void SimulationEngine::on_arrive(std::size_t agv) {
   const double duration = drive_duration_s(config_.motion, m.arc.length_m, a.move_speed_mps);
   AgvRecord& r = result_.agvs[agv];
   r.moving_s += duration;
+  add_travel_time(agv, duration);
   r.distance_m += m.arc.length_m;
   if (a.task) result_.tasks[*a.task].distance_m += m.arc.length_m;
   add_energy(agv, energy_.drive_j(m.arc.length_m, a.move_speed_mps, a.payload_kg,
@@ -231,14 +238,23 @@ void SimulationEngine::on_arrive(std::size_t agv) {
   if (a.pending) a.pending->distance_m += m.arc.length_m;
   a.node = m.arc.to;
   a.move.reset();
-  a.activity = AgvActivity::halted;
+  set_activity(agv, AgvActivity::halted);
   a.since_s = now_s();
   emit(TraceKind::arrive, agv, a.node, kNoNode, m.arc.aisle);
   if (!a.refuge_path.empty() && a.refuge_path.front() == a.node) {
     a.refuge_path.pop_front();
-    if (continue_back_off(agv)) return;
+    if (!a.flat && !a.failure_pending && continue_back_off(agv)) return;
   }
   at_node(agv);
+}
+
+void SimulationEngine::add_travel_time(std::size_t agv, double dt) {
+  const AgvRuntime& a = agvs_[agv];
+  if (!a.task) return;
+  TaskRecord& order = result_.tasks[*a.task];
+  if (a.errand == Errand::repair) order.other_s += dt;
+  else if (a.phase == TaskPhase::to_load) order.travel_empty_s += dt;
+  else order.travel_loaded_s += dt;
 }
 
 void SimulationEngine::detect_deadlock(std::size_t agv) {
@@ -282,12 +298,7 @@ void SimulationEngine::detect_deadlock(std::size_t agv) {
   AgvRuntime& mover = agvs_[backoff->agv];
   assert(!backoff->path.empty());
   // End the mover's wait without a decision: the resolver moves it.
-  if (mover.open_conflict) {
-    result_.conflicts[*mover.open_conflict].duration_s = now_s() - mover.since_s;
-    mover.open_conflict.reset();
-  }
-  mover.waiting_for.reset();
-  emit(TraceKind::wait_end, backoff->agv, mover.node);
+  end_wait(backoff->agv);
   finish_pending(backoff->agv);
   mover.refuge_path.assign(backoff->path.begin(), backoff->path.end());
   mover.deadlock = result_.deadlocks.size() - 1;

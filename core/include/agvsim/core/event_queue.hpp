@@ -48,6 +48,12 @@ class EventQueue {
   bool empty() const { return live_ == 0; }
   std::size_t size() const { return live_; }
   double now_s() const { return now_s_; }
+  // Moves the clock forward to time_s with nothing happening (the end of a
+  // shift); events still pending are later and stay pending.
+  void advance_to(double time_s) {
+    assert(time_s >= now_s_ && (empty() || peek().time_s >= time_s));
+    now_s_ = time_s;
+  }
   std::uint64_t processed() const { return processed_; }
 
   // Removes and returns the next live event and advances the clock to it.

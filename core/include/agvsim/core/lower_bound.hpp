@@ -25,5 +25,10 @@ namespace agvsim {
 double energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
                             const std::vector<NodeIndex>& homes, const MotionConfig& motion,
                             const EnergyModel& energy);
+// With dynamic dispatch nobody knows in advance which AGV drives which empty
+// leg, so the bound counts only what every order costs whoever serves it:
+// its cheapest loaded leg and its loading and unloading. Throws like the above.
+double order_energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
+                                  const MotionConfig& motion, const EnergyModel& energy);
 
 }  // namespace agvsim

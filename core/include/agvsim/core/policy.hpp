@@ -14,7 +14,7 @@
 
 namespace agvsim {
 
-enum class AgvActivity : std::uint8_t { idle, moving, waiting, halted, servicing };
+enum class AgvActivity : std::uint8_t { idle, moving, waiting, halted, servicing, charging, broken, flat };
 
 struct AgvSnapshot {
   NodeIndex node = kNoNode;     // where it stands, or the node it left while moving

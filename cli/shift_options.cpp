@@ -1,0 +1,138 @@
+#include "shift_options.hpp"
+
+#include "agvsim/io/stock_io.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+namespace agvsim::cli {
+namespace {
+constexpr double kSecondsPerHour = 3600.0;
+constexpr double kSecondsPerMinute = 60.0;
+constexpr double kJoulesPerKwh = 3.6e6;
+constexpr double kWattsPerKw = 1e3;
+
+std::string clock_text(double t_s) {
+  const auto total = static_cast<long long>(t_s);
+  return fmt::format("{:02}:{:02}:{:02}", total / 3600, (total / 60) % 60, total % 60);
+}
+}  // namespace
+
+void add_shift_options(CLI::App& c, ShiftOptions& o) {
+  c.add_option("--dispatch", o.dispatch,
+               "Dispatcher: fixed (task i -> AGV i), fifo-nearest, energy (default: fixed with "
+               "--tasks, fifo-nearest with --orders)")
+      ->check(CLI::IsMember(list_dispatchers()));
+  c.add_option("--agvs", o.agvs, "Fleet size (default: one per task; 30 with --orders)")
+      ->check(CLI::PositiveNumber);
+  c.add_option("--hours", o.hours, "Shift length in hours (default with --orders: up to the last release)")
+      ->check(CLI::PositiveNumber);
+  c.add_option("--idle", o.idle, "Where idle AGVs go: home, nearest-park, stay")
+      ->check(CLI::IsMember({"home", "nearest-park", "stay"}))
+      ->capture_default_str();
+  c.add_option("--stock", o.stock, "Rack stock (stock.csv: node,capacity,fill); default: the layout's");
+  c.add_flag("--no-stock", o.no_stock, "Do not track rack stock (no order is refused)");
+  c.add_option_function<double>(
+       "--battery-kwh", [&o](double v) { o.battery.capacity_j = v * kJoulesPerKwh; },
+       fmt::format("Battery capacity, kWh [{}]", o.battery.capacity_j / kJoulesPerKwh))
+      ->check(CLI::PositiveNumber);
+  c.add_option("--initial-soc", o.battery.initial_soc, "State of charge at the start, 0..1")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  c.add_option("--low-soc", o.battery.low_soc, "Go to charge below this state of charge")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  c.add_option("--target-soc", o.battery.target_soc, "Charge up to this state of charge (< 1)")
+      ->check(CLI::Range(0.0, 0.999))
+      ->capture_default_str();
+  c.add_option_function<double>(
+       "--charge-kw", [&o](double v) { o.battery.charge_power_w = v * kWattsPerKw; },
+       fmt::format("Charger power, kW [{}]", o.battery.charge_power_w / kWattsPerKw))
+      ->check(CLI::PositiveNumber);
+  c.add_option("--mtbf-h", o.mtbf_h, "Mean time between breakdowns per AGV, hours (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  c.add_option("--response-min", o.response_min, "A broken AGV waits this long for a technician, min")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  c.add_option("--repair-min", o.repair_min, "Repair time at the repair node, min")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  c.add_option("--sample-interval", o.sample_interval_s, "Battery and charger-queue sampling, s")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+void apply_shift_options(const ShiftOptions& o, bool orders, const std::string& layout_path,
+                         const Layout& layout, const std::vector<Task>& tasks, SimulationConfig& config) {
+  config.battery = o.battery;
+  config.idle = *parse_idle_rule(o.idle);
+  config.sample_interval_s = o.sample_interval_s;
+  config.breakdowns.mtbf_s = o.mtbf_h * kSecondsPerHour;
+  config.breakdowns.response_s = o.response_min * kSecondsPerMinute;
+  config.breakdowns.repair_s = o.repair_min * kSecondsPerMinute;
+  config.stock.enabled = !o.no_stock;
+  std::string stock_file = o.stock;
+  if (stock_file.empty() && std::filesystem::is_directory(layout_path) &&
+      std::filesystem::exists(std::filesystem::path(layout_path) / "stock.csv")) {
+    stock_file = (std::filesystem::path(layout_path) / "stock.csv").string();
+  }
+  if (!stock_file.empty() && config.stock.enabled) config.stock.slots = load_rack_stock(stock_file, layout);
+  if (o.agvs) {
+    config.agv_count = o.agvs;
+  } else if (orders) {
+    config.agv_count = std::min(kDefaultShiftFleet, layout.nodes_of_kind(NodeKind::park).size());
+  }
+  if (o.hours > 0.0) {
+    config.shift_s = o.hours * kSecondsPerHour;
+  } else if (orders) {
+    double last = 0.0;
+    for (const Task& t : tasks) last = std::max(last, t.release_s);
+    config.shift_s = std::max(1.0, std::ceil(last / kSecondsPerHour)) * kSecondsPerHour;
+  }
+}
+
+std::vector<std::pair<std::string, std::string>> shift_params(const SimulationConfig& c) {
+  std::vector<std::pair<std::string, std::string>> p{
+      {"idle", std::string(to_string(c.idle))},
+      {"battery_capacity_j", fmt::format("{}", c.battery.capacity_j)},
+      {"initial_soc", fmt::format("{}", c.battery.initial_soc)},
+      {"low_soc", fmt::format("{}", c.battery.low_soc)},
+      {"target_soc", fmt::format("{}", c.battery.target_soc)},
+      {"cc_until_soc", fmt::format("{}", c.battery.cc_until_soc)},
+      {"charge_power_w", fmt::format("{}", c.battery.charge_power_w)},
+      {"mtbf_s", fmt::format("{}", c.breakdowns.mtbf_s)},
+      {"response_s", fmt::format("{}", c.breakdowns.response_s)},
+      {"repair_s", fmt::format("{}", c.breakdowns.repair_s)},
+      {"stock", c.stock.enabled ? "on" : "off"},
+      {"stock_default_capacity", fmt::format("{}", c.stock.default_capacity)},
+      {"stock_default_fill", fmt::format("{}", c.stock.default_fill)},
+      {"sample_interval_s", fmt::format("{}", c.sample_interval_s)},
+      {"agv_count", fmt::format("{}", c.agv_count)},
+  };
+  if (c.shift_s) p.emplace_back("shift_s", fmt::format("{}", *c.shift_s));
+  return p;
+}
+
+void ProgressPrinter::on_progress(const RunProgress& p) {
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_ < std::chrono::seconds(1)) return;
+  last_ = now;
+  const double wall_s = std::chrono::duration<double>(now - start_).count();
+  const double done = p.end_s > 0.0 ? std::clamp(p.now_s / p.end_s, 0.0, 1.0) : 0.0;
+  const double eta_s = done > 0.0 ? wall_s * (1.0 - done) / done : 0.0;
+  fmt::print(stderr, "\rsim {} / {} | orders {} / {} | ETA {:.0f} s   ", clock_text(p.now_s),
+             clock_text(p.end_s), p.orders_done, p.orders, eta_s);
+  std::fflush(stderr);
+  printed_ = true;
+}
+
+void ProgressPrinter::finish() {
+  if (printed_) fmt::print(stderr, "\n");
+  printed_ = false;
+}
+
+}  // namespace agvsim::cli
