@@ -21,9 +21,10 @@
 // the slot number from the south (A01, AB117). As in the paper, a narrow
 // aisle node is named by its west face's code with the east face's code as
 // alias. Waypoints are lower-case (south-07, cross2-12, aisle03-045,
-// lane1-09); PARK01.. (alias "Park"; zero-padded to the count's width), DOOR1.. ("Door"), CHG1.. ("Charger"),
-// REP1.. ("Repair"). With the defaults the rack area has the paper's shape:
-// 13 columns x 3 blocks x 8 slots, faces A..Z, slots 01..24.
+// lane1-09); PARK01.. (alias "Park", zero-padded to the count's width),
+// DOOR1.. ("Door"), CHG1.. ("Charger"), REP1.. ("Repair"). With the
+// defaults the rack area has the paper's shape: 13 columns x 3 blocks x 8
+// slots, faces A..Z, slots 01..24.
 #pragma once
 
 #include "agvsim/graph/layout.hpp"
