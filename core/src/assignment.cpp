@@ -1,7 +1,8 @@
 // Minimum-cost assignment as a min-cost flow, solved by successive shortest
 // paths with Dijkstra on reduced costs.
 // Reference: R. K. Ahuja, T. L. Magnanti, J. B. Orlin, "Network Flows: Theory,
-// Algorithms, and Applications", Prentice Hall, 1993, sections 9.7 and 12.4.
+// Algorithms, and Applications", Prentice Hall, 1993: section 9.7
+// (successive shortest paths) and chapter 12 (assignments and matchings).
 //
 // Network: source -> row (capacity 1, cost 0), row -> column (capacity 1,
 // cost c) for every allowed pair, column -> sink (capacity 1, cost 0). Every
@@ -11,14 +12,15 @@
 //
 // Floating point: Boost's Dijkstra throws boost::negative_edge on any reduced
 // cost below zero, and with fractional costs the reduced costs of zero-cost
-// residual arcs come out as -1e-16 after rounding (about one random 6x6
-// matrix in four). So every cost is rounded to a multiple of a power of two
-// small enough for the network's sums: all arithmetic inside the algorithm
-// is then exact and the reduced costs are exactly non-negative, as in the
-// integer algorithm. The answer is optimal for the rounded costs, i.e. within
-// (pairs x quantum) of the optimum, with the quantum 2^-43 of the largest
-// cost for a 10 x 10 matrix and 2^-38 for 500 x 500. Integer costs (int64) would avoid the rounding but not
-// the arithmetic on the "unreachable" distance Boost gives a vertex no
+// residual arcs come out as -1e-16 after rounding (with plain doubles, about
+// one random matrix in four of up to 6 x 6 made it throw). So every cost is
+// rounded to a multiple of a power of two small enough for the network's
+// sums: all arithmetic inside the algorithm is then exact and the reduced
+// costs are exactly non-negative, as in the integer algorithm. The answer is
+// optimal for the rounded costs, i.e. within (pairs x quantum) of the
+// optimum, the quantum being 2^-43 of the largest cost for a 10 x 10 matrix
+// and 2^-38 for 500 x 500. Integer costs (int64) would avoid the rounding
+// but not Boost's arithmetic on the "unreachable" distance of a vertex no
 // residual path reaches: it adds that distance to the vertex's potential
 // every round, which overflows (undefined behaviour) for a signed integer
 // but saturates harmlessly to infinity for a double.
