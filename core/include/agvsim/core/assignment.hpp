@@ -12,7 +12,10 @@
 namespace agvsim {
 
 // cost[r][c] >= 0; a pair with cost >= forbidden_cost is never chosen (so
-// fewer pairs may come back). Returns (row, col) pairs sorted by row.
+// fewer pairs may come back). Returns (row, col) pairs sorted by row; optimal
+// up to a rounding of about 2^-40 of the largest cost (assignment.cpp says
+// why). Throws std::invalid_argument for rows of different lengths or a
+// negative or NaN cost.
 std::vector<std::pair<std::size_t, std::size_t>> min_cost_assignment(
     const std::vector<std::vector<double>>& cost, double forbidden_cost = 1e300);
 
