@@ -59,7 +59,12 @@ void run_shift(benchmark::State& state, const agvsim::Layout& layout, std::size_
     benchmark::DoNotOptimize(result.total_energy_j);
   }
   if (result.status != agvsim::RunStatus::completed && result.status != agvsim::RunStatus::shift_end) {
-    state.SkipWithError(("shift ended with status " + std::string(agvsim::to_string(result.status))).c_str());
+    // The counters are lost with the error, so the message says how far it got.
+    const std::string why = "shift ended with status " + std::string(agvsim::to_string(result.status)) +
+                            " at " + std::to_string(result.end_s / 3600.0) + " h, " +
+                            std::to_string(result.tasks_completed) + " of " +
+                            std::to_string(orders.size()) + " orders done";
+    state.SkipWithError(why.c_str());
   }
   const auto runs = static_cast<double>(state.iterations());
   state.counters["agvs"] = static_cast<double>(agvs);
