@@ -13,8 +13,10 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,11 @@ struct ShiftBenchConfig {
   double orders_per_agv = 35.0;   // over the shift; the paper map's 30 AGVs get 1,050
   std::uint64_t seed = 1;
   double max_wall_time_s = 3600.0;  // generous: a run that hits it is reported as an error
+  // Reactive policies (dstar-lite) sometimes wedge two AGVs in a narrow aisle
+  // where neither can back off (docs/engine.md, Deadlocks); without a retry
+  // the shift would end there, within its first hour. With it, the cycle
+  // decides again after this long, as in training; counted as "gridlocks".
+  std::optional<double> unresolvable_deadlock_retry_s = 10.0;
 };
 
 std::vector<agvsim::Task> shift_orders(const agvsim::Layout& layout, std::size_t agvs,
@@ -46,6 +53,7 @@ void run_shift(benchmark::State& state, const agvsim::Layout& layout, std::size_
   config.shift_s = bench.shift_h * 3600.0;
   config.seed = bench.seed;
   config.max_wall_time_s = bench.max_wall_time_s;
+  config.unresolvable_deadlock_retry_s = bench.unresolvable_deadlock_retry_s;
 
   agvsim::RunResult result;
   double wall_s = 0.0;
@@ -77,6 +85,9 @@ void run_shift(benchmark::State& state, const agvsim::Layout& layout, std::size_
   state.counters["events_per_s"] = static_cast<double>(result.events) * runs / wall_s;
   state.counters["conflicts"] = static_cast<double>(result.conflict_count());
   state.counters["deadlocks"] = static_cast<double>(result.deadlocks.size());
+  state.counters["gridlocks"] = static_cast<double>(
+      std::count_if(result.deadlocks.begin(), result.deadlocks.end(),
+                    [](const agvsim::DeadlockRecord& d) { return !d.mover.has_value(); }));
   state.counters["sim_end_h"] = result.end_s / 3600.0;
 }
 
