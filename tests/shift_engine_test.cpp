@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <numeric>
 
 namespace agvsim {
@@ -18,19 +20,29 @@ namespace {
 
 using testing::ScenarioBuilder;
 
-// A corridor w0 .. w6 (10 m apart, two lanes) with pockets: park spots below
-// w0..w2, a door below w3, rack slots above w4..w6, a charger below w5 and a
-// repair node below w6.
-ScenarioBuilder corridor() {
+// A one-way ring (a node holds one AGV, so AGVs pass each other only by
+// circulating): w0 .. w6 eastward at y = 0, n6 .. n0 westward at y = 10, 10 m
+// apart. Pockets off the ring: park spots P1..P3 below w0..w2, a door below
+// w3, a charger below w5, a repair node below w6, rack slots above n4..n6 and
+// one more park spot P4 above n3.
+ScenarioBuilder ring() {
   ScenarioBuilder s;
-  for (int i = 0; i <= 6; ++i) s.node("w" + std::to_string(i), 10.0 * i, 0.0);
-  for (int i = 0; i < 6; ++i) s.edge("w" + std::to_string(i), "w" + std::to_string(i + 1), 2);
+  const auto fwd = AisleDirection::forward;
+  for (int i = 0; i <= 6; ++i) {
+    s.node("w" + std::to_string(i), 10.0 * i, 0.0).node("n" + std::to_string(i), 10.0 * i, 10.0);
+  }
+  for (int i = 0; i < 6; ++i) {
+    s.edge("w" + std::to_string(i), "w" + std::to_string(i + 1), 1, fwd);
+    s.edge("n" + std::to_string(i + 1), "n" + std::to_string(i), 1, fwd);
+  }
+  s.edge("w6", "n6", 1, fwd).edge("n0", "w0", 1, fwd);
   for (int i = 0; i <= 2; ++i) {
     s.park("P" + std::to_string(i + 1), 10.0 * i, -5.0).edge("P" + std::to_string(i + 1), "w" + std::to_string(i));
   }
+  s.park("P4", 30.0, 15.0).edge("P4", "n3");
   s.node("D1", 30.0, -5.0, NodeKind::door).edge("D1", "w3");
   for (int i = 4; i <= 6; ++i) {
-    s.node("R" + std::to_string(i), 10.0 * i, 5.0, NodeKind::rack).edge("R" + std::to_string(i), "w" + std::to_string(i));
+    s.node("R" + std::to_string(i), 10.0 * i, 15.0, NodeKind::rack).edge("R" + std::to_string(i), "n" + std::to_string(i));
   }
   s.node("C1", 50.0, -5.0, NodeKind::charger).edge("C1", "w5");
   s.node("X1", 60.0, -5.0, NodeKind::repair).edge("X1", "w6");
@@ -62,6 +74,13 @@ ShiftRun run_shift(const ScenarioBuilder& s, const std::vector<Task>& orders, Si
   TraceRecorder trace;
   sim.add_observer(trace);
   ShiftRun out{sim.run(), std::move(trace.events)};
+  if (std::getenv("AGVSIM_DUMP_TRACE")) {
+    for (const auto& e : out.trace) {
+      std::printf("%9.2f %-13s agv %zu node %s to %s v %.3f\n", e.time_s, std::string(to_string(e.kind)).c_str(),
+                  e.agv + 1, e.node == kNoNode ? "-" : s.layout.node(e.node).id.c_str(),
+                  e.to_node == kNoNode ? "-" : s.layout.node(e.to_node).id.c_str(), e.value);
+    }
+  }
   const auto violations = validate(s.layout, out.trace);
   EXPECT_TRUE(violations.empty()) << violations.front().what;
   return out;
@@ -77,7 +96,7 @@ SimulationConfig shift_config(std::size_t agvs) {
 double sum(const std::array<double, kAgvStateCount>& a) { return std::accumulate(a.begin(), a.end(), 0.0); }
 
 TEST(ShiftEngine, BatteryDrainsExactlyTheEnergyTheModelCharges) {
-  const auto s = corridor();
+  const auto s = ring();
   SimulationConfig c = shift_config(1);
   c.battery.low_soc = 0.0;  // never charges
   c.battery.capacity_j = 1e6;
@@ -89,10 +108,10 @@ TEST(ShiftEngine, BatteryDrainsExactlyTheEnergyTheModelCharges) {
 }
 
 TEST(ShiftEngine, AgvBelowThresholdChargesAndComesBack) {
-  const auto s = corridor();
+  const auto s = ring();
   SimulationConfig c = shift_config(1);
-  c.battery.capacity_j = 60'000.0;  // one trip takes it below 20 %
-  c.battery.initial_soc = 0.3;
+  c.battery.capacity_j = 200'000.0;  // one trip (~12 kJ) takes it below 20 %
+  c.battery.initial_soc = 0.2;
   const auto run = run_shift(s, {order(s, "D1", "R6", 0.0)}, c);
   ASSERT_EQ(run.result.status, RunStatus::completed);
   ASSERT_EQ(run.result.charges.size(), 1U);
@@ -111,10 +130,11 @@ TEST(ShiftEngine, AgvBelowThresholdChargesAndComesBack) {
 }
 
 TEST(ShiftEngine, SecondAgvQueuesForTheOnlyCharger) {
-  const auto s = corridor();
+  const auto s = ring();
   SimulationConfig c = shift_config(2);
-  c.battery.capacity_j = 60'000.0;
-  c.battery.initial_soc = 0.3;
+  c.battery.capacity_j = 200'000.0;  // below 30 % after any trip, plenty left to wait in the queue
+  c.battery.initial_soc = 0.32;
+  c.battery.low_soc = 0.3;
   c.sample_interval_s = 5.0;
   const auto run = run_shift(s, {order(s, "D1", "R6", 0.0), order(s, "D1", "R5", 0.0)}, c);
   ASSERT_EQ(run.result.status, RunStatus::completed);
@@ -130,7 +150,7 @@ TEST(ShiftEngine, SecondAgvQueuesForTheOnlyCharger) {
 }
 
 TEST(ShiftEngine, FlatBatteryStopsTheAgvAndIsRecorded) {
-  const auto s = corridor();
+  const auto s = ring();
   SimulationConfig c = shift_config(1);
   c.battery.capacity_j = 2'000.0;  // 20 s of driving
   c.battery.low_soc = 0.0;
@@ -144,7 +164,7 @@ TEST(ShiftEngine, FlatBatteryStopsTheAgvAndIsRecorded) {
 }
 
 TEST(ShiftEngine, OrdersTheStockCannotServeAreRefusedWithTheReason) {
-  const auto s = corridor();
+  const auto s = ring();
   SimulationConfig c = shift_config(1);
   c.stock.enabled = true;
   c.stock.default_capacity = 2;
@@ -176,7 +196,7 @@ TEST(ShiftEngine, OrdersTheStockCannotServeAreRefusedWithTheReason) {
 }
 
 TEST(ShiftEngine, EveryAgvSecondFallsInExactlyOneState) {
-  const auto s = corridor();
+  const auto s = ring();
   SimulationConfig c = shift_config(3);
   std::vector<Task> orders;
   for (int k = 0; k < 9; ++k) orders.push_back(order(s, "D1", "R" + std::to_string(4 + k % 3), 20.0 * k));
@@ -186,7 +206,7 @@ TEST(ShiftEngine, EveryAgvSecondFallsInExactlyOneState) {
 }
 
 TEST(ShiftEngine, LeadTimeSplitAddsUpToTheLeadTime) {
-  const auto s = corridor();
+  const auto s = ring();
   SimulationConfig c = shift_config(2);
   std::vector<Task> orders;
   for (int k = 0; k < 8; ++k) orders.push_back(order(s, "D1", "R" + std::to_string(4 + k % 3), 5.0 * k));
@@ -204,7 +224,7 @@ TEST(ShiftEngine, LeadTimeSplitAddsUpToTheLeadTime) {
 }
 
 TEST(ShiftEngine, NearestIdleAgvTakesTheOrder) {
-  const auto s = corridor();
+  const auto s = ring();
   SimulationConfig c = shift_config(3);
   c.idle = IdleRule::stay;
   // P3 (AGV 3) is nearest to the door.
@@ -214,23 +234,23 @@ TEST(ShiftEngine, NearestIdleAgvTakesTheOrder) {
 }
 
 TEST(ShiftEngine, NearestParkRuleParksAtTheClosestFreeSpot) {
-  const auto s = corridor();
+  const auto s = ring();
   SimulationConfig c = shift_config(1);
   c.idle = IdleRule::nearest_park;
   c.agv_count = 1;
-  const auto run = run_shift(s, {order(s, "P3", "R4", 0.0)}, c);  // loads at P3 (a park, fine)
+  const auto run = run_shift(s, {order(s, "D1", "R4", 0.0)}, c);
   ASSERT_EQ(run.result.status, RunStatus::completed);
   EXPECT_EQ(run.trace.back().kind, TraceKind::park);
-  EXPECT_EQ(run.trace.back().node, s.at("P3"));  // nearer to R4 than its own P1
+  EXPECT_EQ(run.trace.back().node, s.at("P4"));  // 15 m from R4 on the ring; its own P1 is 55 m
 }
 
 TEST(ShiftEngine, BrokenAgvIsRepairedAtTheRepairNodeAndFinishesItsOrder) {
-  const auto s = corridor();
+  const auto s = ring();
   SimulationConfig c = shift_config(1);
-  c.breakdowns.mtbf_s = 20.0;
+  c.breakdowns.mtbf_s = 150.0;
   c.breakdowns.response_s = 30.0;
   c.breakdowns.repair_s = 60.0;
-  c.max_sim_time_s = 5000.0;
+  c.max_sim_time_s = 20'000.0;
   const auto run = run_shift(s, {order(s, "D1", "R6", 0.0)}, c);
   ASSERT_FALSE(run.result.breakdowns.empty());
   const BreakdownRecord& b = run.result.breakdowns[0];
@@ -242,7 +262,7 @@ TEST(ShiftEngine, BrokenAgvIsRepairedAtTheRepairNodeAndFinishesItsOrder) {
 }
 
 TEST(ShiftEngine, ShiftEndsAtItsClockWithOrdersOpen) {
-  const auto s = corridor();
+  const auto s = ring();
   SimulationConfig c = shift_config(1);
   c.shift_s = 100.0;
   std::vector<Task> orders;
@@ -255,7 +275,7 @@ TEST(ShiftEngine, ShiftEndsAtItsClockWithOrdersOpen) {
 }
 
 TEST(ShiftEngine, FixedDispatchKeepsTheFileAssignment) {
-  const auto s = corridor();
+  const auto s = ring();
   SimulationConfig c = shift_config(3);
   auto a = order(s, "D1", "R4", 0.0);
   a.agv = 0;  // the farthest AGV, on purpose
@@ -275,8 +295,9 @@ RunResult paper_shift(const Layout& layout, std::uint64_t seed, const std::strin
   c.seed = seed;
   c.shift_s = 3600.0;
   c.idle = IdleRule::nearest_park;
-  c.battery.capacity_j = 4e5;  // small, so chargers are used within the hour
-  c.breakdowns.mtbf_s = 1800.0;
+  c.battery.capacity_j = 2e5;  // small, so chargers are used within the hour
+  c.breakdowns.mtbf_s = 3600.0;
+  c.breakdowns.repair_s = 300.0;
   auto policy = make_policy("dstar-lite", layout, seed);
   Simulation sim(layout, orders, c, *policy, nullptr, make_dispatcher(dispatcher));
   TraceRecorder trace;

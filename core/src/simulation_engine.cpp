@@ -159,6 +159,8 @@ RunResult SimulationEngine::run() {
       stop_ = config_.shift_s ? RunStatus::shift_end : RunStatus::sim_time_limit;
       break;
     }
+    // Sampling only watches: alone in the queue, the run is over.
+    if (queue_.size() == 1 && queue_.peek().payload.kind == EventKind::sample) break;
     const auto e = queue_.pop();
     const std::size_t agv = e.payload.agv;
     switch (e.payload.kind) {

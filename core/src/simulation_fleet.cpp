@@ -420,7 +420,7 @@ void SimulationEngine::on_sample() {
       send_to_charge(i);
     }
   }
-  if (!queue_.empty()) schedule(now_s() + config_.sample_interval_s, EventKind::sample, 0);
+  schedule(now_s() + config_.sample_interval_s, EventKind::sample, 0);
 }
 
 }  // namespace agvsim

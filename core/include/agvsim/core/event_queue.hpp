@@ -46,7 +46,7 @@ class EventQueue {
   }
 
   bool empty() const { return live_ == 0; }
-  std::size_t size() const { return live_; }
+  std::size_t size() const { return live_; }  // live (not cancelled) events
   double now_s() const { return now_s_; }
   // Moves the clock forward to time_s with nothing happening (the end of a
   // shift); events still pending are later and stay pending.
