@@ -61,6 +61,11 @@ void add_shift_options(CLI::App& c, ShiftOptions& o) {
   c.add_option("--repair-min", o.repair_min, "Repair time at the repair node, min")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  c.add_option("--deadlock-retry", o.deadlock_retry_s,
+               "With --orders: AGVs of a gridlock no one can back out of decide again after this "
+               "long, s (0: the run ends there)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   c.add_option("--sample-interval", o.sample_interval_s, "Battery and charger-queue sampling, s")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -86,6 +91,7 @@ void apply_shift_options(const ShiftOptions& o, bool orders, const std::string& 
   } else if (orders) {
     config.agv_count = std::min(kDefaultShiftFleet, layout.nodes_of_kind(NodeKind::park).size());
   }
+  if (orders && o.deadlock_retry_s > 0.0) config.unresolvable_deadlock_retry_s = o.deadlock_retry_s;
   if (o.hours > 0.0) {
     config.shift_s = o.hours * kSecondsPerHour;
   } else if (orders) {
@@ -114,6 +120,9 @@ std::vector<std::pair<std::string, std::string>> shift_params(const SimulationCo
       {"agv_count", fmt::format("{}", c.agv_count)},
   };
   if (c.shift_s) p.emplace_back("shift_s", fmt::format("{}", *c.shift_s));
+  if (c.unresolvable_deadlock_retry_s) {
+    p.emplace_back("deadlock_retry_s", fmt::format("{}", *c.unresolvable_deadlock_retry_s));
+  }
   return p;
 }
 

@@ -28,6 +28,9 @@ struct ShiftOptions {
   double response_min = BreakdownConfig{}.response_s / 60.0;
   double repair_min = BreakdownConfig{}.repair_s / 60.0;
   double sample_interval_s = SimulationConfig{}.sample_interval_s;
+  // A shift should not end at the first gridlock no AGV can back out of:
+  // the cycle's AGVs decide again after this long (0: end the run there).
+  double deadlock_retry_s = 5.0;
 };
 
 inline constexpr std::size_t kDefaultShiftFleet = 30;  // the paper's fleet
