@@ -295,6 +295,7 @@ RunResult paper_shift(const Layout& layout, std::uint64_t seed, const std::strin
   c.seed = seed;
   c.shift_s = 3600.0;
   c.idle = IdleRule::nearest_park;
+  c.unresolvable_deadlock_retry_s = 5.0;
   c.battery.capacity_j = 2e5;  // small, so chargers are used within the hour
   c.breakdowns.mtbf_s = 3600.0;
   c.breakdowns.repair_s = 300.0;
@@ -328,6 +329,7 @@ TEST(ShiftEngine, PaperShiftIsDeterministicFromItsSeed) {
     const RunResult a = paper_shift(layout, 7, d);
     const RunResult b = paper_shift(layout, 7, d);
     expect_same(a, b);
+    EXPECT_EQ(a.status, RunStatus::shift_end) << d;
     EXPECT_GT(a.tasks_completed, 60U) << d;
     EXPECT_FALSE(a.charges.empty()) << d;
     EXPECT_FALSE(a.breakdowns.empty()) << d;

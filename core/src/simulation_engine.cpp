@@ -39,6 +39,7 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
   chargers_ = sorted_by_id(layout, layout.nodes_of_kind(NodeKind::charger));
   repairs_ = sorted_by_id(layout, layout.nodes_of_kind(NodeKind::repair));
   charger_holder_.resize(chargers_.size());
+  repair_holder_.resize(repairs_.size());
   park_claimer_.resize(layout.node_count());
   if (config_.idle == IdleRule::home) {
     for (std::size_t i = 0; i < fleet; ++i) park_claimer_[homes_[i]] = i;  // nobody else rests there
@@ -345,6 +346,14 @@ void SimulationEngine::arrived_at_goal(std::size_t agv) {
       schedule(now_s() + config_.breakdowns.repair_s, EventKind::repair_done, agv);
       break;
     case Errand::park:
+      if (a.breakdown) {  // waits here, still broken, for a free repair bay
+        a.errand = Errand::none;
+        a.goal = kNoNode;
+        set_activity(agv, AgvActivity::broken);
+        break;
+      }
+      become_idle(agv);
+      break;
     case Errand::none: become_idle(agv); break;
   }
 }

@@ -198,6 +198,8 @@ class SimulationEngine final : public WorldView {
   bool dispatch_scheduled_ = false;
   std::vector<std::optional<std::size_t>> charger_holder_;  // per chargers_ index
   std::deque<std::size_t> charger_queue_;
+  std::vector<std::optional<std::size_t>> repair_holder_;  // per repairs_ index
+  std::deque<std::size_t> repair_queue_;  // broken AGVs waiting at a park spot for a bay
   std::vector<BreakdownStream> failure_streams_;
   std::vector<AgvRuntime> agvs_;
   std::vector<SimulationObserver*> observers_;

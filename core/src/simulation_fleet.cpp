@@ -123,6 +123,11 @@ void SimulationEngine::start_errand(std::size_t agv) {
       at_node(agv);
       break;
     case AgvActivity::waiting: wake(agv); break;  // decides again with the new goal
+    case AgvActivity::broken:  // waiting for a repair bay at a park spot
+      end_stationary(agv);
+      set_activity(agv, AgvActivity::halted);
+      at_node(agv);
+      break;
     default: break;  // moving or halted: decides at its next decision point
   }
 }
@@ -300,23 +305,33 @@ void SimulationEngine::break_down(std::size_t agv) {
 
 void SimulationEngine::on_technician_done(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  NodeIndex best = kNoNode;
-  double best_d = kUnreachable;
-  for (NodeIndex r : repairs_) {
-    const double d = distances_.distance_m(a.node, r);
-    if (d < best_d) {
-      best = r;
-      best_d = d;
-    }
-  }
-  result_.breakdowns[*a.breakdown].repair_node = best;
-  if (best == kNoNode || best == a.node) {  // no repair centre to drive to: repaired in place
+  if (repairs_.empty()) {  // no repair centre to drive to: repaired where it stands
     schedule(now_s() + config_.breakdowns.repair_s, EventKind::repair_done, agv);
     return;
   }
   end_stationary(agv);
-  a.errand = Errand::repair;
-  a.goal = best;
+  NodeIndex best = kNoNode;
+  double best_d = kUnreachable;
+  for (std::size_t k = 0; k < repairs_.size(); ++k) {
+    const double d = distances_.distance_m(a.node, repairs_[k]);
+    if (!repair_holder_[k] && d < best_d) {
+      best = repairs_[k];
+      best_d = d;
+    }
+  }
+  if (best == kNoNode) {
+    // Every repair bay is taken: wait at a park spot, not in an aisle.
+    repair_queue_.push_back(agv);
+    const TaskPhase phase = a.phase;  // an order it carries stays its order
+    go_rest(agv, IdleRule::nearest_park);
+    if (a.task) a.phase = phase;
+  } else {
+    const auto k = static_cast<std::size_t>(std::find(repairs_.begin(), repairs_.end(), best) - repairs_.begin());
+    repair_holder_[k] = agv;
+    a.errand = Errand::repair;
+    a.goal = best;
+    result_.breakdowns[*a.breakdown].repair_node = best;
+  }
   set_activity(agv, AgvActivity::halted);
   a.since_s = now_s();
   at_node(agv);
@@ -327,6 +342,21 @@ void SimulationEngine::on_repair_done(std::size_t agv) {
   end_stationary(agv);
   result_.breakdowns[*a.breakdown].repaired_s = now_s();
   a.breakdown.reset();
+  const auto bay = std::find(repairs_.begin(), repairs_.end(), a.node);
+  if (bay != repairs_.end() && repair_holder_[static_cast<std::size_t>(bay - repairs_.begin())] == agv) {
+    repair_holder_[static_cast<std::size_t>(bay - repairs_.begin())].reset();
+    if (!repair_queue_.empty()) {
+      const std::size_t next = repair_queue_.front();
+      repair_queue_.pop_front();
+      repair_holder_[static_cast<std::size_t>(bay - repairs_.begin())] = next;
+      AgvRuntime& n = agvs_[next];
+      claim_park(next, kNoNode);
+      n.errand = Errand::repair;
+      n.goal = a.node;
+      result_.breakdowns[*n.breakdown].repair_node = a.node;
+      start_errand(next);
+    }
+  }
   emit(TraceKind::repaired, agv, a.node);
   schedule(now_s() + failure_streams_[agv].next_gap_s(config_.breakdowns.mtbf_s), EventKind::failure, agv);
   set_activity(agv, AgvActivity::halted);

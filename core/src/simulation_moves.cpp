@@ -252,7 +252,7 @@ void SimulationEngine::add_travel_time(std::size_t agv, double dt) {
   const AgvRuntime& a = agvs_[agv];
   if (!a.task) return;
   TaskRecord& order = result_.tasks[*a.task];
-  if (a.errand == Errand::repair) order.other_s += dt;
+  if (a.errand == Errand::repair || a.breakdown) order.other_s += dt;
   else if (a.phase == TaskPhase::to_load) order.travel_empty_s += dt;
   else order.travel_loaded_s += dt;
 }
