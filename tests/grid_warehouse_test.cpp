@@ -8,7 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -29,7 +32,7 @@ GridWarehouseConfig small_config() {
   config.block_columns = 4;
   config.slots_per_rack = 6;
   config.halts_per_rack = 2;
-  config.park_count = 25;  // more than one park lane holds (2 x 11)
+  config.park_count = 25;  // more than one park lane holds (2 x 10: 11 nodes, 1 connector)
   config.door_count = 3;
   config.charger_count = 4;
   config.repair_count = 1;
@@ -119,6 +122,53 @@ TEST(GridWarehouse, MakesWideAislesOneWayAndNarrowAislesAndSpursTwoWay) {
   }
 }
 
+// The narrow aisle leaving south-GG northward: its first slot node, if that arc exists.
+std::optional<NodeIndex> north_out_of(const Layout& layout, const std::string& south_id) {
+  const auto south = *layout.find(south_id);
+  for (const auto& arc : layout.arcs_from(south)) {
+    if (layout.node(arc.to).position.x_m == layout.node(south).position.x_m) return arc.to;
+  }
+  return std::nullopt;
+}
+
+TEST(GridWarehouse, MakesEveryNthNarrowAisleOneWayAlternatelyNorthAndSouth) {
+  auto config = small_config();
+  config.one_way_aisle_every = 2;  // aisles 1 (north) and 3 (south) of 0..4
+  const auto layout = make_grid_warehouse(config);
+  // Narrow aisle k starts at south-(2k + 2).
+  ASSERT_TRUE(north_out_of(layout, "south-04"));
+  EXPECT_FALSE(layout.arc_between(*north_out_of(layout, "south-04"), *layout.find("south-04")));
+  EXPECT_FALSE(north_out_of(layout, "south-08"));
+  const auto two_way = north_out_of(layout, "south-06");
+  ASSERT_TRUE(two_way);
+  EXPECT_TRUE(layout.arc_between(*two_way, *layout.find("south-06")));
+  EXPECT_EQ(strong_component_count(layout), 1u);
+}
+
+TEST(GridWarehouse, LetsEveryParkedAgvReachTheNorthAisleWithoutCrossingThePark) {
+  const auto config = grid_warehouse_for_fleet(300);
+  const auto layout = make_grid_warehouse(config);
+  std::vector<NodeIndex> north;
+  std::set<double> lane_ys;
+  for (NodeIndex n = 0; n < layout.node_count(); ++n) {
+    const auto& node = layout.node(n);
+    if (node.id.rfind("north-", 0) == 0) north.push_back(n);
+    if (node.id.rfind("lane", 0) == 0) lane_ys.insert(node.position.y_m);
+  }
+  ASSERT_GT(lane_ys.size(), 1u);
+  // Out of the spot, west along its lane to the next southbound connector
+  // (every second one), down through the lanes.
+  const double step_m = (config.narrow_aisle_width_m + config.rack_depth_m) / 2.0;
+  const double bound_m = config.park_spur_m + 2.0 * config.park_connector_spacing * step_m +
+                         static_cast<double>(lane_ys.size()) * config.park_lane_spacing_m;
+  RoutePlanner planner(layout);
+  for (const auto park : layout.nodes_of_kind(NodeKind::park)) {
+    const auto route = planner.shortest_route_to_any(park, north);
+    ASSERT_TRUE(route.found()) << layout.node(park).id;
+    EXPECT_LE(route.length_m, bound_m + 1e-9) << layout.node(park).id;
+  }
+}
+
 TEST(GridWarehouse, KeepsEveryNodeAndRackInsideTheOutline) {
   for (const auto& config : {small_config(), grid_warehouse_for_fleet(300)}) {
     const auto layout = make_grid_warehouse(config);
@@ -203,6 +253,18 @@ TEST_P(GridWarehouseForFleet, IsNoMoreCrowdedThanThePapersMap) {
   // ... and not absurdly empty: within a factor two of the paper's crowding.
   EXPECT_GE(static_cast<double>(agvs) / static_cast<double>(aisle_nodes(layout)),
             paper_density / 2.0);
+}
+
+TEST_P(GridWarehouseForFleet, LeavesNoTwoWayAisleButSpursSoNoAgvsMeetHeadOn) {
+  const auto layout = make_grid_warehouse(grid_warehouse_for_fleet(GetParam()));
+  for (const auto& aisle : layout.aisles()) {
+    if (aisle.direction == AisleDirection::forward) continue;
+    const auto is_stop = [&](NodeIndex n) {
+      return layout.node(n).kind != NodeKind::waypoint && layout.node(n).kind != NodeKind::rack;
+    };
+    const bool spur = is_stop(aisle.from) || is_stop(aisle.to);
+    EXPECT_TRUE(spur) << layout.node(aisle.from).id << " - " << layout.node(aisle.to).id;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Fleets, GridWarehouseForFleet, ::testing::Values(10, 30, 100, 300, 1000));

@@ -75,8 +75,22 @@ struct GridGeometry {
     return rack_y_m(config.block_rows - 1) + rack_length_m() + config.main_aisle_gap_m;
   }
 
-  // Park spots sit beside the lane nodes strictly between the two strips.
-  int parks_per_lane() const { return 2 * (east_g() - 1); }
+  // North-south connectors through the park zone, every park_connector_spacing
+  // nodes strictly between the strips.
+  bool is_connector_g(int g) const {
+    return config.park_connector_spacing > 0 && g > 0 && g < east_g() &&
+           g % config.park_connector_spacing == 0;
+  }
+  // Park spots sit beside the lane nodes strictly between the two strips,
+  // except where a connector passes.
+  std::vector<int> park_gs() const {
+    std::vector<int> gs;
+    for (int g = 1; g < east_g(); ++g) {
+      if (!is_connector_g(g)) gs.push_back(g);
+    }
+    return gs;
+  }
+  int parks_per_lane() const { return 2 * static_cast<int>(park_gs().size()); }
   int lane_count() const { return (config.park_count + parks_per_lane() - 1) / parks_per_lane(); }
   double lane_y_m(int lane) const { return north_y_m() + (lane + 1) * config.park_lane_spacing_m; }
   double strip_top_y_m() const {
@@ -87,6 +101,13 @@ struct GridGeometry {
   int door_positions() const { return east_g() - 1; }
   int door_g(int door) const {
     return 1 + (2 * door + 1) * door_positions() / (2 * config.door_count);
+  }
+
+  // Empty for a two-way narrow aisle; else whether this one-way aisle runs north.
+  std::optional<bool> one_way_northbound(int aisle) const {
+    const int every = config.one_way_aisle_every;
+    if (every <= 0 || (aisle + 1) % every != 0) return std::nullopt;
+    return ((aisle + 1) / every) % 2 == 1;
   }
 
   // Within-rack slot (1-based) of halt h; spread evenly along the rack.
@@ -141,6 +162,8 @@ void validate(const GridWarehouseConfig& c) {
   require(c.margin_m >= 0.0, "margin_m must not be negative");
   require(c.park_lane_spacing_m > 2.0 * c.park_spur_m,
           "park_lane_spacing_m must exceed twice park_spur_m (spots of adjacent lanes)");
+  require(c.park_connector_spacing >= 0 && c.one_way_aisle_every >= 0,
+          "park_connector_spacing and one_way_aisle_every must not be negative");
   require(c.narrow_lanes >= 1 && c.wide_lanes >= 1, "lanes must be at least 1");
   const GridGeometry geometry{c};
   require(c.door_count <= geometry.door_positions(),
@@ -170,13 +193,23 @@ struct GridBuilder {
   }
   // Wide aisles are one-way, driven a -> b; narrow aisles and spurs two-way.
   void join(NodeIndex a, NodeIndex b, bool wide) {
+    join(a, b, wide ? config.wide_lanes : config.narrow_lanes, wide);
+  }
+  void join(NodeIndex a, NodeIndex b, int lane_count, bool one_way) {
     Aisle aisle;
     aisle.from = a;
     aisle.to = b;
     aisle.length_m = distance_m(layout.node(a).position, layout.node(b).position);
-    aisle.direction = wide ? AisleDirection::forward : AisleDirection::both;
-    aisle.lanes = wide ? config.wide_lanes : config.narrow_lanes;
+    aisle.direction = one_way ? AisleDirection::forward : AisleDirection::both;
+    aisle.lanes = lane_count;
     layout.add_aisle(aisle);
+  }
+  // A step along narrow aisle k, from south to north.
+  void join_narrow(int aisle, NodeIndex south_end, NodeIndex north_end) {
+    const auto northbound = geometry.one_way_northbound(aisle);
+    if (!northbound) join(south_end, north_end, config.narrow_lanes, false);
+    else if (*northbound) join(south_end, north_end, config.narrow_lanes, true);
+    else join(north_end, south_end, config.narrow_lanes, true);
   }
   std::string slot_code(int face, int slot) const {
     return face_code(face) + padded(slot, slot_width);
@@ -265,7 +298,7 @@ struct GridBuilder {
         codes.erase(codes.begin());
         here = node(std::move(first), NodeKind::rack, at, std::move(codes));
       }
-      join(previous, here, false);
+      join_narrow(aisle, previous, here);
       if (halt_face) {
         const double side_m = halt_on_west ? -half_m : half_m;
         const auto bay = node(slot_code(*halt_face, slot), NodeKind::halt, {x + side_m, at.y_m});
@@ -276,9 +309,26 @@ struct GridBuilder {
         const NodeIndex next = block + 1 < config.block_rows
                                    ? cross[static_cast<std::size_t>(block)][static_cast<std::size_t>(g / 2)]
                                    : north[static_cast<std::size_t>(g)];
-        join(previous, next, false);
+        join_narrow(aisle, previous, next);
         previous = next;
       }
+    }
+  }
+
+  // One-way connectors from the north aisle up through every park lane, or
+  // down, alternately: without them every AGV would enter the park zone at
+  // its east end and leave it at its west end, and hundreds queue there.
+  void add_park_connectors() {
+    if (lanes.empty()) return;
+    int connector = 0;
+    for (int g = 1; g < geometry.east_g(); ++g) {
+      if (!geometry.is_connector_g(g)) continue;
+      const auto at = static_cast<std::size_t>(g);
+      std::vector<NodeIndex> chain{north[at]};
+      for (const auto& lane : lanes) chain.push_back(lane[at]);
+      if (connector % 2 == 1) std::reverse(chain.begin(), chain.end());
+      for (std::size_t i = 1; i < chain.size(); ++i) join(chain[i - 1], chain[i], true);
+      ++connector;
     }
   }
 
@@ -340,10 +390,11 @@ struct GridBuilder {
       join(south[static_cast<std::size_t>(g)], door, false);
     }
     const int park_width = id_width(config.park_count);
+    const auto park_gs = geometry.park_gs();
     for (int p = 0; p < config.park_count; ++p) {
       const int lane = p / geometry.parks_per_lane();
       const int within = p % geometry.parks_per_lane();
-      const int g = 1 + within / 2;
+      const int g = park_gs[static_cast<std::size_t>(within / 2)];
       const double side_m = within % 2 == 0 ? -config.park_spur_m : config.park_spur_m;
       const auto park = node("PARK" + padded(p + 1, park_width), NodeKind::park,
                              {geometry.x_m(g), geometry.lane_y_m(lane) + side_m}, {"Park"});
@@ -361,6 +412,7 @@ Layout make_grid_warehouse(const GridWarehouseConfig& config) {
   builder.add_racks();
   builder.add_wide_aisles();
   for (int aisle = 0; aisle <= config.block_columns; ++aisle) builder.add_narrow_aisle(aisle);
+  builder.add_park_connectors();
   builder.add_west_strip();
   builder.add_east_strip();
   builder.add_doors_and_parks();
@@ -386,6 +438,7 @@ GridWarehouseConfig grid_warehouse_for_fleet(std::size_t agvs, const FleetSizing
   const auto fleet = static_cast<double>(agvs);
   const auto at_least_one = [](double count) { return std::max(1, static_cast<int>(std::ceil(count))); };
   GridWarehouseConfig config;
+  config.one_way_aisle_every = sizing.one_way_aisle_every;
   config.park_count = at_least_one(fleet * sizing.park_spots_per_agv);
   config.charger_count = at_least_one(fleet / sizing.agvs_per_charger);
   config.repair_count = at_least_one(fleet / sizing.agvs_per_repair);

@@ -12,7 +12,8 @@
 // repair bays on spurs east of it. South to north: door bays, the south main
 // aisle (eastbound), the rack blocks separated by cross aisles (alternately
 // eastbound and westbound), the north main aisle (westbound), then park lanes
-// (westbound) with park spots on both sides. Unlike the paper's map, the west
+// (westbound) with park spots on both sides, joined to the north aisle by
+// one-way connectors. Optionally every n-th narrow aisle is one-way too. Unlike the paper's map, the west
 // aisle closes the loop: with hundreds of AGVs the two-way narrow aisles
 // alone could not carry the southbound traffic.
 //
@@ -48,6 +49,11 @@ struct GridWarehouseConfig {
   double cross_aisle_width_m = 3.0;
   double main_aisle_gap_m = 4.0;  // rack ends to the centreline of the south / north main aisle
 
+  // Every n-th narrow aisle (aisles n-1, 2n-1, ... from the west) is one-way,
+  // alternately northbound and southbound, so traffic crossing the rack area
+  // north-south has lanes without oncoming AGVs; 0: all two-way (the paper).
+  int one_way_aisle_every = 0;
+
   // Halt bays per rack segment of every narrow aisle, pockets spread evenly
   // along the segment, alternately east and west of the aisle.
   int halts_per_rack = 1;
@@ -60,6 +66,11 @@ struct GridWarehouseConfig {
   double door_spur_m = 4.0;          // south main aisle to a door bay
   double park_spur_m = 3.0;          // park lane to a park spot, either side
   double park_lane_spacing_m = 8.0;  // north aisle to the first park lane, and between lanes
+  // One-way north-south connectors join the north aisle and the park lanes
+  // at every park_connector_spacing-th node (alternately northbound and
+  // southbound, no park spot there), so AGVs enter and leave the park zone
+  // near their spot; 0: only through the east and west aisles.
+  int park_connector_spacing = 8;
   double facility_spur_m = 4.0;      // east aisle to a charger or repair bay
   double facility_spacing_m = 2.5;   // between charger / repair junctions on the east aisle
   double margin_m = 2.0;             // outline beyond the outermost nodes
@@ -84,6 +95,12 @@ struct FleetSizing {
   double agvs_per_door = 5.0;       // paper: 6 doors (at most one every other main-aisle node)
   double agvs_per_repair = 15.0;    // paper: 2 repair bays
   double width_per_height = 82.0 / 66.0;  // preferred aspect of the outline
+  // GridWarehouseConfig::one_way_aisle_every. 1: every narrow aisle one-way,
+  // alternating (a unidirectional flow path). With two-way narrow aisles a
+  // reactive planner (dstar-lite) wedges AGVs head-on: 300 AGVs on an 8 h
+  // shift gridlocked for good after 3 h (2,748 of 10,638 orders done), with
+  // every 4th aisle one-way too; all one-way, 10,478 were done.
+  int one_way_aisle_every = 1;
 };
 
 // A warehouse where `agvs` AGVs fit comfortably: at least one park spot per
