@@ -29,9 +29,10 @@ struct ShiftBenchConfig {
   double max_wall_time_s = 3600.0;  // generous: a run that hits it is reported as an error
   // Reactive policies (dstar-lite) sometimes wedge two AGVs in a narrow aisle
   // where neither can back off (docs/engine.md, Deadlocks); without a retry
-  // the shift would end there, within its first hour. With it, the cycle
-  // decides again after this long, as in training; counted as "gridlocks".
-  std::optional<double> unresolvable_deadlock_retry_s = 10.0;
+  // the shift would end there, within its first hour. With it the cycle
+  // decides again after this long, as `agvsim simulate --orders` does by
+  // default (--deadlock-retry 5); counted as "gridlocks".
+  std::optional<double> unresolvable_deadlock_retry_s = 5.0;
 };
 
 std::vector<agvsim::Task> shift_orders(const agvsim::Layout& layout, std::size_t agvs,
