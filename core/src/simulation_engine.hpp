@@ -1,8 +1,11 @@
 // Private to core: the state and event handlers behind Simulation.
 //
-// simulation_engine.cpp: set-up, the event loop, orders and their service.
+// simulation_engine.cpp: set-up, the event loop, arrival at a goal, accounting.
 // simulation_moves.cpp:  decisions, moves, waits and deadlocks.
-// simulation_fleet.cpp:  dispatching, parking, batteries, charging, breakdowns.
+// simulation_orders.cpp: order release, stock check, assignment, loading and unloading.
+// simulation_dispatch.cpp: dispatching, idle AGVs and parking.
+// simulation_battery.cpp: batteries, chargers, the fleet sample.
+// simulation_breakdowns.cpp: failures and repairs.
 #pragma once
 
 #include "distance_cache.hpp"

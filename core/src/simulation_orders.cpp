@@ -1,0 +1,185 @@
+// Orders: release (with the rack-stock check), assignment, the way to each
+// endpoint and the loading and unloading there (see simulation_engine.hpp).
+#include "simulation_engine.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <string>
+
+namespace agvsim {
+
+void SimulationEngine::on_release(std::size_t task) {
+  const Task& order = tasks_[task];
+  emit(TraceKind::task_release, fixed_agv_[task], kNoNode, kNoNode, kNoAisle, static_cast<double>(task));
+  std::string why;
+  const auto pickup = stock_.choose_pickup(order.load_nodes, *layout_, why);
+  const auto dropoff = pickup ? stock_.choose_dropoff(order.unload_nodes, *layout_, why) : std::nullopt;
+  if (!pickup || !dropoff) {
+    order_state_[task] = OrderState::refused;
+    result_.tasks[task].refused = why;
+    ++result_.orders_refused;
+    ++orders_finished_;
+    --outstanding_;
+    --tasks_left_[fixed_agv_[task]];
+    emit(TraceKind::order_refused, fixed_agv_[task], kNoNode, kNoNode, kNoAisle, static_cast<double>(task));
+    return;
+  }
+  // A stocked slot is fixed now: the units were promised from that one.
+  if (stock_.tracks(*pickup)) tasks_[task].load_nodes = {*pickup};
+  if (stock_.tracks(*dropoff)) tasks_[task].unload_nodes = {*dropoff};
+  stock_.promise_pick(*pickup);
+  stock_.promise_drop(*dropoff);
+  order_state_[task] = OrderState::waiting;
+  // Highest priority first, then release order (events come in time order).
+  const auto pos = std::find_if(waiting_.begin(), waiting_.end(), [&](std::size_t w) {
+    return tasks_[w].priority < order.priority;
+  });
+  waiting_.insert(pos, task);
+  request_dispatch();
+}
+
+void SimulationEngine::assign_order(std::size_t agv, std::size_t t) {
+  AgvRuntime& a = agvs_[agv];
+  assert(order_state_[t] == OrderState::waiting && !a.task);
+  // Close the spell before the order: the time until now was not the order's.
+  if (a.activity != AgvActivity::moving) end_stationary(agv);
+  order_state_[t] = OrderState::assigned;
+  waiting_.erase(std::find(waiting_.begin(), waiting_.end(), t));
+  --outstanding_;
+  claim_park(agv, kNoNode);
+  a.task = t;
+  a.phase = TaskPhase::to_load;
+  a.errand = Errand::order;
+  a.goal = choose_endpoint(agv, tasks_[t].load_nodes);
+  TaskRecord& rec = result_.tasks[t];
+  rec.agv = agv;
+  rec.start_s = now_s();
+  rec.load_node = a.goal;
+  rec.dispatch_wait_s = now_s() - rec.release_s;
+  emit(TraceKind::dispatch, agv, a.node, a.goal, kNoAisle, static_cast<double>(t));
+  start_errand(agv);
+}
+
+NodeIndex SimulationEngine::choose_endpoint(std::size_t agv,
+                                            const std::vector<NodeIndex>& candidates) const {
+  // Fewest AGVs already heading there, then the nearest in a straight line.
+  const Point here = layout_->node(agvs_[agv].node).position;
+  NodeIndex best = candidates.front();
+  std::size_t best_claims = 0;
+  double best_d = 0.0;
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const NodeIndex c = candidates[k];
+    const auto claims = static_cast<std::size_t>(std::count_if(
+        agvs_.begin(), agvs_.end(), [c](const AgvRuntime& o) { return o.goal == c; }));
+    const double d = distance_m(here, layout_->node(c).position);
+    if (k == 0 || claims < best_claims || (claims == best_claims && d < best_d)) {
+      best = c;
+      best_claims = claims;
+      best_d = d;
+    }
+  }
+  return best;
+}
+
+void SimulationEngine::at_node(std::size_t agv) {
+  AgvRuntime& a = agvs_[agv];
+  if (a.flat) {
+    go_flat(agv);
+    return;
+  }
+  if (a.failure_pending) {
+    break_down(agv);
+    return;
+  }
+  if (a.goal == kNoNode) {
+    become_idle(agv);
+    return;
+  }
+  if (a.node != a.goal) {
+    // On its way to rest it can take an order: let the dispatcher act first.
+    if (a.errand == Errand::park && !waiting_.empty() && a.paused_for_dispatch_s != now_s() &&
+        available(agv)) {
+      a.paused_for_dispatch_s = now_s();
+      request_dispatch();
+      a.decide_scheduled = true;
+      schedule(now_s(), EventKind::decide, agv);
+      return;
+    }
+    decide(agv, kNoNode);
+    return;
+  }
+  finish_pending(agv);
+  end_stationary(agv);
+  arrived_at_goal(agv);
+  a.since_s = now_s();
+}
+
+void SimulationEngine::arrived_at_goal(std::size_t agv) {
+  AgvRuntime& a = agvs_[agv];
+  const MotionConfig& m = config_.motion;
+  switch (a.errand) {
+    case Errand::order:
+      set_activity(agv, AgvActivity::servicing);
+      if (a.phase == TaskPhase::to_load) {
+        emit(TraceKind::load_begin, agv, a.node);
+        schedule(now_s() + m.load_duration_s, EventKind::service_done, agv);
+      } else {
+        emit(TraceKind::unload_begin, agv, a.node);
+        schedule(now_s() + m.unload_duration_s, EventKind::service_done, agv);
+      }
+      break;
+    case Errand::charge: begin_charging(agv); break;
+    case Errand::repair:
+      set_activity(agv, AgvActivity::broken);
+      schedule(now_s() + config_.breakdowns.repair_s, EventKind::repair_done, agv);
+      break;
+    case Errand::park:
+      if (a.breakdown) {  // waits here, still broken, for a free repair bay
+        a.errand = Errand::none;
+        a.goal = kNoNode;
+        set_activity(agv, AgvActivity::broken);
+        break;
+      }
+      become_idle(agv);
+      break;
+    case Errand::none: become_idle(agv); break;
+  }
+}
+
+void SimulationEngine::on_service_done(std::size_t agv) {
+  AgvRuntime& a = agvs_[agv];
+  end_stationary(agv);
+  const std::size_t t = *a.task;
+  TaskRecord& rec = result_.tasks[t];
+  if (a.phase == TaskPhase::to_load) {
+    emit(TraceKind::load_end, agv, a.node);
+    stock_.pick(a.node);
+    if (stock_.tracks(a.node)) result_.rack_fill.push_back({now_s(), a.node, stock_.fill(a.node)});
+    rec.pickup_s = now_s();
+    a.phase = TaskPhase::loaded;
+    a.payload_kg = tasks_[t].payload_kg.value_or(config_.energy.default_payload_kg);
+    a.goal = choose_endpoint(agv, tasks_[t].unload_nodes);
+    rec.unload_node = a.goal;
+    set_activity(agv, AgvActivity::halted);
+    a.since_s = now_s();
+    at_node(agv);
+    return;
+  }
+  emit(TraceKind::unload_end, agv, a.node);
+  stock_.drop(a.node);
+  if (stock_.tracks(a.node)) result_.rack_fill.push_back({now_s(), a.node, stock_.fill(a.node)});
+  rec.complete_s = now_s();
+  order_state_[t] = OrderState::done;
+  ++result_.tasks_completed;
+  ++orders_finished_;
+  result_.makespan_s = std::max(result_.makespan_s, now_s());
+  ++result_.agvs[agv].tasks_done;
+  --tasks_left_[fixed_agv_[t]];
+  a.payload_kg = 0.0;
+  a.task.reset();
+  set_activity(agv, AgvActivity::halted);
+  a.since_s = now_s();
+  after_order(agv);
+}
+
+}  // namespace agvsim
