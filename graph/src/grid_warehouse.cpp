@@ -2,6 +2,8 @@
 // that lays out aisles, spurs and the loop in the order the header describes.
 #include "agvsim/graph/grid_warehouse.hpp"
 
+#include "grid_geometry.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -14,6 +16,8 @@
 
 namespace agvsim {
 namespace {
+
+using detail::GridGeometry;
 
 int digit_count(long long value) {
   int digits = 1;
@@ -45,103 +49,6 @@ std::string face_code(int face) {
   return letters;
 }
 
-// Where everything goes. Grid index g numbers the main-aisle nodes from the
-// west aisle (g = 0) to the east aisle (g = east_g()), half an aisle spacing
-// apart; narrow aisle k sits at g = 2k + 2.
-struct GridGeometry {
-  const GridWarehouseConfig& config;
-
-  int east_g() const { return 2 * config.block_columns + 4; }
-  int aisle_g(int aisle) const { return 2 * aisle + 2; }
-  double step_m() const { return (config.narrow_aisle_width_m + config.rack_depth_m) / 2.0; }
-  double x_m(int g) const { return config.margin_m + g * step_m(); }
-  double rack_length_m() const { return config.slots_per_rack * config.slot_pitch_m; }
-  int slots_per_face() const { return config.block_rows * config.slots_per_rack; }
-
-  double south_y_m() const { return config.margin_m + config.door_spur_m; }
-  double rack_y_m(int block) const {
-    return south_y_m() + config.main_aisle_gap_m +
-           block * (rack_length_m() + config.cross_aisle_width_m);
-  }
-  double slot_y_m(int slot) const {  // 1-based from the south
-    const int block = (slot - 1) / config.slots_per_rack;
-    const int within = (slot - 1) % config.slots_per_rack;
-    return rack_y_m(block) + (within + 0.5) * config.slot_pitch_m;
-  }
-  double cross_y_m(int cross) const {
-    return rack_y_m(cross) + rack_length_m() + config.cross_aisle_width_m / 2.0;
-  }
-  double north_y_m() const {
-    return rack_y_m(config.block_rows - 1) + rack_length_m() + config.main_aisle_gap_m;
-  }
-
-  // North-south connectors through the park zone, every park_connector_spacing
-  // nodes strictly between the strips.
-  bool is_connector_g(int g) const {
-    return config.park_connector_spacing > 0 && g > 0 && g < east_g() &&
-           g % config.park_connector_spacing == 0;
-  }
-  // Park spots sit beside the lane nodes strictly between the two strips,
-  // except where a connector passes.
-  std::vector<int> park_gs() const {
-    std::vector<int> gs;
-    for (int g = 1; g < east_g(); ++g) {
-      if (!is_connector_g(g)) gs.push_back(g);
-    }
-    return gs;
-  }
-  int parks_per_lane() const { return 2 * static_cast<int>(park_gs().size()); }
-  int lane_count() const { return (config.park_count + parks_per_lane() - 1) / parks_per_lane(); }
-  double lane_y_m(int lane) const { return north_y_m() + (lane + 1) * config.park_lane_spacing_m; }
-  double strip_top_y_m() const {
-    return lane_count() > 0 ? lane_y_m(lane_count() - 1) : north_y_m();
-  }
-
-  // Door d at one of the g = 1 .. east_g() - 1 positions, spread evenly.
-  int door_positions() const { return east_g() - 1; }
-  int door_g(int door) const {
-    return 1 + (2 * door + 1) * door_positions() / (2 * config.door_count);
-  }
-
-  // Empty for a two-way narrow aisle; else whether this one-way aisle runs north.
-  std::optional<bool> one_way_northbound(int aisle) const {
-    const int every = config.one_way_aisle_every;
-    if (every <= 0 || (aisle + 1) % every != 0) return std::nullopt;
-    return ((aisle + 1) / every) % 2 == 1;
-  }
-
-  // Within-rack slot (1-based) of halt h; spread evenly along the rack.
-  int halt_within(int halt) const {
-    return (2 * halt + 1) * config.slots_per_rack / (2 * config.halts_per_rack) + 1;
-  }
-
-  // Junction ys for the chargers then the repair bays on the east aisle, from
-  // the south end of the racks northward; a spot closer than half a spacing
-  // to a crossing aisle is skipped so junctions never crowd each other.
-  // Fewer than asked when the east aisle is too short.
-  std::vector<double> facility_ys() const {
-    std::vector<double> crossings;
-    for (int c = 0; c + 1 < config.block_rows; ++c) crossings.push_back(cross_y_m(c));
-    crossings.push_back(north_y_m());
-    for (int lane = 0; lane < lane_count(); ++lane) crossings.push_back(lane_y_m(lane));
-    const auto wanted = static_cast<std::size_t>(config.charger_count + config.repair_count);
-    const double clearance_m = config.facility_spacing_m / 2.0;
-    std::vector<double> ys;
-    for (double y = rack_y_m(0); ys.size() < wanted && y < strip_top_y_m() - clearance_m;
-         y += config.facility_spacing_m) {
-      const bool crowded = std::any_of(crossings.begin(), crossings.end(), [&](double c) {
-        return std::abs(c - y) < clearance_m;
-      });
-      if (!crowded) ys.push_back(y);
-    }
-    return ys;
-  }
-
-  double width_m() const { return x_m(east_g()) + config.facility_spur_m + config.margin_m; }
-  double height_m() const {
-    return strip_top_y_m() + (lane_count() > 0 ? config.park_spur_m : 0.0) + config.margin_m;
-  }
-};
 
 void require(bool condition, const std::string& what) {
   if (!condition) throw std::invalid_argument("grid warehouse: " + what);
@@ -417,69 +324,6 @@ Layout make_grid_warehouse(const GridWarehouseConfig& config) {
   builder.add_east_strip();
   builder.add_doors_and_parks();
   return std::move(builder.layout);
-}
-
-std::size_t grid_rack_area_aisle_nodes(const GridWarehouseConfig& config) {
-  const GridGeometry geometry{config};
-  const auto narrow = static_cast<std::size_t>((config.block_columns + 1) * geometry.slots_per_face());
-  const auto cross = static_cast<std::size_t>((config.block_rows - 1) * (geometry.east_g() / 2 + 1));
-  const auto main = static_cast<std::size_t>(2 * (geometry.east_g() + 1));
-  return narrow + cross + main;
-}
-
-GridWarehouseConfig grid_warehouse_for_fleet(std::size_t agvs, const FleetSizing& sizing) {
-  if (agvs == 0) throw std::invalid_argument("grid_warehouse_for_fleet: the fleet is empty");
-  if (!(sizing.agvs_per_aisle_node > 0.0 && sizing.park_spots_per_agv >= 1.0 &&
-        sizing.agvs_per_charger > 0.0 && sizing.agvs_per_door > 0.0 &&
-        sizing.agvs_per_repair > 0.0 && sizing.width_per_height > 0.0)) {
-    throw std::invalid_argument(
-        "grid_warehouse_for_fleet: ratios must be positive, park_spots_per_agv at least 1");
-  }
-  const auto fleet = static_cast<double>(agvs);
-  const auto at_least_one = [](double count) { return std::max(1, static_cast<int>(std::ceil(count))); };
-  GridWarehouseConfig config;
-  config.one_way_aisle_every = sizing.one_way_aisle_every;
-  config.park_count = at_least_one(fleet * sizing.park_spots_per_agv);
-  config.charger_count = at_least_one(fleet / sizing.agvs_per_charger);
-  config.repair_count = at_least_one(fleet / sizing.agvs_per_repair);
-  const int doors_wanted = at_least_one(fleet / sizing.agvs_per_door);
-  const auto target_nodes = static_cast<std::size_t>(std::ceil(fleet / sizing.agvs_per_aisle_node));
-
-  // Try every number of block rows; for each, the fewest columns that give
-  // the target node count. Keep the one nearest the preferred aspect among
-  // those where the doors and facilities fit; taller ones only get narrower.
-  std::optional<GridWarehouseConfig> best;
-  double best_score = std::numeric_limits<double>::infinity();
-  for (int rows = 1;; ++rows) {
-    GridWarehouseConfig candidate = config;
-    candidate.block_rows = rows;
-    candidate.block_columns = 1;
-    // The node count grows linearly in the columns: count(1) + (columns - 1) * per_column.
-    candidate.block_columns = 2;
-    const auto two = grid_rack_area_aisle_nodes(candidate);
-    candidate.block_columns = 1;
-    const auto one = grid_rack_area_aisle_nodes(candidate);
-    const auto per_column = two - one;
-    if (target_nodes > one) {
-      candidate.block_columns = 1 + static_cast<int>((target_nodes - one + per_column - 1) / per_column);
-    }
-    const GridGeometry geometry{candidate};
-    candidate.door_count = std::min(doors_wanted, geometry.east_g() / 2);
-    const bool fits = geometry.facility_ys().size() ==
-                      static_cast<std::size_t>(candidate.charger_count + candidate.repair_count);
-    if (fits) {
-      const double score =
-          std::abs(std::log(geometry.width_m() / geometry.height_m() / sizing.width_per_height));
-      if (score < best_score) {
-        best_score = score;
-        best = candidate;
-      } else {
-        break;  // the aspect only moves further away from here on
-      }
-    }
-    if (candidate.block_columns == 1 && best) break;
-  }
-  return *best;
 }
 
 }  // namespace agvsim
