@@ -37,8 +37,7 @@ void SimulationEngine::send_to_charge(std::size_t agv) {
     a.queued_for_charger = true;
     go_rest(agv, config_.idle == IdleRule::stay ? IdleRule::nearest_park : config_.idle);
   } else {
-    const auto k = static_cast<std::size_t>(std::find(chargers_.begin(), chargers_.end(), charger) -
-                                            chargers_.begin());
+    const auto k = index_of(chargers_, charger);
     charger_holder_[k] = agv;
     a.charger = charger;
     a.queued_for_charger = false;
@@ -91,8 +90,7 @@ void SimulationEngine::on_charge_done(std::size_t agv) {
   ++result_.agvs[agv].charges;
   emit(TraceKind::charge_end, agv, a.node, kNoNode, kNoAisle, soc);
   const NodeIndex charger = a.charger;
-  const auto k = static_cast<std::size_t>(std::find(chargers_.begin(), chargers_.end(), charger) -
-                                          chargers_.begin());
+  const auto k = index_of(chargers_, charger);
   charger_holder_[k].reset();
   a.charger = kNoNode;
   set_activity(agv, AgvActivity::halted);
@@ -109,8 +107,7 @@ void SimulationEngine::go_flat(std::size_t agv) {
   drop_plans(agv);
   if (a.charger != kNoNode) {  // it never got there: the charger is free for the next
     const NodeIndex charger = a.charger;
-    const auto k = static_cast<std::size_t>(std::find(chargers_.begin(), chargers_.end(), charger) -
-                                            chargers_.begin());
+    const auto k = index_of(chargers_, charger);
     charger_holder_[k].reset();
     a.charger = kNoNode;
     offer_free_charger(charger);

@@ -61,7 +61,7 @@ void SimulationEngine::on_technician_done(std::size_t agv) {
     go_rest(agv, IdleRule::nearest_park);
     if (a.task) a.phase = phase;
   } else {
-    const auto k = static_cast<std::size_t>(std::find(repairs_.begin(), repairs_.end(), best) - repairs_.begin());
+    const auto k = index_of(repairs_, best);
     repair_holder_[k] = agv;
     a.errand = Errand::repair;
     a.goal = best;

@@ -14,6 +14,8 @@
 #include "agvsim/core/safety_layer.hpp"
 #include "agvsim/core/simulation.hpp"
 
+#include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <deque>
 #include <optional>
@@ -43,6 +45,13 @@ struct SimEvent {
   std::uint32_t agv;
   std::uint32_t value;  // node for clear_origin, task for release
 };
+
+// Position of a node in one of the engine's node lists (chargers, repair bays).
+inline std::size_t index_of(const std::vector<NodeIndex>& nodes, NodeIndex node) {
+  const auto it = std::find(nodes.begin(), nodes.end(), node);
+  assert(it != nodes.end());
+  return static_cast<std::size_t>(it - nodes.begin());
+}
 
 // What the AGV's current goal is for.
 enum class Errand : std::uint8_t { none, order, park, charge, repair };
