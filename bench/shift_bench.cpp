@@ -22,6 +22,8 @@
 
 namespace {
 
+constexpr double kSecondsPerHour = 3600.0;
+
 struct ShiftBenchConfig {
   double shift_h = 8.0;
   double orders_per_agv = 35.0;   // over the shift; the paper map's 30 AGVs get 1,050
@@ -51,7 +53,7 @@ void run_shift(benchmark::State& state, const agvsim::Layout& layout, std::size_
   const auto orders = shift_orders(layout, agvs, bench);
   agvsim::SimulationConfig config;
   config.agv_count = agvs;
-  config.shift_s = bench.shift_h * 3600.0;
+  config.shift_s = bench.shift_h * kSecondsPerHour;
   config.seed = bench.seed;
   config.max_wall_time_s = bench.max_wall_time_s;
   config.unresolvable_deadlock_retry_s = bench.unresolvable_deadlock_retry_s;
@@ -70,7 +72,7 @@ void run_shift(benchmark::State& state, const agvsim::Layout& layout, std::size_
   if (result.status != agvsim::RunStatus::completed && result.status != agvsim::RunStatus::shift_end) {
     // The counters are lost with the error, so the message says how far it got.
     const std::string why = "shift ended with status " + std::string(agvsim::to_string(result.status)) +
-                            " at " + std::to_string(result.end_s / 3600.0) + " h, " +
+                            " at " + std::to_string(result.end_s / kSecondsPerHour) + " h, " +
                             std::to_string(result.tasks_completed) + " of " +
                             std::to_string(orders.size()) + " orders done";
     state.SkipWithError(why.c_str());
@@ -89,7 +91,7 @@ void run_shift(benchmark::State& state, const agvsim::Layout& layout, std::size_
   state.counters["gridlocks"] = static_cast<double>(
       std::count_if(result.deadlocks.begin(), result.deadlocks.end(),
                     [](const agvsim::DeadlockRecord& d) { return !d.mover.has_value(); }));
-  state.counters["sim_end_h"] = result.end_s / 3600.0;
+  state.counters["sim_end_h"] = result.end_s / kSecondsPerHour;
 }
 
 void BM_PaperShift(benchmark::State& state, const char* dispatcher_name) {
