@@ -19,6 +19,26 @@ if(AGVSIM_NATIVE)
   target_compile_options(agvsim_options INTERFACE -march=native)
 endif()
 
+# AddressSanitizer + UndefinedBehaviorSanitizer (preset "sanitize"; the fuzz
+# targets too). Every agvsim target links agvsim::warnings or agvsim::options,
+# so both carry it and no object is left uninstrumented. The first error ends
+# the program: a report that scrolls by in a passing test would be missed.
+add_library(agvsim_sanitize INTERFACE)
+add_library(agvsim::sanitize ALIAS agvsim_sanitize)
+if(AGVSIM_SANITIZE OR AGVSIM_FUZZ)
+  set(agvsim_sanitizers address,undefined)
+  if(AGVSIM_FUZZ)
+    # Coverage feedback for libFuzzer in the libraries; fuzz/ links the fuzzer's main.
+    string(APPEND agvsim_sanitizers ",fuzzer-no-link")
+  endif()
+  set(agvsim_sanitize_flags -fsanitize=${agvsim_sanitizers} -fno-sanitize-recover=all
+      -fno-omit-frame-pointer)
+  target_compile_options(agvsim_sanitize INTERFACE ${agvsim_sanitize_flags})
+  target_link_options(agvsim_sanitize INTERFACE ${agvsim_sanitize_flags})
+  target_link_libraries(agvsim_warnings INTERFACE agvsim_sanitize)
+  target_link_libraries(agvsim_options INTERFACE agvsim_sanitize)
+endif()
+
 # Creates library agvsim::<name> from <folder>/src/*.cpp with public headers
 # under <folder>/include/agvsim/<name>/.
 function(agvsim_library name)
