@@ -31,5 +31,7 @@ void add_train_command(CLI::App& app, CommandActions& actions);
 void add_experiment_command(CLI::App& app, CommandActions& actions);
 // `agvsim orders generate` (orders_command.cpp).
 void add_orders_commands(CLI::App& app, CommandActions& actions);
+// `agvsim replay` (replay_command.cpp).
+void add_replay_command(CLI::App& app, CommandActions& actions);
 
 }  // namespace agvsim::cli

@@ -87,6 +87,11 @@ int run_simulate(const SimulateArguments& args) {
                args.policy);
     return kExitUsage;
   }
+  if (args.shift.battery.low_soc >= args.shift.battery.target_soc) {
+    fmt::print(stderr, "agvsim: --low-soc {} must be below --target-soc {}: a charge would never end above it\n",
+               args.shift.battery.low_soc, args.shift.battery.target_soc);
+    return kExitUsage;
+  }
   const Layout layout = load_layout(args.layout);
   const bool shift = !args.orders.empty();
   const std::string& tasks_file = shift ? args.orders : args.tasks;

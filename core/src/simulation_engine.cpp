@@ -69,8 +69,12 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
     result_.tasks[t].task = t;
     result_.tasks[t].release_s = task.release_s;
   }
-  if (config_.battery.capacity_j <= 0.0 || config_.battery.charge_power_w <= 0.0) {
+  const BatteryConfig& b = config_.battery;
+  if (b.capacity_j <= 0.0 || b.charge_power_w <= 0.0) {
     throw std::invalid_argument("battery capacity and charge power must be positive");
+  }
+  if (!(b.low_soc < b.target_soc && b.target_soc < 1.0 && b.cc_until_soc < 1.0)) {
+    throw std::invalid_argument("battery thresholds must satisfy low_soc < target_soc < 1 and cc_until_soc < 1");
   }
   for (std::size_t i = 0; i < fleet; ++i) failure_streams_.emplace_back(config_.seed, i);
   // Also refuses, before anything runs, a task no AGV route can serve.
