@@ -1,5 +1,6 @@
 // The results store's schema and its versions (PRAGMA user_version).
 #include "result_schema.hpp"
+#include "result_views.hpp"
 
 #include <fmt/format.h>
 
@@ -346,6 +347,7 @@ sqlite::Database open_result_store(const std::string& path) {
   sqlite::Statement(db, "PRAGMA journal_mode = WAL").step("cannot switch to the WAL journal");
   db.execute("PRAGMA foreign_keys = ON", "cannot enable foreign keys");
   migrate(db);
+  create_report_views(db);
   return db;
 }
 

@@ -4,6 +4,8 @@
 // mean, Biometrika 6, 1908), which small samples such as 3 seeds need.
 #pragma once
 
+#include "agvsim/core/student_t.hpp"  // student_t_975, part of this header's API
+
 #include <cstddef>
 #include <vector>
 
@@ -15,10 +17,6 @@ struct SampleSummary {
   double std_dev = 0.0;          // sample (n - 1) standard deviation; NaN when n < 2
   double ci95_half_width = 0.0;  // t(0.975, n - 1) * std_dev / sqrt(n); NaN when n < 2
 };
-
-// The 0.975 quantile of Student's t with `degrees_of_freedom` (>= 1): exact
-// table values to 3 decimals for 1..30, the Cornish-Fisher expansion above.
-double student_t_975(std::size_t degrees_of_freedom);
 
 SampleSummary summarize(const std::vector<double>& values);
 

@@ -1,0 +1,32 @@
+// A table of text cells for reports, rendered three ways: aligned columns
+// for a terminal, Markdown, and CSV (RFC 4180) for spreadsheets.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace agvsim {
+
+struct Table {
+  std::string title;                           // a heading above the table; empty: none
+  std::vector<std::string> header;             // column names
+  std::vector<std::vector<std::string>> rows;  // each exactly as wide as header
+};
+
+// The renderers throw std::invalid_argument for a row whose width differs
+// from the header's.
+
+// Title line, header, a rule of dashes, rows; two spaces between columns.
+// A column whose every non-empty cell is a number is right-aligned, others
+// left. Widths count UTF-8 code points, not bytes.
+std::string render_text(const Table& table);
+
+// "## title" (when set) and a pipe table; `|` in a cell is escaped and line
+// breaks become spaces, so a cell cannot break the table.
+std::string render_markdown(const Table& table);
+
+// Header and rows, CRLF line ends; a field holding a comma, a double quote,
+// CR or LF is quoted, its quotes doubled. The title is not written.
+std::string render_csv(const Table& table);
+
+}  // namespace agvsim

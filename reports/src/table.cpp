@@ -1,0 +1,141 @@
+// Table rendering (table.hpp).
+#include "agvsim/reports/table.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cstddef>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+
+namespace agvsim {
+namespace {
+
+void check_widths(const Table& table) {
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    if (table.rows[i].size() != table.header.size()) {
+      throw std::invalid_argument(fmt::format("table '{}': row {} has {} cells but the header has {} columns",
+                                              table.title, i + 1, table.rows[i].size(), table.header.size()));
+    }
+  }
+}
+
+std::size_t code_points(std::string_view text) {
+  // Continuation bytes of UTF-8 are 10xxxxxx.
+  return static_cast<std::size_t>(std::count_if(text.begin(), text.end(), [](char c) {
+    return (static_cast<unsigned char>(c) & 0xC0U) != 0x80U;
+  }));
+}
+
+bool is_number(std::string_view text) {
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return error == std::errc{} && end == text.data() + text.size();
+}
+
+bool is_numeric_column(const Table& table, std::size_t column) {
+  bool any = false;
+  for (const auto& row : table.rows) {
+    if (row[column].empty()) continue;
+    if (!is_number(row[column])) return false;
+    any = true;
+  }
+  return any;
+}
+
+std::string padded(std::string_view cell, std::size_t width, bool right) {
+  const std::string fill(width - code_points(cell), ' ');
+  return right ? fill + std::string(cell) : std::string(cell) + fill;
+}
+
+std::string markdown_cell(std::string_view cell) {
+  std::string out;
+  for (const char c : cell) {
+    if (c == '|') {
+      out += "\\|";
+    } else if (c == '\n' || c == '\r') {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string csv_field(std::string_view cell) {
+  if (cell.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(cell);
+  std::string out = "\"";
+  for (const char c : cell) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + '"';
+}
+
+}  // namespace
+
+std::string render_text(const Table& table) {
+  check_widths(table);
+  const std::size_t columns = table.header.size();
+  std::vector<std::size_t> widths(columns, 0);
+  std::vector<bool> right(columns, false);
+  for (std::size_t c = 0; c < columns; ++c) {
+    widths[c] = code_points(table.header[c]);
+    for (const auto& row : table.rows) widths[c] = std::max(widths[c], code_points(row[c]));
+    right[c] = is_numeric_column(table, c);
+  }
+  const auto line = [&](const std::vector<std::string>& cells) {
+    std::string text;
+    for (std::size_t c = 0; c < columns; ++c) {
+      if (c > 0) text += "  ";
+      text += padded(cells[c], widths[c], right[c]);
+    }
+    // Trailing blanks of a left-aligned last column are noise in a terminal.
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    return text + '\n';
+  };
+  std::string out;
+  if (!table.title.empty()) out += table.title + '\n';
+  out += line(table.header);
+  std::size_t rule = 0;
+  for (std::size_t c = 0; c < columns; ++c) rule += widths[c] + (c > 0 ? 2 : 0);
+  out += std::string(rule, '-') + '\n';
+  for (const auto& row : table.rows) out += line(row);
+  return out;
+}
+
+std::string render_markdown(const Table& table) {
+  check_widths(table);
+  std::string out;
+  if (!table.title.empty()) out += fmt::format("## {}\n\n", markdown_cell(table.title));
+  const auto line = [](const std::vector<std::string>& cells) {
+    std::string text = "|";
+    for (const auto& cell : cells) text += fmt::format(" {} |", markdown_cell(cell));
+    return text + '\n';
+  };
+  out += line(table.header);
+  std::string rule = "|";
+  for (std::size_t c = 0; c < table.header.size(); ++c) rule += is_numeric_column(table, c) ? " ---: |" : " --- |";
+  out += rule + '\n';
+  for (const auto& row : table.rows) out += line(row);
+  return out;
+}
+
+std::string render_csv(const Table& table) {
+  check_widths(table);
+  const auto line = [](const std::vector<std::string>& cells) {
+    std::string text;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      if (c > 0) text += ',';
+      text += csv_field(cells[c]);
+    }
+    return text + "\r\n";
+  };
+  std::string out = line(table.header);
+  for (const auto& row : table.rows) out += line(row);
+  return out;
+}
+
+}  // namespace agvsim
