@@ -324,12 +324,17 @@ void draw_legend(SvgDocument& svg, const Layout& layout, double x_px, double y_p
 
 std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks,
                               const LayoutMapOptions& options) {
+  return render_layout_svg(layout, tasks, options, {});
+}
+
+std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks,
+                              const LayoutMapOptions& options, const LayoutMapOverlay& overlay) {
   const auto outline = layout.outline();
   const double map_w = outline.width_m * options.px_per_m;
   const double map_h = outline.height_m * options.px_per_m;
   const MapFrame frame{options.px_per_m, options.margin_px,
                        options.header_px + options.margin_px / 2.0, outline.height_m};
-  const double width = 2.0 * options.margin_px + map_w + options.legend_width_px;
+  const double width = 2.0 * options.margin_px + map_w + options.legend_width_px + overlay.legend_width_px;
   const double height = options.header_px + 1.5 * options.margin_px + map_h;
 
   SvgDocument svg(std::ceil(width), std::ceil(height));
@@ -353,6 +358,10 @@ std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks,
   draw_aisles(svg, layout, frame);
   draw_nodes(svg, layout, frame, options);
   draw_task_marks(svg, layout, frame, collect_task_marks(tasks), options);
+  if (overlay.draw) {
+    overlay.draw(svg, [&frame](Point p) { return frame.at(p); },
+                 {options.margin_px + map_w + 24.0 + options.legend_width_px, frame.origin_y_px + 4.0});
+  }
   draw_node_labels(svg, layout, frame, options);
   draw_legend(svg, layout, options.margin_px + map_w + 24.0, frame.origin_y_px + 4.0, !tasks.empty());
   return svg.finish();

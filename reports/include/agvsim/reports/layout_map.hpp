@@ -5,8 +5,10 @@
 
 #include "agvsim/core/task.hpp"
 #include "agvsim/graph/layout.hpp"
+#include "agvsim/reports/svg.hpp"
 
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <string>
 
@@ -30,5 +32,15 @@ struct LayoutMapOptions {
 // "Door") get a ring, load and unload in different colours, with the task id.
 std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks = {},
                               const LayoutMapOptions& options = {});
+
+// More drawn on the map (routes, hot spots): `draw` runs after the nodes and
+// before their labels, with where a layout point lands and the top-left
+// corner of a column of `legend_width_px` right of the map's own legend.
+struct LayoutMapOverlay {
+  double legend_width_px = 0.0;
+  std::function<void(SvgDocument&, const std::function<SvgPoint(Point)>& at, SvgPoint legend_corner)> draw;
+};
+std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks,
+                              const LayoutMapOptions& options, const LayoutMapOverlay& overlay);
 
 }  // namespace agvsim

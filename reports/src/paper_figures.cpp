@@ -1,0 +1,114 @@
+// The paper's Figures 4 (reward per training episode) and 5 (energy per
+// policy by kind of goods) for the runs in the store.
+#include "figure_parts.hpp"
+
+#include "agvsim/core/task.hpp"
+#include "agvsim/reports/chart.hpp"
+#include "agvsim/reports/summary_stats.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace agvsim::figures {
+namespace {
+
+constexpr double kJoulesPerKilojoule = 1e3;
+constexpr std::array<TaskType, 3> kGoods = {TaskType::delivered, TaskType::transported, TaskType::relocated};
+
+}  // namespace
+
+std::vector<Figure> reward_convergence_figure(const ResultStore& store, const ReportFilter& filter) {
+  SqlQuery runs{"SELECT t.id, t.policy, t.epsilon, t.seed FROM training_runs t WHERE 1 = 1", {}};
+  append_training_filter(runs, filter, "t");
+  runs.sql += " AND EXISTS (SELECT 1 FROM training_episodes e WHERE e.run = t.id) ORDER BY t.id";
+  const auto rows = store.query(runs.sql, runs.params);
+  if (rows.empty()) return {};
+
+  LineChart chart;
+  chart.title = "Reward per training episode (the paper's Figure 4)";
+  chart.subtitle = "training_episodes.reward, summed over every AGV and step; one line per training run";
+  chart.x = {"training episode", "number, from 0", false};
+  chart.y = {"reward per episode", "dimensionless", false};
+  for (const auto& row : rows) {
+    LineSeries series;
+    series.label = fmt::format("{} \u03b5={} seed {} (#{})", row[1], row[2], row[3], row[0]);
+    for (const auto& e :
+         store.query("SELECT episode, reward FROM training_episodes WHERE run = ? ORDER BY episode", {row[0]})) {
+      series.points.push_back({to_number(e[0]), to_number(e[1])});
+    }
+    chart.series.push_back(std::move(series));
+  }
+  return {{"fig4_reward_convergence.svg", render_line_chart(chart)}};
+}
+
+std::vector<Figure> energy_by_goods_figure(const ResultStore& store, const ReportFilter& filter) {
+  // Figure 5 compares single waves of the paper's kind; shifts (a clock, or
+  // sampled batteries) have their own per-hour charts.
+  SqlQuery runs{
+      "SELECT r.run_id, r.policy, r.scenario, COALESCE(e.value, '') FROM runs r "
+      "LEFT JOIN run_params e ON e.run_id = r.run_id AND e.key = 'epsilon' "
+      "WHERE r.shift_s IS NULL AND NOT EXISTS (SELECT 1 FROM battery_samples b WHERE b.run_id = r.run_id) "
+      "AND EXISTS (SELECT 1 FROM tasks t WHERE t.run_id = r.run_id)",
+      {}};
+  append_run_filter(runs, filter, "r");
+  runs.sql += " ORDER BY r.run_id";
+  const auto rows = store.query(runs.sql, runs.params);
+  if (rows.empty()) return {};
+
+  bool several_scenarios = false;
+  for (const auto& row : rows) several_scenarios = several_scenarios || row[2] != rows.front()[2];
+  // Energy per kind of goods of each run, grouped by policy (and scenario,
+  // when runs of several scenarios would otherwise be mixed).
+  std::vector<std::string> categories;
+  std::map<std::string, std::array<std::vector<double>, kGoods.size()>> energy_kj;
+  std::array<bool, kGoods.size()> type_seen{};
+  for (const auto& row : rows) {
+    const std::string policy = policy_label(row[1], row[3]);
+    const std::string category = several_scenarios ? fmt::format("{}: {}", row[2], policy) : policy;
+    if (!energy_kj.contains(category)) categories.push_back(category);
+    auto& per_type = energy_kj[category];
+    std::array<double, kGoods.size()> run_kj{};
+    for (const auto& t : store.query("SELECT type, sum(energy_j), count(*) FROM tasks WHERE run_id = ? GROUP BY type",
+                                     {row[0]})) {
+      for (std::size_t k = 0; k < kGoods.size(); ++k) {
+        if (t[0] != to_string(kGoods[k])) continue;
+        run_kj[k] = to_number(t[1]) / kJoulesPerKilojoule;
+        type_seen[k] = true;
+      }
+    }
+    for (std::size_t k = 0; k < kGoods.size(); ++k) per_type[k].push_back(run_kj[k]);
+  }
+
+  BarChart chart;
+  chart.title = "Energy per policy by kind of goods (the paper's Figure 5)";
+  std::size_t min_runs = rows.size(), max_runs = 0;
+  for (const auto& [category, per_type] : energy_kj) {
+    min_runs = std::min(min_runs, per_type[0].size());
+    max_runs = std::max(max_runs, per_type[0].size());
+  }
+  chart.subtitle = fmt::format(
+      "tasks.energy_j summed per run and kind; mean over {} run{} (seeds) per policy, error bars: 95% CI (Student t)",
+      min_runs == max_runs ? fmt::format("{}", min_runs) : fmt::format("{}-{}", min_runs, max_runs),
+      max_runs == 1 ? "" : "s");
+  chart.category_name = several_scenarios ? "scenario: policy" : "policy";
+  chart.categories = categories;
+  chart.y = {"total energy of the fleet", "kJ", true};
+  for (std::size_t k = 0; k < kGoods.size(); ++k) {
+    if (!type_seen[k]) continue;
+    BarSeries series;
+    series.label = fmt::format("goods {}", to_string(kGoods[k]));
+    for (const auto& category : categories) {
+      const SampleSummary s = summarize(energy_kj[category][k]);
+      series.values.push_back(s.mean);
+      series.error_half_width.push_back(s.ci95_half_width);
+    }
+    chart.series.push_back(std::move(series));
+  }
+  return {{"fig5_energy_by_goods.svg", render_bar_chart(chart)}};
+}
+
+}  // namespace agvsim::figures

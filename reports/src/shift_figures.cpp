@@ -1,0 +1,234 @@
+// Charts of a shift run: orders and energy per hour, every AGV's battery
+// over time, and where the AGVs' time went.
+#include "figure_parts.hpp"
+
+#include "agvsim/core/records.hpp"
+#include "agvsim/core/task.hpp"
+#include "agvsim/reports/chart.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+namespace agvsim::figures {
+namespace {
+
+constexpr double kSecondsPerHour = 3600.0;
+constexpr double kJoulesPerKilojoule = 1e3;
+constexpr double kPercent = 100.0;
+constexpr std::array<TaskType, 3> kGoods = {TaskType::delivered, TaskType::transported, TaskType::relocated};
+
+// One colour per AgvState, in enum order: driving in blues, work in green,
+// trouble in warm colours, rest in greys (Okabe-Ito plus two greys).
+constexpr std::array<std::string_view, kAgvStateCount> kStateColours = {
+    "#56B4E9",  // moving
+    "#0072B2",  // loaded
+    "#009E73",  // servicing
+    "#D55E00",  // blocked
+    "#E69F00",  // halted
+    "#F0E442",  // idle
+    "#bbbbbb",  // parked
+    "#CC79A7",  // charging
+    "#000000",  // broken
+    "#777777",  // flat
+};
+
+struct ShiftRun {
+  std::string run_id;
+  std::string label;  // "run 4 (dstar-lite, fifo-nearest)"
+  double hours = 1.0;  // whole hours the charts span
+  double total_energy_j = 0.0;
+};
+
+std::vector<ShiftRun> shift_runs(const ResultStore& store, const ReportFilter& filter, const FigureLimits& limits) {
+  SqlQuery query{
+      "SELECT r.run_id, r.policy, COALESCE(r.dispatcher, ''), COALESCE(r.shift_s, r.end_s), r.end_s, "
+      "r.total_energy_j, (SELECT max(t.complete_s) FROM tasks t WHERE t.run_id = r.run_id) FROM runs r "
+      "WHERE (r.shift_s IS NOT NULL OR EXISTS (SELECT 1 FROM battery_samples b WHERE b.run_id = r.run_id))",
+      {}};
+  append_run_filter(query, filter, "r");
+  query.sql += " ORDER BY r.run_id";
+  const auto rows = store.query(query.sql, query.params);
+  std::vector<ShiftRun> runs;
+  for (const auto& row : rows) {
+    if (runs.size() == limits.max_shift_runs) {
+      fmt::print(stderr, "note: shift charts drawn for the first {} shift runs; {} more left out\n", runs.size(),
+                 rows.size() - runs.size());
+      break;
+    }
+    ShiftRun run;
+    run.run_id = row[0];
+    run.label = row[2].empty() ? fmt::format("run {} ({})", row[0], row[1])
+                               : fmt::format("run {} ({}, {})", row[0], row[1], row[2]);
+    // Completions after the shift's end (AGVs finishing what they carry) get hours of their own.
+    double last_s = std::max(to_number(row[3]), to_number(row[4]));
+    if (const double complete_s = to_number(row[6]); std::isfinite(complete_s)) last_s = std::max(last_s, complete_s);
+    run.hours = std::max(1.0, std::ceil(last_s / kSecondsPerHour));
+    run.total_energy_j = to_number(row[5]);
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+std::size_t hour_of(double time_s, double hours) {
+  return static_cast<std::size_t>(std::clamp(std::floor(time_s / kSecondsPerHour), 0.0, hours - 1.0));
+}
+
+std::vector<std::string> hour_categories(double hours) {
+  std::vector<std::string> out;
+  for (std::size_t h = 0; h < static_cast<std::size_t>(hours); ++h) out.push_back(fmt::format("{}-{}", h, h + 1));
+  return out;
+}
+
+Figure orders_per_hour(const ResultStore& store, const ShiftRun& run) {
+  StepChart chart;
+  chart.title = fmt::format("Orders completed per hour, {}", run.label);
+  chart.subtitle = "tasks.complete_s counted in whole hours from the shift's start";
+  chart.x = {"time into the shift", "h", true};
+  chart.y = {"orders completed", "orders/h", true};
+  const auto bins = static_cast<std::size_t>(run.hours);
+  StepSeries series;
+  series.label = "completed orders";
+  series.values.assign(bins, 0.0);
+  for (std::size_t h = 0; h <= bins; ++h) series.edges.push_back(static_cast<double>(h));
+  for (const auto& row :
+       store.query("SELECT complete_s FROM tasks WHERE run_id = ? AND complete_s IS NOT NULL", {run.run_id})) {
+    series.values[hour_of(to_number(row[0]), run.hours)] += 1.0;
+  }
+  chart.series.push_back(std::move(series));
+  return {fmt::format("shift_orders_per_hour_run{}.svg", run.run_id), render_step_chart(chart)};
+}
+
+// Energy per hour from the tasks, not from the batteries: a task's energy_j
+// is exact and split by kind of goods, while state-of-charge samples mix
+// consumption with charging and need a battery model. Each completed order
+// counts in the hour it completed; idle driving and unfinished orders are
+// left out, and the subtitle says how much of the run's energy that is.
+Figure energy_per_hour(const ResultStore& store, const ShiftRun& run) {
+  BarChart chart;
+  chart.title = fmt::format("Energy of the orders completed per hour, {}", run.label);
+  chart.category_name = "hour of the shift (h from its start)";
+  chart.categories = hour_categories(run.hours);
+  chart.y = {"energy of completed orders", "kJ", true};
+  chart.stacked = true;
+  std::array<std::vector<double>, kGoods.size()> kj;
+  for (auto& values : kj) values.assign(chart.categories.size(), 0.0);
+  double counted_j = 0.0;
+  for (const auto& row : store.query(
+           "SELECT type, complete_s, energy_j FROM tasks WHERE run_id = ? AND complete_s IS NOT NULL", {run.run_id})) {
+    const double energy_j = to_number(row[2]);
+    counted_j += energy_j;
+    for (std::size_t k = 0; k < kGoods.size(); ++k) {
+      if (row[0] == to_string(kGoods[k])) kj[k][hour_of(to_number(row[1]), run.hours)] += energy_j / kJoulesPerKilojoule;
+    }
+  }
+  chart.subtitle = fmt::format(
+      "tasks.energy_j by the hour each order completed: {:.0f} of the run's {:.0f} kJ (the rest: idle driving, "
+      "unfinished orders)",
+      counted_j / kJoulesPerKilojoule, run.total_energy_j / kJoulesPerKilojoule);
+  for (std::size_t k = 0; k < kGoods.size(); ++k) {
+    if (std::all_of(kj[k].begin(), kj[k].end(), [](double v) { return v == 0.0; })) continue;
+    chart.series.push_back({fmt::format("goods {}", to_string(kGoods[k])), kj[k], {}, std::string(chart_colour(k))});
+  }
+  return {fmt::format("shift_energy_per_hour_run{}.svg", run.run_id), render_bar_chart(chart)};
+}
+
+std::optional<Figure> battery_levels(const ResultStore& store, const ShiftRun& run, const FigureLimits& limits) {
+  const auto rows =
+      store.query("SELECT agv, time_s, soc FROM battery_samples WHERE run_id = ? ORDER BY agv, sample", {run.run_id});
+  if (rows.empty()) return std::nullopt;
+  std::map<std::int64_t, std::vector<ChartPoint>> per_agv;
+  for (const auto& row : rows) {
+    per_agv[to_integer(row[0])].push_back({to_number(row[1]) / kSecondsPerHour, to_number(row[2]) * kPercent});
+  }
+  LineChart chart;
+  chart.title = fmt::format("Battery state of charge, {}", run.label);
+  chart.subtitle = "battery_samples: one line per AGV, the fleet mean on top";
+  chart.x = {"time into the shift", "h", true};
+  chart.y = {"state of charge", "%", true};
+  const bool coloured = per_agv.size() <= limits.max_coloured_agvs;
+  std::size_t i = 0;
+  for (auto& [agv, points] : per_agv) {
+    LineSeries series;
+    series.label = coloured ? fmt::format("AGV {}", agv) : "each AGV";
+    series.points = std::move(points);
+    series.colour = coloured ? std::string(chart_colour(i)) : "#56B4E9";
+    series.width_px = 1.5;
+    series.opacity = coloured ? 0.8 : 0.35;
+    series.in_legend = coloured || i == 0;
+    chart.series.push_back(std::move(series));
+    ++i;
+  }
+  LineSeries mean;
+  mean.label = "fleet mean";
+  mean.colour = "#222222";
+  mean.width_px = 3.0;
+  for (const auto& row : store.query(
+           "SELECT min(time_s), avg(soc) FROM battery_samples WHERE run_id = ? GROUP BY sample ORDER BY sample",
+           {run.run_id})) {
+    mean.points.push_back({to_number(row[0]) / kSecondsPerHour, to_number(row[1]) * kPercent});
+  }
+  chart.series.push_back(std::move(mean));
+  return Figure{fmt::format("shift_battery_run{}.svg", run.run_id), render_line_chart(chart)};
+}
+
+std::optional<Figure> utilisation(const ResultStore& store, const ShiftRun& run, const FigureLimits& limits) {
+  const auto rows = store.query("SELECT agv, state, seconds FROM agv_states WHERE run_id = ? ORDER BY agv", {run.run_id});
+  if (rows.empty()) return std::nullopt;
+  std::map<std::int64_t, std::array<double, kAgvStateCount>> per_agv;
+  std::array<double, kAgvStateCount> fleet{};
+  for (const auto& row : rows) {
+    for (std::size_t s = 0; s < kAgvStateCount; ++s) {
+      if (row[1] != to_string(static_cast<AgvState>(s))) continue;
+      per_agv[to_integer(row[0])][s] += to_number(row[2]);
+      fleet[s] += to_number(row[2]);
+    }
+  }
+  BarChart chart;
+  chart.title = fmt::format("Where the AGVs' time went, {}", run.label);
+  chart.subtitle = "agv_states: share of each AGV's time per state";
+  chart.category_name = "AGV";
+  chart.y = {"share of time", "%", true};
+  chart.stacked = true;
+  std::vector<std::array<double, kAgvStateCount>> bars;
+  if (per_agv.size() <= limits.max_utilisation_bars) {
+    for (const auto& [agv, seconds] : per_agv) {
+      chart.categories.push_back(fmt::format("AGV {}", agv));
+      bars.push_back(seconds);
+    }
+  }
+  chart.categories.push_back(fmt::format("fleet ({})", per_agv.size()));
+  bars.push_back(fleet);
+  for (std::size_t s = 0; s < kAgvStateCount; ++s) {
+    if (fleet[s] <= 0.0) continue;
+    BarSeries series;
+    series.label = std::string(to_string(static_cast<AgvState>(s)));
+    series.colour = std::string(kStateColours[s]);
+    for (const auto& bar : bars) {
+      double total = 0.0;
+      for (const double v : bar) total += v;
+      series.values.push_back(total > 0.0 ? bar[s] / total * kPercent : 0.0);
+    }
+    chart.series.push_back(std::move(series));
+  }
+  return Figure{fmt::format("shift_utilisation_run{}.svg", run.run_id), render_bar_chart(chart)};
+}
+
+}  // namespace
+
+std::vector<Figure> shift_figures(const ResultStore& store, const ReportFilter& filter, const FigureLimits& limits) {
+  std::vector<Figure> figures;
+  for (const auto& run : shift_runs(store, filter, limits)) {
+    figures.push_back(orders_per_hour(store, run));
+    figures.push_back(energy_per_hour(store, run));
+    if (auto f = battery_levels(store, run, limits)) figures.push_back(std::move(*f));
+    if (auto f = utilisation(store, run, limits)) figures.push_back(std::move(*f));
+  }
+  return figures;
+}
+
+}  // namespace agvsim::figures
