@@ -31,6 +31,8 @@ void add_train_command(CLI::App& app, CommandActions& actions);
 void add_experiment_command(CLI::App& app, CommandActions& actions);
 // `agvsim orders generate` (orders_command.cpp).
 void add_orders_commands(CLI::App& app, CommandActions& actions);
+// `agvsim report` (report_command.cpp).
+void add_report_command(CLI::App& app, CommandActions& actions);
 // `agvsim replay` (replay_command.cpp).
 void add_replay_command(CLI::App& app, CommandActions& actions);
 

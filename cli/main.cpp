@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   agvsim::cli::add_train_command(app, actions);
   agvsim::cli::add_experiment_command(app, actions);
   agvsim::cli::add_orders_commands(app, actions);
+  agvsim::cli::add_report_command(app, actions);
   agvsim::cli::add_replay_command(app, actions);
 
   try {

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
-#include <utility>
+#include <vector>
 
 namespace agvsim {
 namespace {
@@ -148,15 +148,6 @@ Table training_summary_table(const ResultStore& store, const ReportFilter& filte
                           r[8], r[9]});
   }
   return table;
-}
-
-std::vector<Table> comparison_report(const ResultStore& store, const ReportFilter& filter) {
-  std::vector<Table> tables;
-  for (Table table : {policy_comparison_table(store, filter), paired_comparison_table(store, filter),
-                      shift_kpis_table(store, filter), training_summary_table(store, filter)}) {
-    if (!table.rows.empty()) tables.push_back(std::move(table));
-  }
-  return tables;
 }
 
 }  // namespace agvsim

@@ -8,8 +8,6 @@
 #include "agvsim/reports/report_filter.hpp"
 #include "agvsim/reports/table.hpp"
 
-#include <vector>
-
 namespace agvsim {
 
 // One row per scenario, dispatcher and policy (view policy_comparison over
@@ -30,9 +28,5 @@ Table shift_kpis_table(const ResultStore& store, const ReportFilter& filter);
 // the filter's policies, and with a run filter it must be the training of a
 // selected evaluation run (run_params key training_run).
 Table training_summary_table(const ResultStore& store, const ReportFilter& filter);
-
-// The tables above in that order, each only when it has rows (the policy
-// comparison only when a run is selected): empty for an empty selection.
-std::vector<Table> comparison_report(const ResultStore& store, const ReportFilter& filter);
 
 }  // namespace agvsim

@@ -1,0 +1,138 @@
+// `agvsim report`: the comparison tables of a results store (the views of
+// docs/sql.md) on the terminal, and with --out as files beside the figures.
+#include "atomic_write.hpp"
+#include "command.hpp"
+
+#include "agvsim/io/result_store.hpp"
+#include "agvsim/reports/comparison_report.hpp"
+#include "agvsim/reports/figures.hpp"
+#include "agvsim/reports/report_filter.hpp"
+#include "agvsim/reports/table.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace agvsim::cli {
+namespace {
+
+struct ReportArguments {
+  std::string db;
+  ReportFilter filter;
+  std::string format = "table";
+  std::string out;
+};
+
+struct ReportSection {
+  std::string name;  // file stem of its CSV
+  Table table;
+};
+
+std::vector<ReportSection> report_sections(const ResultStore& store, const ReportFilter& filter) {
+  std::vector<ReportSection> all{{"policy_comparison", policy_comparison_table(store, filter)},
+                                 {"paired_comparison", paired_comparison_table(store, filter)},
+                                 {"shift_kpis", shift_kpis_table(store, filter)},
+                                 {"training_runs", training_summary_table(store, filter)}};
+  std::vector<ReportSection> shown;
+  for (ReportSection& section : all) {
+    if (!section.table.rows.empty()) shown.push_back(std::move(section));
+  }
+  return shown;
+}
+
+std::string render(const Table& table, const std::string& format) {
+  if (format == "markdown") return render_markdown(table);
+  if (format == "csv") return render_csv(table);
+  return render_text(table);
+}
+
+std::string selection_text(const ReportFilter& filter) {
+  std::string text;
+  if (!filter.policies.empty()) text += fmt::format("policies {}", fmt::join(filter.policies, ", "));
+  if (!filter.runs.empty()) text += fmt::format("{}runs {}", text.empty() ? "" : "; ", fmt::join(filter.runs, ", "));
+  return text.empty() ? "every run" : text;
+}
+
+// The whole report in one document (table and markdown formats).
+std::string report_document(const std::vector<ReportSection>& sections, const ReportArguments& args) {
+  std::string text = args.format == "markdown"
+                         ? fmt::format("# agvsim report\n\nStore `{}`, {}.\n\n", args.db, selection_text(args.filter))
+                         : fmt::format("agvsim report of {} ({})\n\n", args.db, selection_text(args.filter));
+  for (const ReportSection& section : sections) text += render(section.table, args.format) + "\n";
+  return text;
+}
+
+// Writes the tables and the figures into args.out; returns the files written.
+std::vector<std::string> write_report_files(const ResultStore& store, const std::vector<ReportSection>& sections,
+                                            const ReportArguments& args) {
+  const std::filesystem::path out(args.out);
+  std::filesystem::create_directories(out);
+  std::vector<std::string> written;
+  if (args.format == "csv") {
+    for (const ReportSection& section : sections) {
+      const auto file = out / (section.name + ".csv");
+      write_file_atomically(file, render_csv(section.table));
+      written.push_back(file.string());
+    }
+  } else {
+    const auto file = out / (args.format == "markdown" ? "report.md" : "report.txt");
+    write_file_atomically(file, report_document(sections, args));
+    written.push_back(file.string());
+  }
+  for (std::string& figure : write_report_figures(store, args.filter, args.out)) written.push_back(std::move(figure));
+  return written;
+}
+
+int run_report(const ReportArguments& args) {
+  // ResultStore creates a missing file; a report must not leave an empty store behind.
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(args.db, error)) {
+    fmt::print(stderr, "agvsim: error: {}: no such results store\n", args.db);
+    return kExitInvalidInput;
+  }
+  if (std::filesystem::file_size(args.db, error) == 0) {
+    fmt::print(stderr, "agvsim: error: {}: not an agvsim results store (the file is empty)\n", args.db);
+    return kExitInvalidInput;
+  }
+  const ResultStore store(args.db);
+  const std::vector<ReportSection> sections = report_sections(store, args.filter);
+  if (sections.empty()) {
+    fmt::print("no runs and no training runs in {} match the selection ({})\n", args.db, selection_text(args.filter));
+    return kExitOk;
+  }
+  if (args.format == "csv") {
+    for (const ReportSection& section : sections) fmt::print("{}\n{}\n", section.table.title, render_csv(section.table));
+  } else {
+    fmt::print("{}", report_document(sections, args));
+  }
+  if (!args.out.empty()) {
+    for (const std::string& file : write_report_files(store, sections, args)) fmt::print("wrote {}\n", file);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_report_command(CLI::App& app, CommandActions& actions) {
+  auto args = std::make_shared<ReportArguments>();
+  CLI::App* cmd = app.add_subcommand("report", "Compare policies, seeds, shifts and training runs of a results store");
+  cmd->add_option("--db", args->db, "SQLite results store (written by simulate, train or experiment)")->required();
+  cmd->add_option("--policy", args->filter.policies, "Only runs of this policy (repeat for several)");
+  cmd->add_option("--run", args->filter.runs, "Only this run_id (repeat for several)");
+  cmd->add_option("--format", args->format, "Output format")
+      ->check(CLI::IsMember({"table", "markdown", "csv"}))
+      ->capture_default_str();
+  cmd->add_option("--out", args->out,
+                  "Folder for the files: report.txt (table), report.md (markdown) or one .csv per table, "
+                  "and the figures");
+  cmd->footer("Exit codes: 0 done (also for an empty selection), 1 missing or unreadable store, 2 usage.");
+  actions.push_back({cmd, [args] { return run_report(*args); }});
+}
+
+}  // namespace agvsim::cli
