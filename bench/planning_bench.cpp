@@ -5,8 +5,11 @@
 // 21 x 17 = 357 nodes), a MovingAI-like random 100 x 100 grid (20 % obstacles,
 // 4-connected) generated in code, and the MovingAI warehouse-10-20-10-2-1 map
 // when /work/shared holds it (read with a local parser: the bench must not
-// depend on the io library).
+// depend on the io library). The D* Lite leg benchmarks also run on the 300-AGV
+// shift warehouse (grid_warehouse_for_fleet(300), 5,654 nodes), where a leg's
+// set-up used to cost more than its search.
 #include "agvsim/graph/dstar_lite.hpp"
+#include "agvsim/graph/grid_warehouse.hpp"
 #include "agvsim/graph/heading_search.hpp"
 #include "agvsim/graph/shortest_path.hpp"
 
@@ -32,6 +35,7 @@ constexpr double kPaperHeight_m = 66.0;
 constexpr double kPaperSpacing_m = 4.0;
 constexpr double kObstacleShare = 0.2;
 constexpr int kRandomMapSide = 100;
+constexpr std::size_t kShiftFleet = 300;  // bench/shift_bench's largest case
 constexpr const char* kMovingAiMap =
     "/work/shared/benchmarks/movingai/warehouse-10-20-10-2-1.map";
 
@@ -124,13 +128,16 @@ const Layout& map_by_index(std::int64_t which) {
   static const Layout paper = paper_grid();
   static const Layout random = random_map();
   static const std::optional<Layout> movingai = movingai_map();
+  static const Layout shift = make_grid_warehouse(grid_warehouse_for_fleet(kShiftFleet));
   if (which == 0) return paper;
+  if (which == 3) return shift;
   if (which == 1 || !movingai) return random;
   return *movingai;
 }
 
 void label(benchmark::State& state, const Layout& layout) {
-  static const char* const kNames[] = {"paper-357", "random-100x100", "movingai-warehouse"};
+  static const char* const kNames[] = {"paper-357", "random-100x100", "movingai-warehouse",
+                                       "shift-grid-300"};
   const bool fallback = state.range(0) == 2 && !std::filesystem::exists(kMovingAiMap);
   state.SetLabel(std::string(kNames[fallback ? 1 : state.range(0)]) + " (" +
                  std::to_string(layout.node_count()) + " nodes)");
@@ -196,7 +203,28 @@ void BM_DStarLiteInitialPlan(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kAvgIterations);
   label(state, layout);
 }
-BENCHMARK(BM_DStarLiteInitialPlan)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DStarLiteInitialPlan)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+
+// A new leg as DStarLitePolicy starts one: the layout's graph built once, one
+// search per AGV reset() to the next start and goal. Compare with the fresh
+// construction above: the difference is the O(V + E) set-up a leg no longer pays.
+void BM_DStarLiteNewLeg(benchmark::State& state) {
+  const Layout& layout = map_by_index(state.range(0));
+  const auto pairs = reachable_pairs(layout);
+  const DStarLiteGraph graph = make_dstar_lite_graph(layout);
+  DStarLite planner(graph, pairs.front().first, pairs.front().second);
+  std::size_t i = 0, expansions = 0;
+  for (auto _ : state) {
+    const auto [from, to] = pairs[i++ % pairs.size()];
+    planner.reset(from, to);
+    benchmark::DoNotOptimize(planner.cost_to_goal());
+    expansions += planner.expansions();
+  }
+  state.counters["expansions"] =
+      benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kAvgIterations);
+  label(state, layout);
+}
+BENCHMARK(BM_DStarLiteNewLeg)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 
 // Block the first arc after the start's next hop, repair, then (untimed) unblock
 // and repair again so every iteration starts from the same plan.

@@ -278,5 +278,112 @@ INSTANTIATE_TEST_SUITE_P(Seeds, DStarLiteAgreesWithDijkstra,
                                            RandomScenario{3, 1.0}, RandomScenario{4, 0.0},
                                            RandomScenario{5, 0.0}, RandomScenario{6, 0.5}));
 
+// --- reset(): a reused search must be indistinguishable from a fresh one ---
+
+// Same route, cost, next hop and work as DStarLite(graph, start, goal).
+void expect_same_as_fresh(DStarLite& reused, const DStarLiteGraph& graph) {
+  DStarLite fresh(graph, reused.start(), reused.goal());
+  EXPECT_EQ(reused.path(), fresh.path());
+  EXPECT_EQ(reused.cost_to_goal(), fresh.cost_to_goal());  // bit-identical
+  EXPECT_EQ(reused.next_hop(), fresh.next_hop());
+  EXPECT_EQ(reused.expansions(), fresh.expansions());
+}
+
+TEST(DStarLiteReset, ToANewGoalGivesTheFreshSearchsPathAndCost) {
+  std::mt19937_64 rng(11);
+  const Layout layout = random_grid(12, 10, rng);
+  const DStarLiteGraph graph = make_dstar_lite_graph(layout);
+  DStarLite planner(graph, 0, 119);
+  ASSERT_TRUE(std::isfinite(planner.cost_to_goal()));
+  planner.reset(5, 60);
+  EXPECT_EQ(planner.start(), 5U);
+  EXPECT_EQ(planner.goal(), 60U);
+  expect_same_as_fresh(planner, graph);
+  const double expected = reference_cost(layout.node_count(), distance_table(layout), 5, 60);
+  EXPECT_NEAR(planner.cost_to_goal(), expected, 1e-9 * (1.0 + expected));
+}
+
+// Decided semantics: set_arc_cost lasts until reset(); the new leg starts from
+// the graph's base costs, exactly like a new search.
+TEST(DStarLiteReset, RestoresTheBaseCostsThatSetArcCostChanged) {
+  const Layout layout = line_layout(4);
+  const DStarLiteGraph graph = make_dstar_lite_graph(layout);
+  DStarLite planner(graph, 0, 3);
+  planner.set_arc_cost(1, 2, kUnreachable);
+  planner.set_arc_cost(2, 3, 7.0);
+  ASSERT_EQ(planner.cost_to_goal(), kUnreachable);
+  planner.reset(0, 3);
+  EXPECT_DOUBLE_EQ(planner.arc_cost(1, 2), 1.0);
+  EXPECT_DOUBLE_EQ(planner.arc_cost(2, 3), 1.0);
+  EXPECT_DOUBLE_EQ(planner.cost_to_goal(), 3.0);
+  EXPECT_EQ(planner.path(), (std::vector<NodeIndex>{0, 1, 2, 3}));
+  EXPECT_THROW(planner.reset(0, 9), std::invalid_argument);
+}
+
+TEST(DStarLiteReset, SearchesSharingAGraphDoNotSeeEachOthersCosts) {
+  const Layout layout = line_layout(4);
+  const DStarLiteGraph graph = make_dstar_lite_graph(layout);
+  DStarLite blocked(graph, 0, 3), other(graph, 0, 3);
+  blocked.set_arc_cost(1, 2, kUnreachable);
+  EXPECT_EQ(blocked.cost_to_goal(), kUnreachable);
+  EXPECT_DOUBLE_EQ(other.cost_to_goal(), 3.0);
+  EXPECT_DOUBLE_EQ(other.arc_cost(1, 2), 1.0);
+}
+
+class DStarLiteResetAgreesWithFresh : public ::testing::TestWithParam<RandomScenario> {};
+
+// Legs of random length with cost changes and moves in between, as an AGV's
+// search lives through a shift; after every reset and every step the reused
+// search must match a fresh one on the same graph (and Dijkstra on the costs).
+TEST_P(DStarLiteResetAgreesWithFresh, OverManyRandomLegs) {
+  const RandomScenario scenario = GetParam();
+  std::mt19937_64 rng(scenario.seed);
+  const Layout layout = random_grid(16, 12, rng);
+  const DStarLiteGraph graph =
+      make_dstar_lite_graph(layout, ArcCosts::distance(layout), scenario.heuristic_scale);
+  const CostTable lengths = distance_table(layout);
+  std::vector<ArcKey> arcs;
+  for (const auto& entry : lengths) arcs.push_back(entry.first);
+  const auto last_node = static_cast<NodeIndex>(layout.node_count() - 1);
+  std::uniform_int_distribution<NodeIndex> any_node(0, last_node);
+  std::uniform_int_distribution<std::size_t> any_arc(0, arcs.size() - 1);
+  std::uniform_int_distribution<int> changes_per_leg(0, 4), steps_per_leg(0, 8);
+  std::uniform_real_distribution<double> factor(1.0, 5.0);
+
+  DStarLite planner(graph, any_node(rng), any_node(rng));
+  int reachable_legs = 0;
+  for (int leg = 0; leg < 200; ++leg) {
+    SCOPED_TRACE("leg " + std::to_string(leg));
+    planner.reset(any_node(rng), any_node(rng));
+    expect_same_as_fresh(planner, graph);
+    const double expected =
+        reference_cost(layout.node_count(), lengths, planner.start(), planner.goal());
+    if (std::isfinite(expected)) ++reachable_legs;
+    expect_consistent_path(planner, lengths, expected);
+    // Dirty the search before the next reset: raised and blocked arcs, steps.
+    CostTable table = lengths;
+    for (int i = changes_per_leg(rng); i > 0; --i) {
+      const ArcKey arc = arcs[any_arc(rng)];
+      table[arc] = std::bernoulli_distribution(0.5)(rng) ? kUnreachable
+                                                         : lengths.at(arc) * factor(rng);
+      planner.set_arc_cost(arc.first, arc.second, table[arc]);
+    }
+    for (int step = steps_per_leg(rng); step > 0; --step) {
+      const NodeIndex hop = planner.next_hop();
+      if (hop == kNoNode) break;
+      planner.move_start(hop);
+    }
+    expect_consistent_path(
+        planner, table,
+        reference_cost(layout.node_count(), table, planner.start(), planner.goal()));
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_GT(reachable_legs, 100);  // the comparison must mostly be about real routes
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, DStarLiteResetAgreesWithFresh,
+                         ::testing::Values(RandomScenario{21, 1.0}, RandomScenario{22, 0.0},
+                                           RandomScenario{23, 0.5}));
+
 }  // namespace
 }  // namespace agvsim

@@ -3,7 +3,7 @@
 namespace agvsim {
 
 DStarLitePolicy::DStarLitePolicy(const Layout& layout, DStarLitePolicyConfig config)
-    : layout_(&layout), config_(config) {}
+    : layout_(&layout), config_(config), graph_(make_dstar_lite_graph(layout)) {}
 
 void DStarLitePolicy::start_run(const WorldView& world) {
   searches_.clear();
@@ -19,8 +19,12 @@ void DStarLitePolicy::restore_costs(AgvSearch& s) {
 
 Decision DStarLitePolicy::decide(const DecisionContext& ctx) {
   AgvSearch& s = searches_.at(ctx.agv);
-  if (!s.search || s.search->goal() != ctx.goal) {
-    s.search = std::make_unique<DStarLite>(*layout_, ctx.node, ctx.goal);
+  if (!s.search) {
+    s.search.emplace(graph_, ctx.node, ctx.goal);
+    s.raised.clear();
+  } else if (s.search->goal() != ctx.goal) {
+    // reset() also drops the raised costs: the new leg starts from distances.
+    s.search->reset(ctx.node, ctx.goal);
     s.raised.clear();
   } else if (ctx.node != s.last_node) {
     restore_costs(s);

@@ -3,12 +3,16 @@
 // raises the cost of that arc by the expected price of waiting and repairs its
 // plan incrementally: it takes a detour when one is cheaper, else it waits.
 // Raised costs fall back once the AGV has moved on.
+//
+// The layout's D* Lite tables are built once and shared by all AGVs; each AGV
+// keeps one search for the whole run and reset()s it for a new goal, so a new
+// leg costs what it searches rather than O(nodes + aisles).
 #pragma once
 
 #include "agvsim/core/policy.hpp"
 #include "agvsim/graph/dstar_lite.hpp"
 
-#include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -23,13 +27,16 @@ struct DStarLitePolicyConfig {
 class DStarLitePolicy final : public RoutingPolicy {
  public:
   explicit DStarLitePolicy(const Layout& layout, DStarLitePolicyConfig config = {});
+  // The searches point into graph_, so the policy stays where it was built.
+  DStarLitePolicy(const DStarLitePolicy&) = delete;
+  DStarLitePolicy& operator=(const DStarLitePolicy&) = delete;
   std::string_view name() const override { return "dstar-lite"; }
   void start_run(const WorldView& world) override;
   Decision decide(const DecisionContext& ctx) override;
 
  private:
   struct AgvSearch {
-    std::unique_ptr<DStarLite> search;
+    std::optional<DStarLite> search;  // empty until the AGV's first leg
     NodeIndex last_node = kNoNode;
     std::vector<std::pair<NodeIndex, NodeIndex>> raised;  // arcs with a blocked penalty
   };
@@ -37,6 +44,7 @@ class DStarLitePolicy final : public RoutingPolicy {
 
   const Layout* layout_;
   DStarLitePolicyConfig config_;
+  DStarLiteGraph graph_;  // distance costs; searches_ refer to it
   std::vector<AgvSearch> searches_;
 };
 
