@@ -8,9 +8,11 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <stdexcept>
 #include <string_view>
+#include <vector>
 
 namespace agvsim {
 namespace {
@@ -47,15 +49,13 @@ std::string json_string(std::string_view text) {
 std::string json_number(double value) { return std::isfinite(value) ? fmt::format("{}", value) : "null"; }
 std::string json_number(std::optional<double> value) { return value ? json_number(*value) : "null"; }
 
-// Node positions in the map's pixels, computed as render_layout_svg places
-// its node circles (tests/replay_page_test.cpp holds the two together).
-struct MapPlacement {
-  LayoutMapOptions options;
-  double height_m = 0.0;
-  SvgPoint at(Point p) const {
-    return {options.margin_px + p.x_m * options.px_per_m,
-            options.header_px + options.margin_px / 2.0 + (height_m - p.y_m) * options.px_per_m};
-  }
+// The inlined map and where its nodes landed, in its pixels: the positions
+// come from the map's own placement (its overlay hook), so AGVs drawn at
+// them sit exactly on the node circles.
+struct ReplayMap {
+  std::string svg;
+  std::vector<SvgPoint> node_px;  // by node index
+  double agv_radius_px = 0.0;
 };
 
 class NodeLookup {
@@ -78,11 +78,11 @@ class NodeLookup {
   const Layout& layout_;
 };
 
-void append_nodes(std::string& json, const Layout& layout, const MapPlacement& map) {
+void append_nodes(std::string& json, const Layout& layout, const ReplayMap& map) {
   json += "\"nodes\":[";
   for (NodeIndex n = 0; n < layout.node_count(); ++n) {
     const Node& node = layout.node(n);
-    const SvgPoint p = map.at(node.position);
+    const SvgPoint p = map.node_px.at(n);
     json += fmt::format("{}{{\"id\":{},\"kind\":{},\"x_px\":{},\"y_px\":{}}}", n ? "," : "",
                         json_string(node.id), json_string(to_string(node.kind)), json_number(p.x_px),
                         json_number(p.y_px));
@@ -137,7 +137,7 @@ void append_conflicts(std::string& json, const ReplayRun& run, const NodeLookup&
   json += "]";
 }
 
-std::string replay_json(const ReplayRun& run, const Layout& layout, const MapPlacement& map) {
+std::string replay_json(const ReplayRun& run, const Layout& layout, const ReplayMap& map) {
   const NodeLookup node_index(layout);
   std::string json = "{\"format\":1,";
   json += fmt::format(
@@ -145,7 +145,7 @@ std::string replay_json(const ReplayRun& run, const Layout& layout, const MapPla
       "\"total_energy_j\":{}}},",
       run.run_id, json_string(run.policy), json_string(run.status), json_string(run.layout),
       json_number(run.end_s), json_number(run.makespan_s), json_number(run.total_energy_j));
-  json += fmt::format("\"agv_radius_px\":{},", json_number(0.6 * map.options.px_per_m));
+  json += fmt::format("\"agv_radius_px\":{},", json_number(map.agv_radius_px));
   append_nodes(json, layout, map);
   append_events(json, run, node_index);
   append_totals(json, run);
@@ -154,13 +154,19 @@ std::string replay_json(const ReplayRun& run, const Layout& layout, const MapPla
 }
 
 // The map without its XML declaration (meaningless inside HTML), with an
-// empty layer on top for the player to draw AGVs and conflicts into.
-std::string inline_map_svg(const Layout& layout, const MapPlacement& map) {
-  std::string svg = render_layout_svg(layout, {}, map.options);
-  if (svg.starts_with("<?xml")) svg.erase(0, svg.find('\n') + 1);
-  const auto close = svg.rfind("</svg>");
-  svg.insert(close, "<g id=\"replay-overlay\"><g id=\"replay-conflicts\"></g><g id=\"replay-agvs\"></g></g>\n");
-  return svg;
+// empty layer on top of everything for the player to draw AGVs and conflicts into.
+ReplayMap inline_map(const Layout& layout, const LayoutMapOptions& options) {
+  ReplayMap map;
+  map.agv_radius_px = 0.6 * options.px_per_m;
+  LayoutMapOverlay positions;
+  positions.draw = [&](SvgDocument&, const std::function<SvgPoint(Point)>& at, SvgPoint) {
+    for (const Node& node : layout.nodes()) map.node_px.push_back(at(node.position));
+  };
+  map.svg = render_layout_svg(layout, {}, options, positions);
+  if (map.svg.starts_with("<?xml")) map.svg.erase(0, map.svg.find('\n') + 1);
+  const auto close = map.svg.rfind("</svg>");
+  map.svg.insert(close, "<g id=\"replay-overlay\"><g id=\"replay-conflicts\"></g><g id=\"replay-agvs\"></g></g>\n");
+  return map;
 }
 
 // Fills the template's <!--agvsim:NAME--> slots in one pass, so text put in
@@ -185,14 +191,14 @@ std::string fill_template(std::string_view page, const std::map<std::string, std
 }  // namespace
 
 std::string render_replay_page(const ReplayRun& run, const Layout& layout) {
-  MapPlacement map;
-  map.options.title = fmt::format("Run {} ({}), {}", run.run_id, run.policy, run.status);
-  map.height_m = layout.outline().height_m;
+  LayoutMapOptions options;
+  options.title = fmt::format("Run {} ({}), {}", run.run_id, run.policy, run.status);
+  const ReplayMap map = inline_map(layout, options);
   const std::string title = fmt::format("agvsim replay: run {} ({})", run.run_id, run.policy);
   return fill_template(replay_assets::page_html(),
                        {{"title", xml_escape(title)},
                         {"css", std::string(replay_assets::player_css())},
-                        {"map", inline_map_svg(layout, map)},
+                        {"map", map.svg},
                         {"data", replay_json(run, layout, map)},
                         {"js", std::string(replay_assets::player_js())}});
 }
