@@ -11,6 +11,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <regex>
 #include <sstream>
@@ -111,6 +112,31 @@ TEST_F(ReplayInBrowser, WithoutAutoplayThePageWaitsAtTimeZero) {
   EXPECT_EQ(body_attribute(dom, "replay-errors"), "0");
   EXPECT_EQ(number_attribute(dom, "replay-time-s"), 0.0);
   EXPECT_EQ(body_attribute(dom, "replay-moved-agvs"), "0");
+}
+
+TEST_F(ReplayInBrowser, AMomentInTheUrlOpensThePausedRunThere) {
+  const std::string dom = chromium("#t=200", "--dump-dom");
+  EXPECT_EQ(body_attribute(dom, "replay-errors"), "0");
+  EXPECT_EQ(body_attribute(dom, "replay-state"), "paused");
+  EXPECT_EQ(body_attribute(dom, "replay-time-s"), "200.000");
+  EXPECT_EQ(body_attribute(dom, "replay-frames"), "0") << "seeking is not playing";
+  EXPECT_GE(number_attribute(dom, "replay-moved-agvs"), 25.0);
+}
+
+// The error channel the other tests rely on does report: a page whose data
+// is cut short says so on the page and in data-replay-errors.
+TEST_F(ReplayInBrowser, ABrokenPageShowsItsErrorInsteadOfPlaying) {
+  std::string page = read_text(path("run.html"));
+  const std::string data_tag = "id=\"replay-data\">";
+  const auto data = page.find(data_tag);
+  ASSERT_NE(data, std::string::npos);
+  page.insert(data + data_tag.size(), "{cut short");
+  std::ofstream(path("run.html"), std::ios::binary | std::ios::trunc) << page;
+  const std::string dom = chromium("#autoplay", "--dump-dom");
+  EXPECT_EQ(body_attribute(dom, "replay-state"), "error");
+  EXPECT_EQ(body_attribute(dom, "replay-errors"), "1");
+  EXPECT_NE(dom.find("JavaScript error: SyntaxError"), std::string::npos) << dom.substr(0, 3000);
+  EXPECT_EQ(dom.find("id=\"replay-errors\" role=\"alert\" hidden"), std::string::npos) << "the error box is hidden";
 }
 
 TEST_F(ReplayInBrowser, AScreenshotOfThePlayingPageIsAFullSizedPicture) {

@@ -315,7 +315,10 @@
     render();
     setState("ready");
 
+    // #t=SECONDS opens the run at that moment (a link to a situation);
+    // #autoplay plays at once, as the browser test does.
     const hash = new URLSearchParams(window.location.hash.replace(/^#/, ""));
+    if (hash.has("t")) seek(hash.get("t"));
     if (hash.has("autoplay")) {
       setSpeed(hash.get("speed") || AUTOPLAY_SPEED);
       play();

@@ -9,7 +9,7 @@
 // "error"), data-replay-time-s, data-replay-frames, data-replay-moved-agvs
 // and data-replay-errors; window.agvsimReplay offers play(), pause(),
 // seek(time_s), setSpeed(factor) and state(). Opened with #autoplay in the
-// URL it plays at once (100x, or #autoplay&speed=N).
+// URL it plays at once (100x, or #autoplay&speed=N); #t=S opens it at S s.
 #pragma once
 
 #include "agvsim/graph/layout.hpp"
