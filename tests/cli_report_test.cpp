@@ -1,0 +1,159 @@
+// `agvsim report` end to end on a small hand-made store: the terminal
+// table, Markdown and CSV, files written by --out, and refused stores.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "agvsim/io/result_store.hpp"
+#include "support/cli_runner.hpp"
+#include "support/report_store.hpp"
+
+namespace agvsim {
+namespace {
+
+using testing::CliTest;
+using testing::hand_run;
+using testing::quoted;
+using testing::read_text;
+using testing::write_hand_run;
+using testing::write_hand_training;
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// The lines of the text table under `title`: header, rule, rows.
+std::vector<std::string> table_lines(const std::string& out, const std::string& title) {
+  const auto lines = lines_of(out);
+  std::vector<std::string> table;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i] != title) continue;
+    for (std::size_t j = i + 1; j < lines.size() && !lines[j].empty(); ++j) table.push_back(lines[j]);
+  }
+  return table;
+}
+
+class CliReportTest : public CliTest {
+ protected:
+  // Policies A and "say "hi", ok" on seeds 1 and 2, and one training run.
+  std::string small_store() const {
+    const std::string db = path("results.db");
+    ResultStore store(db);
+    write_hand_run(store, hand_run("A", 1, 10000.0, 2));
+    write_hand_run(store, hand_run("A", 2, 14000.0, 2));
+    write_hand_run(store, hand_run("say \"hi\", ok", 1, 9000.0, 2));
+    write_hand_run(store, hand_run("say \"hi\", ok", 2, 11000.0, 2));
+    write_hand_training(store, "qlearning", 1, {1.0, 2.0, 3.0});
+    return db;
+  }
+};
+
+constexpr const char* kPolicyTitle = "Policies compared (mean, sample sd, 95% CI half-width over runs)";
+
+TEST_F(CliReportTest, PrintsAlignedTablesOnTheTerminal) {
+  const std::string db = small_store();
+  const auto run = agvsim("report --db " + quoted(db));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto table = table_lines(run.out, kPolicyTitle);
+  ASSERT_EQ(table.size(), 4U) << run.out;  // header, rule, A, say "hi", ok
+  EXPECT_EQ(table[1].find_first_not_of('-'), std::string::npos);
+  // The last column is numeric, so right-aligned: every line ends where the rule does.
+  for (const auto& line : table) EXPECT_EQ(line.size(), table[1].size()) << line;
+  // Numbers end under their column name: A's mean energy 12 kJ.
+  const auto column_end = table[0].find("energy_kj") + std::string("energy_kj").size();
+  EXPECT_EQ(table[2].rfind("12.00", column_end) + 5, column_end) << table[2];
+  EXPECT_EQ(table[2].rfind("A", 0), 0U);
+  EXPECT_NE(run.out.find("Paired differences"), std::string::npos);
+  EXPECT_NE(run.out.find("Training runs"), std::string::npos);
+  EXPECT_EQ(run.out.find("Shift KPIs"), std::string::npos);  // no run had a shift
+}
+
+TEST_F(CliReportTest, PolicyFilterKeepsOnlyThatPolicy) {
+  const std::string db = small_store();
+  const auto run = agvsim("report --db " + quoted(db) + " --policy " + quoted("say \"hi\", ok"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto table = table_lines(run.out, kPolicyTitle);
+  ASSERT_EQ(table.size(), 3U) << run.out;
+  EXPECT_EQ(table[2].rfind("say \"hi\", ok", 0), 0U);
+  EXPECT_EQ(run.out.find("Paired differences"), std::string::npos);  // one policy: no pair
+}
+
+TEST_F(CliReportTest, MarkdownReportGoesToReportMd) {
+  const std::string db = small_store();
+  const std::string out = path("report");
+  const auto run = agvsim("report --db " + quoted(db) + " --format markdown --out " + quoted(out));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string md = read_text(std::filesystem::path(out) / "report.md");
+  EXPECT_NE(md.find("# agvsim report"), std::string::npos);
+  EXPECT_NE(md.find("## " + std::string(kPolicyTitle)), std::string::npos);
+  EXPECT_NE(md.find("| policy | scenario | dispatcher | runs |"), std::string::npos);
+  EXPECT_NE(md.find("| A | paper | fixed | 2 | 2 | 2.0 | 12.00 |"), std::string::npos) << md;
+  EXPECT_NE(run.out.find("wrote " + (std::filesystem::path(out) / "report.md").string()), std::string::npos);
+  EXPECT_EQ(run.out.find("report.md"), run.out.rfind("report.md"));  // listed once
+}
+
+TEST_F(CliReportTest, CsvWritesOneQuotedFilePerTable) {
+  const std::string db = small_store();
+  const std::filesystem::path out = path("csv");
+  const auto run = agvsim("report --db " + quoted(db) + " --format csv --out " + quoted(out.string()));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  for (const char* name : {"policy_comparison.csv", "paired_comparison.csv", "training_runs.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / name)) << name;
+    EXPECT_NE(run.out.find("wrote " + (out / name).string()), std::string::npos) << name;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out / "shift_kpis.csv"));
+  const auto lines = lines_of(read_text(out / "policy_comparison.csv"));
+  ASSERT_EQ(lines.size(), 3U);
+  EXPECT_EQ(lines[0].rfind("policy,scenario,dispatcher,runs,seeds,tasks,energy_kj,", 0), 0U);
+  EXPECT_EQ(lines[0].back(), '\r');  // RFC 4180 line ends
+  EXPECT_EQ(lines[2].rfind("\"say \"\"hi\"\", ok\",paper,fixed,2,2,2.0,10.00,", 0), 0U) << lines[2];
+}
+
+TEST_F(CliReportTest, TableFormatWritesReportTxt) {
+  const std::string db = small_store();
+  const std::filesystem::path out = path("txt");
+  const auto run = agvsim("report --db " + quoted(db) + " --out " + quoted(out.string()));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string text = read_text(out / "report.txt");
+  EXPECT_EQ(table_lines(text, kPolicyTitle), table_lines(run.out, kPolicyTitle));
+}
+
+TEST_F(CliReportTest, EmptySelectionSaysSo) {
+  const std::string db = small_store();
+  const auto run = agvsim("report --db " + quoted(db) + " --policy nobody");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("match the selection"), std::string::npos) << run.out;
+  EXPECT_EQ(run.out.find(kPolicyTitle), std::string::npos);
+}
+
+TEST_F(CliReportTest, MissingStoreIsAnErrorAndIsNotCreated) {
+  const std::string db = path("nowhere.db");
+  const auto run = agvsim("report --db " + quoted(db));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find(db), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(db));
+}
+
+TEST_F(CliReportTest, AFileThatIsNotAStoreIsAnError) {
+  const std::string text = path("notes.txt");
+  { std::ofstream(text) << "not a database, just notes\n"; }
+  const auto run = agvsim("report --db " + quoted(text));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find(text), std::string::npos) << run.err;
+  EXPECT_EQ(read_text(text), "not a database, just notes\n");
+}
+
+TEST_F(CliReportTest, UnknownFormatIsAUsageError) {
+  const std::string db = small_store();
+  EXPECT_EQ(agvsim("report --db " + quoted(db) + " --format html").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace agvsim
