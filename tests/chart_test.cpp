@@ -160,6 +160,20 @@ TEST(LineChart, LabelsWithMarkupCharactersAreEscaped) {
   EXPECT_TRUE(contains(group(*xml.root, "legend").texts(), "a<b & \"c\""));
 }
 
+TEST(LineChart, ALongLegendLabelIsCutBetweenCharactersWithAnEllipsis) {
+  LineChart chart = three_lines();
+  std::string label;
+  for (int i = 0; i < 40; ++i) label += "\u03b5";  // two bytes each in UTF-8
+  chart.series[0].label = label;
+  const auto xml = parse_xml(render_line_chart(chart));
+  ASSERT_TRUE(xml.ok()) << xml.problem;
+  const ChartStyle style;
+  std::string expected;
+  for (std::size_t i = 0; i + 1 < style.max_legend_chars; ++i) expected += "\u03b5";
+  expected += "\u2026";
+  EXPECT_EQ(group(*xml.root, "legend").texts().front(), expected);
+}
+
 TEST(LineChart, ColoursThatComeRoundAgainAreDashed) {
   LineChart chart = three_lines();
   while (chart.series.size() <= kChartPaletteSize) chart.series.push_back(chart.series.front());

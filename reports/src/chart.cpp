@@ -54,9 +54,18 @@ std::string colour_for(const std::string& given, std::size_t index) {
   return given.empty() ? std::string(chart_colour(index)) : given;
 }
 
+// Cut to max_chars characters (UTF-8 code points, never inside one), the last an ellipsis.
 std::string shortened(const std::string& text, std::size_t max_chars) {
-  if (text.size() <= max_chars || max_chars < 2) return text;
-  return text.substr(0, max_chars - 1) + "\u2026";
+  const auto continuation = [](char c) { return (static_cast<unsigned char>(c) & 0xC0U) == 0x80U; };
+  std::size_t chars = 0;
+  std::size_t cut = std::string::npos;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (continuation(text[i])) continue;
+    if (chars + 1 == max_chars) cut = i;
+    ++chars;
+  }
+  if (chars <= max_chars || cut == std::string::npos) return text;
+  return text.substr(0, cut) + "\u2026";
 }
 
 PlotArea plot_area(const ChartStyle& style, bool with_legend) {

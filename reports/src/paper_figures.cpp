@@ -42,6 +42,8 @@ std::vector<Figure> reward_convergence_figure(const ResultStore& store, const Re
     }
     chart.series.push_back(std::move(series));
   }
+  // One line has no legend: the subtitle names it.
+  if (chart.series.size() == 1) chart.subtitle += ": " + chart.series.front().label;
   return {{"fig4_reward_convergence.svg", render_line_chart(chart)}};
 }
 

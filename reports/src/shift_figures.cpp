@@ -117,13 +117,16 @@ Figure energy_per_hour(const ResultStore& store, const ShiftRun& run) {
   chart.stacked = true;
   std::array<std::vector<double>, kGoods.size()> kj;
   for (auto& values : kj) values.assign(chart.categories.size(), 0.0);
+  std::array<bool, kGoods.size()> completed{};
   double counted_j = 0.0;
   for (const auto& row : store.query(
            "SELECT type, complete_s, energy_j FROM tasks WHERE run_id = ? AND complete_s IS NOT NULL", {run.run_id})) {
     const double energy_j = to_number(row[2]);
     counted_j += energy_j;
     for (std::size_t k = 0; k < kGoods.size(); ++k) {
-      if (row[0] == to_string(kGoods[k])) kj[k][hour_of(to_number(row[1]), run.hours)] += energy_j / kJoulesPerKilojoule;
+      if (row[0] != to_string(kGoods[k])) continue;
+      kj[k][hour_of(to_number(row[1]), run.hours)] += energy_j / kJoulesPerKilojoule;
+      completed[k] = true;
     }
   }
   chart.subtitle = fmt::format(
@@ -131,7 +134,7 @@ Figure energy_per_hour(const ResultStore& store, const ShiftRun& run) {
       "unfinished orders)",
       counted_j / kJoulesPerKilojoule, run.total_energy_j / kJoulesPerKilojoule);
   for (std::size_t k = 0; k < kGoods.size(); ++k) {
-    if (std::all_of(kj[k].begin(), kj[k].end(), [](double v) { return v == 0.0; })) continue;
+    if (!completed[k]) continue;  // a kind with no completed order would only crowd the legend
     chart.series.push_back({fmt::format("goods {}", to_string(kGoods[k])), kj[k], {}, std::string(chart_colour(k))});
   }
   return {fmt::format("shift_energy_per_hour_run{}.svg", run.run_id), render_bar_chart(chart)};

@@ -15,13 +15,13 @@ namespace agvsim {
 
 // Sizes and fonts; the defaults read well at 100 % zoom and in a slide.
 struct ChartStyle {
-  double width_px = 820.0;
+  double width_px = 880.0;
   double height_px = 460.0;
   double margin_left_px = 78.0;    // room for the y tick labels and the y axis label
   double margin_right_px = 24.0;
   double margin_top_px = 58.0;     // title and subtitle
   double margin_bottom_px = 62.0;  // x tick labels and the x axis label
-  double legend_width_px = 200.0;  // column right of the plot, only with a legend
+  double legend_width_px = 250.0;  // column right of the plot, only with a legend
   double title_font_px = 17.0;
   double subtitle_font_px = 12.0;
   double label_font_px = 13.0;
@@ -29,7 +29,7 @@ struct ChartStyle {
   double legend_font_px = 12.0;
   std::size_t target_ticks = 6;
   // Characters in a legend entry before it is cut with an ellipsis.
-  std::size_t max_legend_chars = 28;
+  std::size_t max_legend_chars = 32;
 };
 
 // The i-th colour of the palette (cycles); line charts add dashes when it repeats.
