@@ -6,3 +6,7 @@ foreach(source IN LISTS bench_sources)
                         agvsim::graph benchmark::benchmark agvsim::options)
   target_compile_definitions(${name} PRIVATE AGVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# bench/scaling.svg from bench/scaling.csv (bench/run_anchors.sh --scaling).
+add_executable(scaling_chart scaling_chart.cpp)
+target_link_libraries(scaling_chart PRIVATE agvsim::reports agvsim::options)
