@@ -23,6 +23,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace agvsim::cli {
@@ -77,6 +78,7 @@ std::vector<PolicyVariant> all_variants() {
 struct Evaluation {
   RunResult result;
   std::size_t violations = 0;  // found by the independent trace checker
+  std::vector<TraceEvent> events;
 };
 
 Evaluation evaluate_once(const Scenario& scenario, RoutingPolicy& policy, std::uint64_t seed) {
@@ -90,6 +92,7 @@ Evaluation evaluate_once(const Scenario& scenario, RoutingPolicy& policy, std::u
   const auto violations = validate(scenario.layout, trace.events);
   for (const auto& v : violations) fmt::print(stderr, "collision ({} seed {}): {}\n", policy.name(), seed, v.what);
   e.violations = violations.size();
+  e.events = std::move(trace.events);
   return e;
 }
 
@@ -260,7 +263,13 @@ std::optional<Evaluation> run_variant(const ExperimentContext& c, const PolicyVa
   c.progress.step(fmt::format("seed {}/{} {} evaluated: {}/{} tasks", seed, args.seeds, v.label,
                               evaluation.result.tasks_completed, c.scenario.tasks.size()),
                   true);
-  if (c.store != nullptr) c.store->write_run(info, evaluation.result, c.scenario.layout, c.scenario.tasks);
+  // The first seed's trace is stored too, so that the report can draw each
+  // policy's routes (the paper's Figure 6); later seeds would only add rows.
+  const bool traced = seed == 1;
+  if (c.store != nullptr) {
+    c.store->write_run(info, evaluation.result, c.scenario.layout, c.scenario.tasks,
+                       traced ? &evaluation.events : nullptr);
+  }
   return evaluation;
 }
 

@@ -95,6 +95,9 @@ RunResult traced_run(const std::vector<double>& energy_j) {
   r.conflicts_by_kind = {2, 1, 0};
   r.deadlocks = {{15.0, {0, 1}, kA, 16.0, std::size_t{1}, "back-off"}};
   r.rack_fill = {{0.0, kR1, 5}, {30.0, kR1, 10}};
+  // The engine samples batteries in every run: that alone makes no shift.
+  r.dispatcher = "fixed";
+  r.samples = {{0.0, {1.0, 1.0}, 0, 0}, {60.0, {0.9, 0.95}, 0, 0}};
   return r;
 }
 

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -26,6 +27,12 @@ struct FigureLimits {
   // and one legend entry; the fleet mean stays on top.
   std::size_t max_coloured_agvs = 8;
 };
+
+// A shift run, over runs aliased r: a shift clock, or orders handed out by a
+// dynamic dispatcher. The paper's single waves (Figure 5) are the others.
+// Sampled batteries do not decide it: every run of the engine samples them.
+inline constexpr std::string_view kIsShiftRun =
+    "(r.shift_s IS NOT NULL OR r.dispatcher NOT IN ('', 'fixed'))";
 
 // SQL text and its parameters, grown together so that ? and values stay in step.
 struct SqlQuery {

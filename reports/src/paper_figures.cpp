@@ -48,14 +48,12 @@ std::vector<Figure> reward_convergence_figure(const ResultStore& store, const Re
 }
 
 std::vector<Figure> energy_by_goods_figure(const ResultStore& store, const ReportFilter& filter) {
-  // Figure 5 compares single waves of the paper's kind; shifts (a clock, or
-  // sampled batteries) have their own per-hour charts.
-  SqlQuery runs{
-      "SELECT r.run_id, r.policy, r.scenario, COALESCE(e.value, '') FROM runs r "
-      "LEFT JOIN run_params e ON e.run_id = r.run_id AND e.key = 'epsilon' "
-      "WHERE r.shift_s IS NULL AND NOT EXISTS (SELECT 1 FROM battery_samples b WHERE b.run_id = r.run_id) "
-      "AND EXISTS (SELECT 1 FROM tasks t WHERE t.run_id = r.run_id)",
-      {}};
+  // Figure 5 compares single waves of the paper's kind; shifts have their own per-hour charts.
+  SqlQuery runs{fmt::format("SELECT r.run_id, r.policy, r.scenario, COALESCE(e.value, '') FROM runs r "
+                            "LEFT JOIN run_params e ON e.run_id = r.run_id AND e.key = 'epsilon' "
+                            "WHERE NOT {} AND EXISTS (SELECT 1 FROM tasks t WHERE t.run_id = r.run_id)",
+                            kIsShiftRun),
+                {}};
   append_run_filter(runs, filter, "r");
   runs.sql += " ORDER BY r.run_id";
   const auto rows = store.query(runs.sql, runs.params);

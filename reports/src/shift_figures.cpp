@@ -45,11 +45,11 @@ struct ShiftRun {
 };
 
 std::vector<ShiftRun> shift_runs(const ResultStore& store, const ReportFilter& filter, const FigureLimits& limits) {
-  SqlQuery query{
-      "SELECT r.run_id, r.policy, COALESCE(r.dispatcher, ''), COALESCE(r.shift_s, r.end_s), r.end_s, "
-      "r.total_energy_j, (SELECT max(t.complete_s) FROM tasks t WHERE t.run_id = r.run_id) FROM runs r "
-      "WHERE (r.shift_s IS NOT NULL OR EXISTS (SELECT 1 FROM battery_samples b WHERE b.run_id = r.run_id))",
-      {}};
+  SqlQuery query{fmt::format("SELECT r.run_id, r.policy, COALESCE(r.dispatcher, ''), COALESCE(r.shift_s, r.end_s), "
+                             "r.end_s, r.total_energy_j, "
+                             "(SELECT max(t.complete_s) FROM tasks t WHERE t.run_id = r.run_id) FROM runs r WHERE {}",
+                             kIsShiftRun),
+                 {}};
   append_run_filter(query, filter, "r");
   query.sql += " ORDER BY r.run_id";
   const auto rows = store.query(query.sql, query.params);
