@@ -7,6 +7,8 @@
 #include <limits>
 #include <system_error>
 
+#include <unistd.h>
+
 namespace agvsim::sqlite {
 
 namespace {
@@ -30,6 +32,13 @@ Database::Database(std::string path) : path_(std::move(path)) {
   }
   if (std::filesystem::is_directory(path_, error)) {
     throw StoreError(path_, "cannot open the database: the path is a directory");
+  }
+  // The WAL journal is created next to the file, so even an existing database
+  // needs a writable folder; SQLite would only say "unable to open database file".
+  const std::string folder = parent.empty() ? std::string(".") : parent.string();
+  if (::access(folder.c_str(), W_OK) != 0) {
+    throw StoreError(path_, fmt::format("cannot write the database: directory '{}' is not writable",
+                                        folder));
   }
   sqlite3* raw = nullptr;
   const int rc = sqlite3_open_v2(path_.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);

@@ -63,9 +63,10 @@ void check_reachability(const Layout& layout, const std::vector<bool>& from_park
 
 }  // namespace
 
-std::vector<Task> load_tasks(const std::string& path, const Layout& layout) {
+std::vector<Task> load_tasks(const std::string& path, const Layout& layout,
+                             const CsvLimits& limits) {
   DiagnosticSink sink;
-  auto table = read_csv_table(path, task_schema(), sink);
+  auto table = read_csv_table(path, task_schema(), sink, limits);
   if (!table || !table->header_ok()) {
     sink.throw_if_any();
     return {};

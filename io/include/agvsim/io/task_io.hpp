@@ -4,6 +4,7 @@
 
 #include "agvsim/core/task.hpp"
 #include "agvsim/graph/layout.hpp"
+#include "agvsim/io/csv.hpp"
 
 #include <string>
 #include <vector>
@@ -11,8 +12,10 @@
 namespace agvsim {
 
 // Resolves endpoints against the layout and checks that each can be reached
-// from the park nodes; throws InputError with every problem found.
-std::vector<Task> load_tasks(const std::string& path, const Layout& layout);
+// from the park nodes; throws InputError with every problem found. `limits`
+// bound the file (bytes, rows) before any task is built.
+std::vector<Task> load_tasks(const std::string& path, const Layout& layout,
+                             const CsvLimits& limits = {});
 // The tasks as a tasks.csv that load_tasks reads back unchanged (names as in
 // load_name/unload_name, numbers in their shortest round-trip form, agv
 // 1-based): columns id,type,load,unload,release_s,due_s,priority, then
