@@ -295,3 +295,34 @@ TEST_F(ReportViewsTest, ShiftTableHoldsOnlyRunsWithAShift) {
 
 }  // namespace
 }  // namespace agvsim
+
+namespace agvsim {
+namespace {
+
+TEST(ReportViewsVariants, EpsMaddpgRunsOfEachExplorationRateAreComparedApart) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("agvsim-views-eps-" + std::to_string(::getpid()) + ".sqlite")).string();
+  std::filesystem::remove(path);
+  {
+    ResultStore store(path);
+    for (const auto& [eps, energy] : {std::pair{"0.01", 10.0}, std::pair{"0.1", 30.0}}) {
+      for (std::uint64_t seed : {1, 2}) {
+        write_hand_run(store, testing::hand_run("eps-maddpg", seed, energy + static_cast<double>(seed), 1,
+                                                [&](testing::HandRun& r) { r.params = {{"epsilon", eps}}; }));
+      }
+    }
+    write_hand_run(store, testing::hand_run("maddpg", 1, 50.0, 1, [](testing::HandRun& r) {
+                     r.params = {{"epsilon", "0.1"}};  // maddpg's own epsilon does not split it
+                   }));
+    EXPECT_EQ(store.query("SELECT policy, runs, energy_mean_j FROM policy_comparison ORDER BY policy"),
+              (std::vector<std::vector<std::string>>{
+                  {"eps-maddpg eps=0.01", "2", "11.5"}, {"eps-maddpg eps=0.1", "2", "31.5"}, {"maddpg", "1", "50"}}));
+    EXPECT_EQ(store.query("SELECT policy_a, policy_b, pairs, energy_diff_mean_j FROM paired_comparison "
+                          "WHERE policy_a = 'eps-maddpg eps=0.01' AND policy_b = 'eps-maddpg eps=0.1'"),
+              (std::vector<std::vector<std::string>>{{"eps-maddpg eps=0.01", "eps-maddpg eps=0.1", "2", "-20"}}));
+  }
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace agvsim

@@ -17,9 +17,13 @@
 
 namespace agvsim {
 
+// eps-maddpg runs of different exploration rates are different configurations
+// (the paper compares them), so the views name them "eps-maddpg eps=0.05".
 std::string policy_comparison_sql(std::string_view runs_condition) {
   return fmt::format(R"sql(WITH selected AS (
-  SELECT policy, scenario, dispatcher, seed, tasks_completed, total_energy_j, makespan_s, lead_mean_s,
+  SELECT policy || coalesce(' eps=' || (SELECT value FROM run_params p WHERE p.run_id = runs.run_id
+             AND p.key = 'epsilon' AND runs.policy = 'eps-maddpg'), '') AS policy,
+         scenario, dispatcher, seed, tasks_completed, total_energy_j, makespan_s, lead_mean_s,
          conflicts_vertex, conflicts_head_on, conflicts_following, deadlocks,
          CASE WHEN tasks_completed > 0 THEN total_energy_j / tasks_completed END AS energy_per_task_j,
          CASE WHEN energy_lower_bound_j > 0 THEN total_energy_j / energy_lower_bound_j END AS energy_ratio
@@ -59,9 +63,11 @@ std::string paired_comparison_sql(std::string_view runs_condition) {
   // Several runs of one policy on one seed (e.g. simulate run twice) count as
   // one pair member, their mean, so a seed is never paired many to many.
   return fmt::format(R"sql(WITH per_seed AS (
-  SELECT policy, scenario, dispatcher, seed, avg(total_energy_j) AS energy_j,
+  SELECT policy || coalesce(' eps=' || (SELECT value FROM run_params p WHERE p.run_id = runs.run_id
+             AND p.key = 'epsilon' AND runs.policy = 'eps-maddpg'), '') AS policy,
+         scenario, dispatcher, seed, avg(total_energy_j) AS energy_j,
          avg(tasks_completed) AS tasks_completed
-  FROM runs WHERE {} GROUP BY policy, scenario, dispatcher, seed
+  FROM runs WHERE {} GROUP BY 1, scenario, dispatcher, seed
 ), pairs AS (
   SELECT a.scenario, a.dispatcher, a.policy AS policy_a, b.policy AS policy_b,
          a.energy_j - b.energy_j AS energy_diff_j, a.tasks_completed - b.tasks_completed AS tasks_diff
