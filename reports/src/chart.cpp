@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <limits>
 #include <stdexcept>
 
@@ -38,6 +39,8 @@ constexpr double kAreaOpacity = 0.25;
 // deciding when category labels must be slanted.
 constexpr double kGlyphWidthPerFont = 0.6;
 constexpr double kSlantedLabel_deg = -35.0;
+// At most this share of the picture's height goes to slanted category names.
+constexpr double kMaxSlantedLabelShare = 0.3;
 
 struct PlotArea {
   double left_px, top_px, right_px, bottom_px;
@@ -257,6 +260,11 @@ std::string render_bar_chart(const BarChart& chart, const ChartStyle& style) {
   std::size_t longest = 0;
   for (const auto& c : chart.categories) longest = std::max(longest, c.size());
   const bool slanted = static_cast<double>(longest) * kGlyphWidthPerFont * style.tick_font_px > 0.95 * band_px;
+  if (slanted) {  // long slanted names need room below the plot, or they run off the picture
+    const double drop_px = static_cast<double>(longest) * kGlyphWidthPerFont * style.tick_font_px *
+                           std::sin(std::abs(kSlantedLabel_deg) * std::numbers::pi / 180.0);
+    area.bottom_px -= std::min(drop_px, kMaxSlantedLabelShare * style.height_px);
+  }
   const auto y_ticks = ticks_for(ys, true, style);
   const auto y = y_scale(y_ticks, area);
 
