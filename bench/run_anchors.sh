@@ -5,7 +5,7 @@
 #
 #   bash bench/run_anchors.sh             # anchors, default flags
 #   AGVSIM_NATIVE=ON bash bench/run_anchors.sh   # the same with -march=native
-#   bash bench/run_anchors.sh --scaling   # also the 10 .. 1,000 AGV series:
+#   bash bench/run_anchors.sh --scaling   # also the 10 .. 1,000 AGV series (ANCHOR_FLEETS):
 #                                         # bench/scaling.csv and bench/scaling.svg
 #
 # Benchmarks never run in CI, so their Python packages are installed here,
@@ -102,7 +102,8 @@ EOF
 echo "== scaling on grid_warehouse_for_fleet(n)" >&2
 csv="$repo/bench/scaling.csv"
 echo "agvs,nodes,orders,orders_done,events,wall_s,cpu_s,peak_rss_mb,gridlocks,sim_end_h" >"$csv"
-for n in ${ANCHOR_FLEETS:-10 30 100 300 1000}; do
+# 400 and 600 bound where grid_warehouse_for_fleet stops carrying its shift (RESULTS.md).
+for n in ${ANCHOR_FLEETS:-10 30 100 300 400 600 1000}; do
   /usr/bin/time -v "$build/bench/anchors_bench" grid --agvs "$n" >"$results/grid.json" 2>"$results/time.txt"
   cat "$results/grid.json" >&2
   "$python" - "$results/grid.json" "$results/time.txt" >>"$csv" <<'EOF'

@@ -20,6 +20,8 @@
 
 namespace {
 
+constexpr double kMostOrdersDone = 0.9;  // below this share a shift counts as gridlocked
+
 // The CSV's header names -> column; rows as numbers (every column is numeric).
 struct ScalingTable {
   std::map<std::string, std::size_t> column;
@@ -63,6 +65,8 @@ int main(int argc, char** argv) try {
   if (table.rows.empty()) throw std::runtime_error("no rows in " + std::string(argv[1]));
 
   agvsim::LineSeries wall{.label = "wall time (s)"};
+  // CPU time beside wall time: on a shared machine wall time also counts the waits for a core.
+  agvsim::LineSeries cpu{.label = "CPU time (s)"};
   agvsim::LineSeries memory{.label = "peak memory (MB)"};
   agvsim::LineSeries events{.label = "events (millions)"};
   agvsim::LineSeries linear{.label = "linear from 10 AGVs (slope 1)", .colour = "#999999", .width_px = 1.0};
@@ -71,16 +75,27 @@ int main(int argc, char** argv) try {
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     const double x = std::log10(table.at(r, "agvs"));
     wall.points.push_back({x, std::log10(table.at(r, "wall_s"))});
+    cpu.points.push_back({x, std::log10(table.at(r, "cpu_s"))});
     memory.points.push_back({x, std::log10(table.at(r, "peak_rss_mb"))});
     events.points.push_back({x, std::log10(table.at(r, "events") / 1e6)});
     linear.points.push_back({x, std::log10(wall0 * table.at(r, "agvs") / n0)});
   }
+  // A fleet that gridlocked did less work, so its point is not on the same curve: say so.
+  std::string stalled;
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    const double done = table.at(r, "orders_done") / table.at(r, "orders");
+    if (done < kMostOrdersDone) {
+      stalled += (stalled.empty() ? "; gridlocked, AGVs (orders done): " : ", ") +
+                 std::to_string(static_cast<int>(table.at(r, "agvs"))) + " (" +
+                 std::to_string(static_cast<int>(100.0 * done)) + " %)";
+    }
+  }
   agvsim::LineChart chart{
       .title = "An 8-hour shift on grid_warehouse_for_fleet(n): cost against fleet size",
-      .subtitle = "dstar-lite, fifo-nearest, 35 orders per AGV; log-log (axes are log10); bench/scaling.csv",
+      .subtitle = "dstar-lite, fifo-nearest, 35 orders per AGV; axes log10" + stalled,
       .x = {.name = "AGVs", .unit = "log10"},
       .y = {.name = "value", .unit = "log10"},
-      .series = {wall, memory, events, linear}};
+      .series = {wall, cpu, memory, events, linear}};
   std::ofstream out(argv[2]);
   out << agvsim::render_line_chart(chart);
   if (!out) throw std::runtime_error("cannot write " + std::string(argv[2]));
