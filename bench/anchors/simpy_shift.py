@@ -25,10 +25,13 @@ Simplifications (why the figures are an anchor, not a replica):
   no batteries, no rack stock (anchors_bench paper turns stock off too);
 - one-lane two-way aisles are not locked for one direction: only the node
   resources keep AGVs apart;
-- no D* Lite and no deadlock resolver: a request not granted within 5 s
-  (the engine's gridlock retry) is withdrawn and the AGV plans a route that
-  avoids the node it waited for (a plain Dijkstra, not cached); if there is
-  none it asks again. That breaks head-on waits the way a replanner would;
+- no D* Lite and no back-off resolver: a request not granted within 5 s
+  (the engine's gridlock retry) is withdrawn; when the wait closes a
+  wait-for cycle (the holder waits, through others, for this AGV) the AGV
+  takes a route that avoids the node it waited for (a plain Dijkstra, not
+  cached) or, with none, steps to any free neighbour and routes from there;
+  otherwise it asks again. Without this the head-on waits at the door spurs
+  of the one-way south corridor stop the shift within the first hour;
 - the pool is a list rather than a simpy.Store, because fifo-nearest picks
   the AGV for an order, while a Store hands items to whoever asked first.
 
