@@ -243,5 +243,42 @@ TEST_F(Determinism, TheRowOrderOfEqualReleaseTasksWithFixedAgvsDoesNotChangeTheR
   }
 }
 
+// With dynamic dispatch the row order is the tie-break among orders released
+// at one time: first listed, first served. It is part of the input, so a run
+// still repeats exactly; but reordering equal-release rows of an orders file
+// is a different scenario (the paper's 30 tasks as orders for 10 AGVs with
+// fifo-nearest: makespan 598 s in file order, 516 s in one shuffled order).
+TEST_F(Determinism, WithDynamicDispatchTheFirstListedOfEqualReleaseOrdersIsServedFirst) {
+  Layout layout;
+  const NodeIndex p1 = layout.add_node({"P1", NodeKind::park, {0.0, 0.0}, {}});
+  const NodeIndex w = layout.add_node({"W", NodeKind::waypoint, {2.0, 0.0}, {}});
+  const NodeIndex r1 = layout.add_node({"R1", NodeKind::rack, {2.0, 2.0}, {}});
+  const NodeIndex r2 = layout.add_node({"R2", NodeKind::rack, {2.0, -2.0}, {}});
+  const NodeIndex d = layout.add_node({"D", NodeKind::door, {4.0, 0.0}, {}});
+  for (const NodeIndex n : {p1, r1, r2, d}) layout.add_aisle({w, n, 2.0});
+  auto order = [&](std::string id, NodeIndex load) {
+    Task t;
+    t.id = std::move(id);
+    t.load_name = layout.node(load).id;
+    t.unload_name = "D";
+    t.load_nodes = {load};
+    t.unload_nodes = {d};
+    return t;
+  };
+  auto first_started = [&](const std::vector<Task>& orders) {
+    auto policy = make_policy("dstar-lite", layout, 1);
+    SimulationConfig config;
+    config.agv_count = 1;
+    Simulation sim(layout, orders, config, *policy, nullptr, make_dispatcher("fifo-nearest"));
+    const RunResult r = sim.run();
+    EXPECT_EQ(r.tasks_completed, 2u);
+    const TaskRecord& a = r.tasks[0];
+    const TaskRecord& b = r.tasks[1];
+    return orders[a.start_s.value_or(1e9) < b.start_s.value_or(1e9) ? a.task : b.task].id;
+  };
+  EXPECT_EQ(first_started({order("a", r1), order("b", r2)}), "a");
+  EXPECT_EQ(first_started({order("b", r2), order("a", r1)}), "b");
+}
+
 }  // namespace
 }  // namespace agvsim
