@@ -33,7 +33,10 @@ if(AGVSIM_SANITIZE OR AGVSIM_FUZZ)
   endif()
   set(agvsim_sanitize_flags -fsanitize=${agvsim_sanitizers} -fno-sanitize-recover=all
       -fno-omit-frame-pointer)
-  target_compile_options(agvsim_sanitize INTERFACE ${agvsim_sanitize_flags})
+  # GCC 12 with -fsanitize=address warns that std::regex's std::function members
+  # "may be used uninitialized" inside libstdc++ (a false positive of the instrumentation).
+  target_compile_options(agvsim_sanitize INTERFACE ${agvsim_sanitize_flags}
+                         $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   target_link_options(agvsim_sanitize INTERFACE ${agvsim_sanitize_flags})
   target_link_libraries(agvsim_warnings INTERFACE agvsim_sanitize)
   target_link_libraries(agvsim_options INTERFACE agvsim_sanitize)
