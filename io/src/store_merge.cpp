@@ -1,0 +1,201 @@
+// Merging stores with ATTACH and one INSERT ... SELECT per table, the ids
+// shifted by an offset: SQLite copies rows without a round trip through C++,
+// which is what makes merging thousands of runs take well under a second.
+#include "agvsim/io/store_merge.hpp"
+
+#include "agvsim/io/result_store.hpp"
+#include "result_schema.hpp"
+#include "sqlite_handle.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace agvsim {
+namespace {
+
+// sweep_jobs is not part of the versioned schema: only a sweep's output
+// holds it, and stores without it stay valid stores.
+constexpr std::string_view kSweepJobsTable = R"sql(
+CREATE TABLE IF NOT EXISTS {}sweep_jobs (
+  job TEXT NOT NULL,
+  status TEXT NOT NULL,
+  error TEXT NOT NULL,
+  worker INTEGER NOT NULL,
+  wall_s REAL NOT NULL
+) STRICT;
+)sql";
+
+// Which column of each table holds an id to shift, and by which offset.
+enum class IdKind { run, training_run, none };
+struct TableIds {
+  std::string_view table;
+  std::string_view column;
+  IdKind kind;
+};
+// Parents before children, so foreign keys hold row by row.
+constexpr TableIds kTables[] = {
+    {"runs", "run_id", IdKind::run},
+    {"run_params", "run_id", IdKind::run},
+    {"tasks", "run_id", IdKind::run},
+    {"agvs", "run_id", IdKind::run},
+    {"conflicts", "run_id", IdKind::run},
+    {"deadlocks", "run_id", IdKind::run},
+    {"events", "run_id", IdKind::run},
+    {"agv_states", "run_id", IdKind::run},
+    {"charges", "run_id", IdKind::run},
+    {"breakdowns", "run_id", IdKind::run},
+    {"flat_batteries", "run_id", IdKind::run},
+    {"battery_samples", "run_id", IdKind::run},
+    {"charger_queue", "run_id", IdKind::run},
+    {"rack_fill", "run_id", IdKind::run},
+    {"training_runs", "id", IdKind::training_run},
+    {"training_episodes", "run", IdKind::training_run},
+    {"sweep_jobs", "", IdKind::none},
+};
+
+std::int64_t single_integer(const sqlite::Database& db, const std::string& sql, std::string_view what) {
+  sqlite::Statement statement(db, sql);
+  if (!statement.step(what)) db.fail(what);
+  return statement.column_integer(0);
+}
+
+std::vector<std::string> column_names(const sqlite::Database& db, std::string_view schema, std::string_view table) {
+  sqlite::Statement statement(db, fmt::format("SELECT name FROM pragma_table_info('{}', '{}') ORDER BY cid",
+                                              table, schema));
+  std::vector<std::string> names;
+  while (statement.step("cannot read the columns of a table")) names.push_back(statement.column_text(0));
+  return names;
+}
+
+std::set<std::string> table_names(const sqlite::Database& db, std::string_view schema) {
+  sqlite::Statement statement(
+      db, fmt::format("SELECT name FROM {}.sqlite_schema WHERE type = 'table' AND name NOT LIKE 'sqlite_%'", schema));
+  std::set<std::string> names;
+  while (statement.step("cannot list the tables")) names.insert(statement.column_text(0));
+  return names;
+}
+
+// Tables every store fills for itself when opened (the report views'
+// Student-t quantiles): the output has them already.
+bool is_store_constant(const std::string& name) { return name == "student_t"; }
+
+bool is_known_table(const std::string& name) {
+  if (is_store_constant(name)) return true;
+  for (const TableIds& t : kTables) {
+    if (t.table == name) return true;
+  }
+  return false;
+}
+
+// The SELECT list of one table: its id column shifted; in run_params the
+// value of key training_run, which names a training_runs.id, shifted too.
+std::string select_list(const TableIds& t, const std::vector<std::string>& columns, std::int64_t run_offset,
+                        std::int64_t training_offset) {
+  std::string list;
+  for (const std::string& c : columns) {
+    std::string expression = fmt::format("\"{}\"", c);
+    if (c == t.column) {
+      expression = fmt::format("\"{}\" + {}", c, t.kind == IdKind::run ? run_offset : training_offset);
+    } else if (t.table == "run_params" && c == "value") {
+      expression = fmt::format("CASE WHEN key = 'training_run' THEN CAST(CAST(value AS INTEGER) + {} AS TEXT) "
+                               "ELSE value END",
+                               training_offset);
+    }
+    list += (list.empty() ? "" : ", ") + expression;
+  }
+  return list;
+}
+
+// One shard into the open output. The shard is only read: it must be at
+// this build's schema version (`agvsim` migrates a store when it opens it).
+MergeCounts merge_attached(const sqlite::Database& out, const std::string& shard_path) {
+  if (!std::filesystem::is_regular_file(shard_path)) throw StoreError(shard_path, "no such store");
+  {
+    sqlite::Statement attach(out, "ATTACH DATABASE ?1 AS shard");
+    attach.bind_text(1, shard_path);
+    attach.step("cannot attach the shard " + shard_path);
+  }
+  // DETACH on every way out, so the next shard can attach under the same name.
+  struct Detach {
+    const sqlite::Database& db;
+    ~Detach() { sqlite3_exec(db.get(), "DETACH DATABASE shard", nullptr, nullptr, nullptr); }
+  } detach{out};
+  const std::int64_t version = single_integer(out, "PRAGMA shard.user_version", "cannot read the shard");
+  if (version != ResultStore::kSchemaVersion) {
+    throw StoreError(shard_path, fmt::format("schema version {}, not {}: open it with this agvsim first (e.g. "
+                                             "agvsim report) to migrate it, or it is not an agvsim store",
+                                             version, ResultStore::kSchemaVersion));
+  }
+  const std::set<std::string> shard_tables = table_names(out, "shard");
+  for (const std::string& name : shard_tables) {
+    if (!is_known_table(name)) {
+      throw StoreError(shard_path, fmt::format("holds table {}, which merge does not know how to copy", name));
+    }
+  }
+  MergeCounts counts;
+  {
+    sqlite::ImmediateTransaction transaction(out);
+    const std::int64_t run_offset =
+        single_integer(out, "SELECT coalesce(max(run_id), 0) FROM main.runs", "cannot read the last run id");
+    const std::int64_t training_offset = single_integer(out, "SELECT coalesce(max(id), 0) FROM main.training_runs",
+                                                        "cannot read the last training run id");
+    for (const TableIds& t : kTables) {
+      if (shard_tables.count(std::string(t.table)) == 0) continue;
+      if (t.kind == IdKind::none) out.execute(fmt::format(kSweepJobsTable, "main."), "cannot create sweep_jobs");
+      const auto columns = column_names(out, "main", t.table);
+      std::string names;
+      for (const std::string& c : columns) names += (names.empty() ? "\"" : ", \"") + c + "\"";
+      out.execute(fmt::format("INSERT INTO main.\"{}\" ({}) SELECT {} FROM shard.\"{}\"", t.table, names,
+                              select_list(t, columns, run_offset, training_offset), t.table),
+                  fmt::format("cannot copy table {} from {}", t.table, shard_path));
+      const auto copied = static_cast<std::size_t>(sqlite3_changes(out.get()));
+      if (t.table == "runs") counts.runs = copied;
+      if (t.table == "training_runs") counts.training_runs = copied;
+      if (t.table == "sweep_jobs") counts.sweep_jobs = copied;
+    }
+    transaction.commit();
+  }
+  return counts;
+}
+
+}  // namespace
+
+MergeCounts merge_store(const std::string& out_path, const std::string& shard_path) {
+  return merge_stores(out_path, {shard_path});
+}
+
+MergeCounts merge_stores(const std::string& out_path, const std::vector<std::string>& shard_paths) {
+  const sqlite::Database out = open_result_store(out_path);
+  MergeCounts total;
+  for (const std::string& shard : shard_paths) {
+    const MergeCounts c = merge_attached(out, shard);
+    total.runs += c.runs;
+    total.training_runs += c.training_runs;
+    total.sweep_jobs += c.sweep_jobs;
+  }
+  return total;
+}
+
+void write_sweep_jobs(const std::string& out_path, const std::vector<SweepJobRecord>& jobs) {
+  const sqlite::Database out = open_result_store(out_path);
+  sqlite::ImmediateTransaction transaction(out);
+  out.execute(fmt::format(kSweepJobsTable, ""), "cannot create sweep_jobs");
+  sqlite::Statement insert(out, "INSERT INTO sweep_jobs (job, status, error, worker, wall_s) VALUES (?1, ?2, ?3, ?4, ?5)");
+  for (const SweepJobRecord& j : jobs) {
+    insert.bind_text(1, j.job);
+    insert.bind_text(2, j.status);
+    insert.bind_text(3, j.error);
+    insert.bind_integer(4, j.worker);
+    insert.bind_real(5, j.wall_s);
+    insert.step("cannot write sweep_jobs");
+    insert.reset();
+  }
+  transaction.commit();
+}
+
+}  // namespace agvsim

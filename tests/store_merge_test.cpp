@@ -1,0 +1,131 @@
+// Merging result stores (io/store_merge.hpp): shards whose run ids and
+// training run ids overlap land in one output with remapped ids, every child
+// row following its run, and nothing copied twice or lost.
+#include "agvsim/io/store_merge.hpp"
+
+#include "agvsim/io/result_store.hpp"
+#include "io_test_files.hpp"
+#include "support/report_store.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+namespace agvsim {
+namespace {
+
+using Rows = std::vector<std::vector<std::string>>;
+using test::ScratchFolder;
+using testing::hand_run;
+using testing::HandRun;
+using testing::write_hand_run;
+using testing::write_hand_training;
+
+// A shard as one worker writes it: per name, a training run and the
+// evaluation run that names it in run_params; `deadlocks` deadlocks each.
+void write_shard(const std::string& path, const std::vector<std::string>& names, std::size_t deadlocks) {
+  ResultStore store(path);
+  for (const std::string& name : names) {
+    const std::int64_t training = write_hand_training(store, name, 1, {-1.0, -2.0, -3.0});
+    write_hand_run(store, hand_run(name, 1, 100.0, 1, [&](HandRun& r) {
+                     r.deadlocks = deadlocks;
+                     r.params = {{"tag", name}, {"training_run", std::to_string(training)}};
+                   }));
+  }
+}
+
+TEST(StoreMerge, OverlappingIdsAreRemappedAndEveryChildRowFollowsItsRun) {
+  ScratchFolder scratch;
+  const std::string a = scratch.path("a.sqlite"), b = scratch.path("b.sqlite"), out = scratch.path("out.sqlite");
+  write_shard(a, {"a1", "a2"}, 1);
+  write_shard(b, {"b1", "b2", "b3"}, 2);  // run ids 1..3 and training ids 1..3 again
+
+  const MergeCounts first = merge_store(out, a);
+  EXPECT_EQ(first.runs, 2U);
+  EXPECT_EQ(first.training_runs, 2U);
+  const MergeCounts second = merge_store(out, b);
+  EXPECT_EQ(second.runs, 3U);
+  EXPECT_EQ(second.training_runs, 3U);
+
+  const ResultStore merged(out);
+  EXPECT_EQ(merged.query("SELECT run_id, policy FROM runs ORDER BY run_id"),
+            (Rows{{"1", "a1"}, {"2", "a2"}, {"3", "b1"}, {"4", "b2"}, {"5", "b3"}}));
+  // Child rows keep their run: the tag parameter and the deadlock count.
+  EXPECT_EQ(merged.query("SELECT r.policy, p.value, (SELECT count(*) FROM deadlocks d WHERE d.run_id = r.run_id), "
+                         "(SELECT count(*) FROM tasks t WHERE t.run_id = r.run_id) "
+                         "FROM runs r JOIN run_params p ON p.run_id = r.run_id AND p.key = 'tag' ORDER BY r.run_id"),
+            (Rows{{"a1", "a1", "1", "1"},
+                  {"a2", "a2", "1", "1"},
+                  {"b1", "b1", "2", "1"},
+                  {"b2", "b2", "2", "1"},
+                  {"b3", "b3", "2", "1"}}));
+  EXPECT_EQ(merged.query("SELECT count(*) FROM run_params"), (Rows{{"10"}}));
+  EXPECT_EQ(merged.query("SELECT count(*) FROM tasks"), (Rows{{"5"}}));
+  EXPECT_EQ(merged.query("SELECT count(*) FROM deadlocks"), (Rows{{"8"}}));
+  // Training runs are remapped too, with their episodes and the evaluation
+  // runs' training_run parameter.
+  EXPECT_EQ(merged.query("SELECT id, policy, (SELECT count(*) FROM training_episodes e WHERE e.run = t.id) "
+                         "FROM training_runs t ORDER BY id"),
+            (Rows{{"1", "a1", "3"}, {"2", "a2", "3"}, {"3", "b1", "3"}, {"4", "b2", "3"}, {"5", "b3", "3"}}));
+  EXPECT_EQ(merged.query("SELECT r.policy, t.policy FROM runs r JOIN run_params p ON p.run_id = r.run_id "
+                         "AND p.key = 'training_run' JOIN training_runs t ON t.id = CAST(p.value AS INTEGER) "
+                         "ORDER BY r.run_id"),
+            (Rows{{"a1", "a1"}, {"a2", "a2"}, {"b1", "b1"}, {"b2", "b2"}, {"b3", "b3"}}));
+  EXPECT_EQ(merged.query("PRAGMA foreign_key_check"), Rows{});
+}
+
+TEST(StoreMerge, MergingOneShardIntoTwoOutputsCopiesItOnceIntoEachAndLeavesItAsItWas) {
+  ScratchFolder scratch;
+  const std::string shard = scratch.path("shard.sqlite");
+  write_shard(shard, {"x", "y"}, 1);
+  const std::string one = scratch.path("one.sqlite"), two = scratch.path("two.sqlite");
+  write_shard(two, {"already"}, 0);
+  merge_store(one, shard);
+  merge_store(two, shard);
+
+  EXPECT_EQ(ResultStore(one).query("SELECT run_id, policy FROM runs ORDER BY run_id"),
+            (Rows{{"1", "x"}, {"2", "y"}}));
+  EXPECT_EQ(ResultStore(two).query("SELECT run_id, policy FROM runs ORDER BY run_id"),
+            (Rows{{"1", "already"}, {"2", "x"}, {"3", "y"}}));
+  EXPECT_EQ(ResultStore(two).query("SELECT count(*), count(DISTINCT run) FROM training_episodes"),
+            (Rows{{"9", "3"}}));
+  const ResultStore source(shard);
+  EXPECT_EQ(source.query("SELECT run_id, policy FROM runs ORDER BY run_id"), (Rows{{"1", "x"}, {"2", "y"}}));
+  EXPECT_EQ(source.query("SELECT count(*) FROM training_runs"), (Rows{{"2"}}));
+}
+
+TEST(StoreMerge, AnEmptyShardAddsNothing) {
+  ScratchFolder scratch;
+  const std::string empty = scratch.path("empty.sqlite"), out = scratch.path("out.sqlite");
+  { const ResultStore created(empty); }
+  write_shard(out, {"kept"}, 0);
+  const MergeCounts counts = merge_store(out, empty);
+  EXPECT_EQ(counts.runs, 0U);
+  EXPECT_EQ(counts.training_runs, 0U);
+  EXPECT_EQ(ResultStore(out).query("SELECT policy FROM runs"), (Rows{{"kept"}}));
+}
+
+TEST(StoreMerge, AFileThatIsNotAStoreIsRefusedAndTheOutputKeepsWhatItHad) {
+  ScratchFolder scratch;
+  const std::string out = scratch.path("out.sqlite");
+  write_shard(out, {"kept"}, 0);
+  const std::string junk = scratch.write("junk.sqlite", "this is not a database, just text long enough to be read");
+  EXPECT_THROW(merge_store(out, junk), StoreError);
+  EXPECT_THROW(merge_store(out, scratch.path("missing/shard.sqlite")), StoreError);
+  EXPECT_EQ(ResultStore(out).query("SELECT policy FROM runs"), (Rows{{"kept"}}));
+}
+
+TEST(StoreMerge, SweepJobsAreWrittenAndTravelWithAMerge) {
+  ScratchFolder scratch;
+  const std::string sweep = scratch.path("sweep.sqlite"), out = scratch.path("out.sqlite");
+  write_sweep_jobs(sweep, {{"j1", "completed", "", 1, 0.5}, {"j2", "failed", "no such layout", 2, 0.25}});
+  EXPECT_EQ(ResultStore(sweep).query("SELECT job, status, error, worker, wall_s FROM sweep_jobs ORDER BY job"),
+            (Rows{{"j1", "completed", "", "1", "0.5"}, {"j2", "failed", "no such layout", "2", "0.25"}}));
+  EXPECT_EQ(merge_store(out, sweep).sweep_jobs, 2U);
+  EXPECT_EQ(merge_store(out, sweep).sweep_jobs, 2U);
+  EXPECT_EQ(ResultStore(out).query("SELECT count(*) FROM sweep_jobs"), (Rows{{"4"}}));
+}
+
+}  // namespace
+}  // namespace agvsim
