@@ -35,5 +35,7 @@ void add_orders_commands(CLI::App& app, CommandActions& actions);
 void add_report_command(CLI::App& app, CommandActions& actions);
 // `agvsim replay` (replay_command.cpp).
 void add_replay_command(CLI::App& app, CommandActions& actions);
+// `agvsim sweep` and `agvsim merge` (sweep_command.cpp).
+void add_sweep_commands(CLI::App& app, CommandActions& actions);
 
 }  // namespace agvsim::cli

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   agvsim::cli::add_orders_commands(app, actions);
   agvsim::cli::add_report_command(app, actions);
   agvsim::cli::add_replay_command(app, actions);
+  agvsim::cli::add_sweep_commands(app, actions);
 
   try {
     app.parse(argc, argv);
