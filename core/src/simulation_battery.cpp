@@ -50,8 +50,7 @@ void SimulationEngine::send_to_charge(std::size_t agv) {
   else start_errand(agv);
 }
 
-void SimulationEngine::offer_free_charger(NodeIndex charger) {
-  static_cast<void>(charger);
+void SimulationEngine::offer_free_charger() {
   while (!charger_queue_.empty()) {
     const std::size_t next = charger_queue_.front();
     charger_queue_.pop_front();
@@ -89,15 +88,13 @@ void SimulationEngine::on_charge_done(std::size_t agv) {
   a.charge.reset();
   ++result_.agvs[agv].charges;
   emit(TraceKind::charge_end, agv, a.node, kNoNode, kNoAisle, soc);
-  const NodeIndex charger = a.charger;
-  const auto k = index_of(chargers_, charger);
-  charger_holder_[k].reset();
+  charger_holder_[index_of(chargers_, a.charger)].reset();
   a.charger = kNoNode;
   set_activity(agv, AgvActivity::halted);
   a.since_s = now_s();
   // Off the charger, so the next AGV can use it: staying there would block it.
   go_rest(agv, config_.idle == IdleRule::stay ? IdleRule::nearest_park : config_.idle);
-  offer_free_charger(charger);
+  offer_free_charger();
   if (!waiting_.empty()) request_dispatch();
   at_node(agv);
 }
@@ -106,11 +103,9 @@ void SimulationEngine::go_flat(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
   drop_plans(agv);
   if (a.charger != kNoNode) {  // it never got there: the charger is free for the next
-    const NodeIndex charger = a.charger;
-    const auto k = index_of(chargers_, charger);
-    charger_holder_[k].reset();
+    charger_holder_[index_of(chargers_, a.charger)].reset();
     a.charger = kNoNode;
-    offer_free_charger(charger);
+    offer_free_charger();
   }
   finish_pending(agv);
   end_stationary(agv);

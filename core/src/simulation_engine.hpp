@@ -147,7 +147,7 @@ class SimulationEngine final : public WorldView {
   void go_rest(std::size_t agv, IdleRule rule);
   void start_errand(std::size_t agv);
   void send_to_charge(std::size_t agv);
-  void offer_free_charger(NodeIndex charger);
+  void offer_free_charger();  // a charger was freed: the queue's first able AGV gets one
   void begin_charging(std::size_t agv);
   void break_down(std::size_t agv);
   void resume_after_repair(std::size_t agv);
