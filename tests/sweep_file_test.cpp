@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -131,6 +133,24 @@ TEST(SweepFile, ParamsErrorsNameTheirLineKeyAndValue) {
                                       "sweeps/s.csv:2: params: hours='-2' is not a positive number"}));
   // Spaces around items and an empty item (a trailing ';') are allowed.
   EXPECT_EQ(errors_of(header + "a,l,t,p,1,\"agvs=3 ; hours=1;\"\n"), std::vector<std::string>{});
+}
+
+TEST(SweepFile, TheShippedSampleReadsAndNamesFilesThatExist) {
+  const auto jobs = read_sweep_file(std::string(AGVSIM_SOURCE_DIR) + "/data/sweeps/sample.csv");
+  ASSERT_GE(jobs.size(), 16U);
+  std::set<std::string> policies;
+  for (const SweepJob& job : jobs) {
+    policies.insert(job.policy);
+    EXPECT_TRUE(std::filesystem::is_directory(job.layout)) << job.layout;
+    EXPECT_TRUE(std::filesystem::is_regular_file(job.tasks.empty() ? job.orders : job.tasks)) << job.id;
+    if (job.policy == "qlearning") {
+      EXPECT_EQ(job.episodes, 20U);
+    }
+    if (job.policy == "maddpg") {
+      EXPECT_EQ(job.episodes, 1U);
+    }
+  }
+  EXPECT_EQ(policies, (std::set<std::string>{"shortest", "dstar-lite", "reserve", "qlearning", "maddpg"}));
 }
 
 TEST(SweepFile, AMissingFileNamesItself) {
