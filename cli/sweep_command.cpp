@@ -175,13 +175,7 @@ int run_sweep(const SweepArguments& args) {
 
 int run_merge(const MergeArguments& args) {
   const auto start = Clock::now();
-  MergeCounts total;
-  for (const std::string& shard : args.shards) {
-    const MergeCounts c = merge_store(args.out, shard);
-    fmt::print("{}: {} runs, {} training runs\n", shard, c.runs, c.training_runs);
-    total.runs += c.runs;
-    total.training_runs += c.training_runs;
-  }
+  const MergeCounts total = merge_stores(args.out, args.shards);
   fmt::print("merged {} runs and {} training runs from {} stores into {} in {:.3f} s\n", total.runs,
              total.training_runs, args.shards.size(), args.out, seconds_since(start));
   return kExitOk;

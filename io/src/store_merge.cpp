@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <map>
 #include <set>
 #include <string>
 #include <string_view>
@@ -113,7 +114,11 @@ std::string select_list(const TableIds& t, const std::vector<std::string>& colum
 
 // One shard into the open output. The shard is only read: it must be at
 // this build's schema version (`agvsim` migrates a store when it opens it).
-MergeCounts merge_attached(const sqlite::Database& out, const std::string& shard_path) {
+// The output's columns per table, read once per merge: looking them up
+// again for every shard of a sweep cost as much as copying a small shard.
+using ColumnCache = std::map<std::string, std::vector<std::string>, std::less<>>;
+
+MergeCounts merge_attached(const sqlite::Database& out, const std::string& shard_path, ColumnCache& cache) {
   if (!std::filesystem::is_regular_file(shard_path)) throw StoreError(shard_path, "no such store");
   {
     sqlite::Statement attach(out, "ATTACH DATABASE ?1 AS shard");
@@ -147,7 +152,9 @@ MergeCounts merge_attached(const sqlite::Database& out, const std::string& shard
     for (const TableIds& t : kTables) {
       if (shard_tables.count(std::string(t.table)) == 0) continue;
       if (t.kind == IdKind::none) out.execute(fmt::format(kSweepJobsTable, "main."), "cannot create sweep_jobs");
-      const auto columns = column_names(out, "main", t.table);
+      auto cached = cache.find(t.table);
+      if (cached == cache.end()) cached = cache.emplace(std::string(t.table), column_names(out, "main", t.table)).first;
+      const std::vector<std::string>& columns = cached->second;
       std::string names;
       for (const std::string& c : columns) names += (names.empty() ? "\"" : ", \"") + c + "\"";
       out.execute(fmt::format("INSERT INTO main.\"{}\" ({}) SELECT {} FROM shard.\"{}\"", t.table, names,
@@ -171,9 +178,15 @@ MergeCounts merge_store(const std::string& out_path, const std::string& shard_pa
 
 MergeCounts merge_stores(const std::string& out_path, const std::vector<std::string>& shard_paths) {
   const sqlite::Database out = open_result_store(out_path);
+  // In WAL mode NORMAL skips the fsync of each shard's commit (the WAL is
+  // synced at checkpoints): a power cut may lose the last shards merged but
+  // never corrupts the file, and the shards are still there to merge again.
+  // With FULL the fsyncs were most of the time of a sweep's merge.
+  out.execute("PRAGMA synchronous = NORMAL", "cannot set synchronous = NORMAL");
   MergeCounts total;
+  ColumnCache columns;
   for (const std::string& shard : shard_paths) {
-    const MergeCounts c = merge_attached(out, shard);
+    const MergeCounts c = merge_attached(out, shard, columns);
     total.runs += c.runs;
     total.training_runs += c.training_runs;
     total.sweep_jobs += c.sweep_jobs;
