@@ -4,6 +4,7 @@
 // merges stores. A fresh process per job keeps a job's result a function of
 // its row alone and lets a crashing job fail without taking the sweep down.
 #include "command.hpp"
+#include "interrupt_flag.hpp"
 #include "learner_training.hpp"
 #include "sweep_job.hpp"
 
@@ -15,10 +16,12 @@
 
 #include <fmt/format.h>
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -62,6 +65,7 @@ struct SweepPaths {
 // The child's side: run the job, leave the error text in a file, exit. Never
 // returns; _exit skips the parent's atexit handlers and stdio buffers.
 [[noreturn]] void run_job_in_child(const SweepJob& job, const std::string& shard, const std::string& error_file) {
+  ::signal(SIGINT, SIG_DFL);  // the parent's handler only tells the parent to stop
   int code = 0;
   std::string error;
   try {
@@ -127,8 +131,11 @@ int run_sweep(const SweepArguments& args) {
   std::vector<Slot> slots(workers);
   SweepProgress progress(jobs.size());
   std::size_t next = 0, running = 0, done = 0, failed = 0;
-  while (done < jobs.size()) {
-    for (std::size_t w = 0; w < slots.size() && next < jobs.size(); ++w) {
+  // Ctrl-C: running jobs die with their workers (they get SIGINT too), no
+  // new one starts, and what completed is still merged.
+  const InterruptFlag interrupt;
+  while (true) {
+    for (std::size_t w = 0; w < slots.size() && next < jobs.size() && !interrupt.raised(); ++w) {
       if (slots[w].pid != 0) continue;
       std::fflush(stdout);
       std::fflush(stderr);
@@ -139,16 +146,18 @@ int run_sweep(const SweepArguments& args) {
       ++next;
       ++running;
     }
+    if (running == 0) break;
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0 && errno == EINTR) continue;
     if (pid < 0) throw std::runtime_error("lost track of the worker processes (waitpid failed)");
     for (std::size_t w = 0; w < slots.size(); ++w) {
       if (slots[w].pid != pid) continue;
       const std::size_t j = slots[w].job;
       const std::string error = child_failure(status, paths.error(j));
-      records[j] = {jobs[j].id, error.empty() ? "completed" : "failed", error, static_cast<std::int64_t>(w + 1),
-                    seconds_since(slots[w].started)};
-      if (!error.empty()) {
+      const char* outcome = error.empty() ? "completed" : interrupt.raised() ? "interrupted" : "failed";
+      records[j] = {jobs[j].id, outcome, error, static_cast<std::int64_t>(w + 1), seconds_since(slots[w].started)};
+      if (!error.empty() && !interrupt.raised()) {
         ++failed;
         fmt::print(stderr, "{}:{}: job {} failed: {}\n", args.file, jobs[j].line, jobs[j].id, error);
       }
@@ -159,6 +168,11 @@ int run_sweep(const SweepArguments& args) {
     progress.print(done, running, failed);
   }
 
+  for (std::size_t j = next; j < jobs.size(); ++j) records[j] = {jobs[j].id, "not run", "sweep interrupted", 0, 0.0};
+  const auto completed = static_cast<std::size_t>(
+      std::count_if(records.begin(), records.end(), [](const SweepJobRecord& r) { return r.status == "completed"; }));
+  if (interrupt.raised()) fmt::print(stderr, "interrupted: merging the {} jobs that completed\n", completed);
+
   // In the file's order, so run ids do not depend on which worker finished first.
   const auto merge_start = Clock::now();
   std::vector<std::string> shards;
@@ -168,8 +182,9 @@ int run_sweep(const SweepArguments& args) {
   const std::size_t runs = merge_stores(args.db, shards).runs;
   write_sweep_jobs(args.db, records);
   std::filesystem::remove_all(paths.scratch);
-  fmt::print("{} jobs: {} completed, {} failed; {} runs merged into {} in {:.2f} s\n", jobs.size(),
-             jobs.size() - failed, failed, runs, args.db, seconds_since(merge_start));
+  fmt::print("{} jobs: {} completed, {} failed; {} runs merged into {} in {:.2f} s\n", jobs.size(), completed,
+             failed, runs, args.db, seconds_since(merge_start));
+  if (interrupt.raised()) return kExitInterrupted;
   return failed == 0 ? kExitOk : kExitInvalidInput;
 }
 
@@ -190,7 +205,8 @@ void add_sweep_commands(CLI::App& app, CommandActions& actions) {
   cmd->add_option("--db", sweep->db, "SQLite file the runs and sweep_jobs are merged into")->required();
   cmd->add_option("--jobs", sweep->jobs, "Worker processes (default: hardware concurrency)")
       ->check(CLI::PositiveNumber);
-  cmd->footer("Exit codes: 0 every job completed, 1 bad input or a job failed (see sweep_jobs), 2 usage.");
+  cmd->footer("Exit codes: 0 every job completed, 1 bad input or a job failed (see sweep_jobs), 2 usage, "
+              "130 stopped by Ctrl-C (the jobs that completed are merged).");
   actions.push_back({cmd, [sweep] { return run_sweep(*sweep); }});
 
   auto merge = std::make_shared<MergeArguments>();
