@@ -8,6 +8,7 @@
 #include "support/report_store.hpp"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <string>
 #include <vector>
@@ -113,6 +114,33 @@ TEST(StoreMerge, AFileThatIsNotAStoreIsRefusedAndTheOutputKeepsWhatItHad) {
   const std::string junk = scratch.write("junk.sqlite", "this is not a database, just text long enough to be read");
   EXPECT_THROW(merge_store(out, junk), StoreError);
   EXPECT_THROW(merge_store(out, scratch.path("missing/shard.sqlite")), StoreError);
+  EXPECT_EQ(ResultStore(out).query("SELECT policy FROM runs"), (Rows{{"kept"}}));
+}
+
+TEST(StoreMerge, AShardAtAnotherSchemaVersionOrWithAnUnknownTableIsRefused) {
+  ScratchFolder scratch;
+  const std::string out = scratch.path("out.sqlite");
+  write_shard(out, {"kept"}, 0);
+  // An empty file is an SQLite database of schema version 0: not a store yet.
+  const std::string empty = scratch.write("empty.sqlite", "");
+  try {
+    merge_store(out, empty);
+    ADD_FAILURE() << "merged an empty file";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("schema version 0, not 3"), std::string::npos) << e.what();
+  }
+  const std::string extra = scratch.path("extra.sqlite");
+  write_shard(extra, {"x"}, 0);
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(extra.c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, "CREATE TABLE notes (text TEXT)", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(raw);
+  try {
+    merge_store(out, extra);
+    ADD_FAILURE() << "merged a shard with an unknown table";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds table notes"), std::string::npos) << e.what();
+  }
   EXPECT_EQ(ResultStore(out).query("SELECT policy FROM runs"), (Rows{{"kept"}}));
 }
 
