@@ -31,3 +31,24 @@ if(AGVSIM_BUILD_BENCH)
   find_package(benchmark QUIET)
   agvsim_require(benchmark_FOUND "Google Benchmark" libbenchmark-dev)
 endif()
+
+# MPI is optional: it only adds `mpirun -np K agvsim sweep` (docs/sweeps.md).
+# AUTO builds it when OpenMPI (libopenmpi-dev) is found, ON requires it.
+set(AGVSIM_MPI "AUTO" CACHE STRING "MPI sweeps: AUTO (when MPI is found), ON (required) or OFF")
+set_property(CACHE AGVSIM_MPI PROPERTY STRINGS AUTO ON OFF)
+set(AGVSIM_WITH_MPI OFF)
+if(NOT AGVSIM_MPI STREQUAL "OFF")
+  # The C API called from C++ (the project enables no C compiler); the
+  # deprecated MPI C++ bindings are left out.
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI QUIET COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(AGVSIM_WITH_MPI ON)
+    message(STATUS "agvsim: MPI sweeps on (MPI ${MPI_CXX_VERSION}; mpirun: ${MPIEXEC_EXECUTABLE})")
+  elseif(AGVSIM_MPI STREQUAL "ON")
+    agvsim_require(MPI_CXX_FOUND "MPI (AGVSIM_MPI=ON)" "libopenmpi-dev openmpi-bin")
+  else()
+    message(STATUS "agvsim: MPI not found, `agvsim sweep` runs on local processes only "
+                   "(apt-get install libopenmpi-dev openmpi-bin for mpirun sweeps)")
+  endif()
+endif()

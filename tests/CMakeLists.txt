@@ -2,6 +2,9 @@
 # GoogleTest case becomes its own ctest entry.
 include(GoogleTest)
 file(GLOB test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+if(NOT AGVSIM_WITH_MPI)  # mpirun sweeps are built only with MPI
+  list(FILTER test_sources EXCLUDE REGEX "_mpi_test\\.cpp$")
+endif()
 foreach(source IN LISTS test_sources)
   get_filename_component(name "${source}" NAME_WE)
   add_executable(${name} "${source}")
@@ -11,7 +14,8 @@ foreach(source IN LISTS test_sources)
   target_compile_definitions(${name} PRIVATE
     AGVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     AGVSIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    AGVSIM_CLI_PATH="$<TARGET_FILE:agvsim>")
+    AGVSIM_CLI_PATH="$<TARGET_FILE:agvsim>"
+    AGVSIM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(${name} agvsim)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()

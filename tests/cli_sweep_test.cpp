@@ -3,6 +3,7 @@
 // shards merged with remapped ids.
 #include "agvsim/io/result_store.hpp"
 #include "support/cli_runner.hpp"
+#include "support/store_tables.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +14,6 @@
 namespace agvsim::testing {
 namespace {
 
-using Rows = std::vector<std::vector<std::string>>;
-
 const std::string kPaper = std::string(AGVSIM_SOURCE_DIR) + "/data/paper";
 
 std::string paper_row(const std::string& job, const std::string& policy, int seed) {
@@ -23,24 +22,7 @@ std::string paper_row(const std::string& job, const std::string& policy, int see
 
 const std::string kHeader = "job,layout,tasks,policy,seed,episodes,params\n";
 
-// Every row of `table` without its wall-clock columns, in a fixed order.
-Rows table_without_clock(const ResultStore& store, const std::string& table) {
-  std::string columns;
-  for (const auto& row : store.query("SELECT name FROM pragma_table_info(?1) ORDER BY cid", {table})) {
-    const std::string& c = row[0];
-    if (c == "created_at" || c == "wall_s" || c == "worker") continue;
-    columns += (columns.empty() ? "" : ", ") + ("\"" + c + "\"");
-  }
-  return store.query("SELECT " + columns + " FROM \"" + table + "\" ORDER BY " + columns);
-}
-
-class CliSweep : public CliTest {
- protected:
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name)) << text;
-    return path(name);
-  }
-};
+using CliSweep = CliTest;
 
 TEST_F(CliSweep, OneAndTwoWorkersGiveTheSameResultTables) {
   const std::string sweep = write("sweep.csv", kHeader + paper_row("short1", "shortest", 1) +
@@ -59,8 +41,7 @@ TEST_F(CliSweep, OneAndTwoWorkersGiveTheSameResultTables) {
   EXPECT_EQ(a.query("SELECT run_id, policy, seed FROM runs ORDER BY run_id"),
             (Rows{{"1", "shortest", "1"}, {"2", "shortest", "2"}, {"3", "dstar-lite", "1"}, {"4", "reserve", "1"}}));
   EXPECT_EQ(a.query("SELECT count(*) FROM tasks"), (Rows{{"120"}}));  // 30 tasks per run
-  for (const char* table : {"runs", "run_params", "tasks", "agvs", "conflicts", "deadlocks", "agv_states",
-                            "charges", "battery_samples", "training_runs", "sweep_jobs"}) {
+  for (const char* table : kResultTables) {
     EXPECT_EQ(table_without_clock(a, table), table_without_clock(b, table)) << table;
   }
   EXPECT_EQ(b.query("SELECT job, status, error FROM sweep_jobs ORDER BY rowid"),

@@ -46,16 +46,24 @@ class CliTest : public ::testing::Test {
   }
 
   // Runs `agvsim ARGUMENTS` (arguments as a shell would split them).
-  CliRun agvsim(const std::string& arguments) const {
+  CliRun agvsim(const std::string& arguments) const { return shell(quoted(AGVSIM_CLI_PATH) + " " + arguments); }
+
+  // Runs a shell command line, e.g. agvsim under mpirun.
+  CliRun shell(const std::string& command_line) const {
     const auto out = scratch_ / "stdout.txt", err = scratch_ / "stderr.txt";
-    const std::string command = quoted(AGVSIM_CLI_PATH) + " " + arguments + " >" +
-                                quoted(out.string()) + " 2>" + quoted(err.string());
+    const std::string command = command_line + " >" + quoted(out.string()) + " 2>" + quoted(err.string());
     const int status = std::system(command.c_str());
     CliRun run;
     run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     run.out = read_text(out);
     run.err = read_text(err);
     return run;
+  }
+
+  // Writes `text` to the scratch file `name`; returns its path.
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
   }
 
   const std::filesystem::path& scratch() const { return scratch_; }
