@@ -8,7 +8,8 @@ target_link_libraries(agvsim PRIVATE agvsim::reports agvsim::policies agvsim::io
 target_compile_definitions(agvsim PRIVATE AGVSIM_VERSION="${PROJECT_VERSION}"
                            AGVSIM_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 if(AGVSIM_WITH_MPI)
-  target_sources(agvsim PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/mpi/sweep_mpi.cpp")
+  file(GLOB mpi_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp")
+  target_sources(agvsim PRIVATE ${mpi_sources})
   target_link_libraries(agvsim PRIVATE MPI::MPI_CXX)
   target_compile_definitions(agvsim PRIVATE AGVSIM_WITH_MPI=1)
 endif()

@@ -1,0 +1,101 @@
+// A worker rank of an MPI sweep: asks rank 0 for a job, runs it in a forked
+// process (sweep_process.hpp), sends a heartbeat while it runs and the
+// shard's bytes when it ends, until rank 0 says stop.
+#include "mpi_protocol.hpp"
+
+#include "../command.hpp"
+
+#include <fmt/format.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+namespace agvsim::cli::mpi {
+namespace {
+
+std::string read_binary(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("cannot read the shard {}", path));
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Waits for rank 0's answer, giving up when rank 0 is silent too long.
+std::optional<std::int64_t> next_job_from_manager(double timeout_s) {
+  const auto start = SweepClock::now();
+  while (true) {
+    int found = 0;
+    MPI_Message message;
+    MPI_Status status;
+    check(MPI_Improbe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &found, &message, &status), "MPI_Improbe");
+    if (found != 0) {
+      std::int64_t job = -1;
+      check(MPI_Mrecv(&job, status.MPI_TAG == kJob ? 1 : 0, MPI_INT64_T, &message, &status), "MPI_Mrecv");
+      if (status.MPI_TAG == kStop) return std::nullopt;
+      return job;
+    }
+    if (seconds_since(start) > timeout_s) throw std::runtime_error("rank 0 stopped answering");
+    std::this_thread::sleep_for(kPollPeriod);
+  }
+}
+
+}  // namespace
+
+int run_worker_rank(const SweepArguments& args, const std::vector<SweepJob>& jobs, int rank) {
+  // Node-local scratch: the shard travels to rank 0 as bytes.
+  const SweepScratch scratch{std::filesystem::temp_directory_path() /
+                             fmt::format("agvsim-sweep-{}-rank{}", ::getpid(), rank)};
+  std::filesystem::create_directories(scratch.folder);
+  const std::string host = host_name();
+  send_bytes(host.data(), host.size(), 0, kReady);
+  while (const auto next = next_job_from_manager(args.rank_timeout_s)) {
+    const auto j = static_cast<std::size_t>(*next);
+    const auto started = SweepClock::now();
+    const pid_t pid = start_job_process(jobs.at(j), scratch.shard(j), scratch.error(j));
+    int status = 0;
+    auto last_beat = SweepClock::now();
+    while (true) {
+      const pid_t done = ::waitpid(pid, &status, WNOHANG);
+      if (done == pid) break;
+      if (done < 0 && errno != EINTR) throw std::runtime_error("lost track of the job process (waitpid failed)");
+      if (seconds_since(last_beat) >= kHeartbeatPeriodS) {
+        send_bytes(nullptr, 0, 0, kHeartbeat);
+        last_beat = SweepClock::now();
+      }
+      std::this_thread::sleep_for(kPollPeriod);
+    }
+    std::string error = job_process_failure(status, scratch.error(j));
+    std::string shard;
+    if (error.empty()) {
+      try {
+        shard = read_binary(scratch.shard(j));
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    }
+    const ResultHeader header{*next, error.empty() ? 1 : 0, seconds_since(started),
+                              static_cast<std::int64_t>(shard.size())};
+    std::string message(sizeof header, '\0');
+    std::memcpy(message.data(), &header, sizeof header);
+    message += error;
+    send_bytes(message.data(), message.size(), 0, kResult);
+    for (std::size_t at = 0; at < shard.size(); at += kChunkBytes) {
+      send_bytes(shard.data() + at, std::min(kChunkBytes, shard.size() - at), 0, kShardChunk);
+    }
+    std::filesystem::remove(scratch.shard(j));
+    std::filesystem::remove(scratch.error(j));
+  }
+  std::filesystem::remove_all(scratch.folder);
+  return kExitOk;
+}
+
+}  // namespace agvsim::cli::mpi
