@@ -100,11 +100,11 @@ std::vector<pid_t> processes_of_rank(int rank, const std::string& db) {
 }
 
 TEST_F(CliSweepMpi, ARankThatDiesLosesOnlyItsRunningJob) {
-  // Rank 0 takes the first job itself (long enough that rank 1 asks for work
-  // meanwhile) and hands the second, a longer training, to rank 1, which is
-  // then killed with the job's process.
+  // Rank 0 takes the first job itself (seconds long, so that rank 1 asks for
+  // work meanwhile even on a loaded machine) and hands the second, a longer
+  // training, to rank 1, which is then killed with the job's process.
   const std::string sweep =
-      write("sweep.csv", kHeader + paper_row("first", "qlearning", 1, "20") + paper_row("long", "maddpg", 1, "20") +
+      write("sweep.csv", kHeader + paper_row("first", "maddpg", 1, "2") + paper_row("long", "maddpg", 2, "6") +
                              paper_row("dstar1", "dstar-lite", 1) + paper_row("reserve1", "reserve", 1));
   const std::string db = path("out.sqlite");
   std::optional<CliRun> run;
@@ -131,9 +131,10 @@ TEST_F(CliSweepMpi, ARankThatDiesLosesOnlyItsRunningJob) {
   EXPECT_EQ(store.query("SELECT job, status, worker FROM sweep_jobs ORDER BY rowid"),
             (Rows{{"first", "completed", "1"}, {"long", "failed", "2"}, {"dstar1", "completed", "1"},
                   {"reserve1", "completed", "1"}}));
-  EXPECT_EQ(store.query("SELECT policy FROM runs ORDER BY run_id"), (Rows{{"qlearning"}, {"dstar-lite"}, {"reserve"}}));
-  // Nothing of the lost job: the one training run is the Q-learner's.
-  EXPECT_EQ(store.query("SELECT policy FROM training_runs"), (Rows{{"qlearning"}}));
+  EXPECT_EQ(store.query("SELECT policy, seed FROM runs ORDER BY run_id"),
+            (Rows{{"maddpg", "1"}, {"dstar-lite", "1"}, {"reserve", "1"}}));
+  // Nothing of the lost job: the one training run is the first job's.
+  EXPECT_EQ(store.query("SELECT policy, seed, episodes FROM training_runs"), (Rows{{"maddpg", "1", "2"}}));
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <climits>
 #include <cstdint>
@@ -32,9 +33,24 @@ enum Tag : int {
 };
 
 inline constexpr double kHeartbeatPeriodS = 1.0;
-// How often an idle loop looks for messages and finished processes: short
-// next to any job, long enough to cost no CPU.
-inline constexpr auto kPollPeriod = std::chrono::milliseconds(5);
+// The sleep between two looks for messages or a finished job process:
+// short right after something happened, so that short jobs are handed out
+// and noticed at once, doubling up to kMax while nothing does. A fixed 5 ms
+// woke each rank 200 times a second and slowed the jobs beside it by 15 %
+// (bench/RESULTS.md, "Sweeps").
+class PollBackoff {
+ public:
+  static constexpr auto kMin = std::chrono::milliseconds(1);
+  static constexpr auto kMax = std::chrono::milliseconds(64);
+  void reset() { period_ = kMin; }
+  void wait() {
+    std::this_thread::sleep_for(period_);
+    period_ = std::min(period_ * 2, std::chrono::milliseconds(kMax));
+  }
+
+ private:
+  std::chrono::milliseconds period_ = kMin;
+};
 // MPI counts are int; a shard travels in pieces well below that.
 inline constexpr std::size_t kChunkBytes = std::size_t{64} << 20;
 
@@ -82,6 +98,7 @@ inline void send_bytes(const void* data, std::size_t bytes, int to, Tag tag) {
 // waiting (the sender died).
 inline std::optional<std::string> receive_bytes(int from, Tag tag, double timeout_s) {
   const auto start = SweepClock::now();
+  PollBackoff backoff;
   while (true) {
     int found = 0;
     MPI_Message message;
@@ -95,7 +112,7 @@ inline std::optional<std::string> receive_bytes(int from, Tag tag, double timeou
       return bytes;
     }
     if (seconds_since(start) > timeout_s) return std::nullopt;
-    std::this_thread::sleep_for(kPollPeriod);
+    backoff.wait();
   }
 }
 

@@ -40,6 +40,7 @@ class Manager {
     std::filesystem::remove_all(scratch_.folder);
     std::filesystem::create_directories(scratch_.folder);
     std::optional<SweepClock::time_point> work_ended;
+    PollBackoff backoff;
     while (true) {
       bool busy = run_own_job();
       busy = receive_messages() || busy;
@@ -50,7 +51,11 @@ class Manager {
         // one timeout, then given up.
         if (all_ranks_released() || seconds_since(*work_ended) > args_.rank_timeout_s) break;
       }
-      if (!busy) std::this_thread::sleep_for(kPollPeriod);
+      if (busy) {
+        backoff.reset();
+      } else {
+        backoff.wait();
+      }
     }
     return finish_sweep(args_, jobs_, records_, scratch_, false);
   }

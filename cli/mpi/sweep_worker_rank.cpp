@@ -32,6 +32,7 @@ std::string read_binary(const std::string& path) {
 // Waits for rank 0's answer, giving up when rank 0 is silent too long.
 std::optional<std::int64_t> next_job_from_manager(double timeout_s) {
   const auto start = SweepClock::now();
+  PollBackoff backoff;
   while (true) {
     int found = 0;
     MPI_Message message;
@@ -44,7 +45,7 @@ std::optional<std::int64_t> next_job_from_manager(double timeout_s) {
       return job;
     }
     if (seconds_since(start) > timeout_s) throw std::runtime_error("rank 0 stopped answering");
-    std::this_thread::sleep_for(kPollPeriod);
+    backoff.wait();
   }
 }
 
@@ -63,6 +64,7 @@ int run_worker_rank(const SweepArguments& args, const std::vector<SweepJob>& job
     const pid_t pid = start_job_process(jobs.at(j), scratch.shard(j), scratch.error(j));
     int status = 0;
     auto last_beat = SweepClock::now();
+    PollBackoff backoff;
     while (true) {
       const pid_t done = ::waitpid(pid, &status, WNOHANG);
       if (done == pid) break;
@@ -71,7 +73,7 @@ int run_worker_rank(const SweepArguments& args, const std::vector<SweepJob>& job
         send_bytes(nullptr, 0, 0, kHeartbeat);
         last_beat = SweepClock::now();
       }
-      std::this_thread::sleep_for(kPollPeriod);
+      backoff.wait();
     }
     std::string error = job_process_failure(status, scratch.error(j));
     std::string shard;
