@@ -30,7 +30,7 @@ void SimulationEngine::send_to_charge(std::size_t agv) {
     a.charge = result_.charges.size() - 1;
   }
   claim_park(agv, kNoNode);
-  const NodeIndex charger = nearest_free(agv, chargers_, false);
+  const NodeIndex charger = nearest_free_charger(agv);
   if (charger == kNoNode) {
     // All busy: queue, and wait at a park spot (not in an aisle) meanwhile.
     if (!a.queued_for_charger) charger_queue_.push_back(agv);

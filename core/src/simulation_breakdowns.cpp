@@ -45,15 +45,9 @@ void SimulationEngine::on_technician_done(std::size_t agv) {
     return;
   }
   end_stationary(agv);
-  NodeIndex best = kNoNode;
-  double best_d = kUnreachable;
-  for (std::size_t k = 0; k < repairs_.size(); ++k) {
-    const double d = distances_.distance_m(a.node, repairs_[k]);
-    if (!repair_holder_[k] && d < best_d) {
-      best = repairs_[k];
-      best_d = d;
-    }
-  }
+  // A bay is claimed for the AGV driving to it, so an unclaimed bay is free
+  // even while the AGV repaired there last is still pulling out.
+  const NodeIndex best = nearest_by_route(agv, repairs_, [&](std::size_t k) { return !repair_holder_[k]; });
   if (best == kNoNode) {
     // Every repair bay is taken: wait at a park spot, not in an aisle.
     repair_queue_.push_back(agv);

@@ -104,7 +104,7 @@ void SimulationEngine::go_rest(std::size_t agv, IdleRule rule) {
   switch (rule) {
     case IdleRule::home: a.goal = homes_[agv]; break;
     case IdleRule::nearest_park:
-      if (a.park_claim == kNoNode) claim_park(agv, nearest_free(agv, parks_, true));
+      if (a.park_claim == kNoNode) claim_park(agv, nearest_free_park(agv));
       a.goal = a.park_claim;
       break;
     case IdleRule::stay: a.goal = kNoNode; break;
@@ -151,28 +151,19 @@ void SimulationEngine::become_idle(std::size_t agv) {
   if (!waiting_.empty()) request_dispatch();
 }
 
-NodeIndex SimulationEngine::nearest_free(std::size_t agv, const std::vector<NodeIndex>& candidates,
-                                         bool parks) const {
-  // Nearest by route; taken are spots other AGVs stand on or have claimed.
-  const AgvRuntime& a = agvs_[agv];
-  NodeIndex best = kNoNode;
-  double best_d = kUnreachable;
-  for (std::size_t k = 0; k < candidates.size(); ++k) {
-    const NodeIndex c = candidates[k];
+NodeIndex SimulationEngine::nearest_free_park(std::size_t agv) const {
+  return nearest_by_route(agv, parks_, [&](std::size_t k) {
+    const NodeIndex c = parks_[k];
     const auto holder = safety_.holder(c);
-    if (holder && *holder != agv) continue;
-    if (parks) {
-      if (park_claimer_[c] && *park_claimer_[c] != agv) continue;
-    } else if (charger_holder_[k] && *charger_holder_[k] != agv) {
-      continue;
-    }
-    const double d = distances_.distance_m(a.node, c);
-    if (d < best_d) {
-      best = c;
-      best_d = d;
-    }
-  }
-  return best;
+    return (!holder || *holder == agv) && (!park_claimer_[c] || *park_claimer_[c] == agv);
+  });
+}
+
+NodeIndex SimulationEngine::nearest_free_charger(std::size_t agv) const {
+  return nearest_by_route(agv, chargers_, [&](std::size_t k) {
+    const auto holder = safety_.holder(chargers_[k]);
+    return (!holder || *holder == agv) && (!charger_holder_[k] || *charger_holder_[k] == agv);
+  });
 }
 
 void SimulationEngine::nudge_if_idle(std::size_t agv) {

@@ -156,7 +156,26 @@ class SimulationEngine final : public WorldView {
   void claim_park(std::size_t agv, NodeIndex park);  // kNoNode: give the claim up
   void nudge_if_idle(std::size_t agv);
   double current_soc(std::size_t agv) const;
-  NodeIndex nearest_free(std::size_t agv, const std::vector<NodeIndex>& candidates, bool parks) const;
+  // Parks, chargers and repair bays: the one nearest to `agv` by route among
+  // the candidates `is_free(k)` accepts (each kind has its own rule of who
+  // holds a spot); kNoNode when none is free or reachable.
+  template <class IsFree>
+  NodeIndex nearest_by_route(std::size_t agv, const std::vector<NodeIndex>& candidates, IsFree is_free) const {
+    NodeIndex best = kNoNode;
+    double best_d = kUnreachable;
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      if (!is_free(k)) continue;
+      const double d = distances_.distance_m(agvs_[agv].node, candidates[k]);
+      if (d < best_d) {
+        best = candidates[k];
+        best_d = d;
+      }
+    }
+    return best;
+  }
+  // A park spot or charger no other AGV stands on or has claimed.
+  NodeIndex nearest_free_park(std::size_t agv) const;
+  NodeIndex nearest_free_charger(std::size_t agv) const;
 
   void decide(std::size_t agv, NodeIndex refused_to);
   void begin_maneuver(std::size_t agv, const Maneuver& m);
