@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <optional>
@@ -31,11 +32,23 @@ std::string paper_row(const std::string& job, const std::string& policy, int see
 }
 
 // OpenMPI refuses root unless told, and a CI machine may have fewer cores
-// than ranks.
+// than ranks. Under the sanitize preset the ranks keep ASan's checks but not
+// its leak check: OpenMPI keeps ~3,000 allocations until exit in plugins it
+// has unloaded by then, which no suppression can name.
 std::string mpirun(int ranks, const std::string& extra = "") {
   std::string command = std::string(AGVSIM_MPIEXEC) + " --oversubscribe";
   if (::geteuid() == 0) command += " --allow-run-as-root";
+  if (const char* asan = std::getenv("ASAN_OPTIONS")) {
+    command += " -x " + quoted(std::string("ASAN_OPTIONS=") + asan + ":detect_leaks=0");
+  }
   return command + " " + extra + " -np " + std::to_string(ranks) + " " + quoted(AGVSIM_CLI_PATH);
+}
+
+// mpirun may swallow a rank's exit code (--enable-recovery), so a sanitizer
+// report is looked for in the output too.
+void expect_no_sanitizer_report(const CliRun& run) {
+  EXPECT_EQ(run.err.find("Sanitizer"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("runtime error"), std::string::npos) << run.err;
 }
 
 using CliSweepMpi = CliTest;
@@ -53,6 +66,7 @@ TEST_F(CliSweepMpi, TwoRanksGiveTheSameTablesAsALocalSweepAndRecordTheFailingJob
   EXPECT_NE(mpi.err.find(sweep + ":5: job nopolicy failed: unknown policy 'teleport'"), std::string::npos)
       << mpi.err;
   EXPECT_FALSE(std::filesystem::exists(path("mpi.sqlite.shards")));
+  expect_no_sanitizer_report(mpi);
 
   const ResultStore a(path("local.sqlite")), b(path("mpi.sqlite"));
   EXPECT_EQ(b.query("SELECT run_id, policy, seed FROM runs ORDER BY run_id"),
@@ -75,6 +89,7 @@ TEST_F(CliSweepMpi, ABadSweepFileStopsEveryRankAndRunsNothing) {
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.err.find(sweep + ":3: job 'a' already on line 2"), std::string::npos) << run.err;
   EXPECT_FALSE(std::filesystem::exists(path("out.sqlite")));
+  expect_no_sanitizer_report(run);
 }
 
 // /proc files report size 0, so read_text (which sizes first) cannot read them.
@@ -125,6 +140,7 @@ TEST_F(CliSweepMpi, ARankThatDiesLosesOnlyItsRunningJob) {
   ASSERT_EQ(rank1.size(), 2u) << "rank 1 never started its job";
 
   ASSERT_TRUE(run.has_value());
+  expect_no_sanitizer_report(*run);
   EXPECT_NE(run->out.find("4 jobs: 3 completed, 1 failed; 3 runs merged"), std::string::npos) << run->out << run->err;
   EXPECT_NE(run->err.find(sweep + ":3: job long failed: rank 1 on host "), std::string::npos) << run->err;
   const ResultStore store(db);
