@@ -22,14 +22,17 @@
 namespace agvsim::cli::mpi {
 
 // Message tags of the protocol. Every kReady and kResult a worker sends is
-// answered by exactly one kJob or kStop.
+// answered by exactly one kJob or kStop. kStop comes only when the whole
+// sweep is over (until then an idle worker gets heartbeats), so that it can
+// say whether a rank was lost: MPI_Finalize waits for every rank, a dead one
+// included, so then nobody may call it.
 enum Tag : int {
   kReady = 1,      // worker -> 0: give me a job (its host name, for messages)
-  kHeartbeat = 2,  // worker -> 0: still running my job (empty)
+  kHeartbeat = 2,  // worker -> 0: still running my job; 0 -> worker: still no job for you (empty)
   kResult = 3,     // worker -> 0: ResultHeader then the error text
   kShardChunk = 4, // worker -> 0: the shard's bytes, after a kResult
   kJob = 5,        // 0 -> worker: the job's index (int64)
-  kStop = 6,       // 0 -> worker: no more jobs (empty)
+  kStop = 6,       // 0 -> worker: the sweep is over; int64 1 when a rank was lost (skip MPI_Finalize)
 };
 
 inline constexpr double kHeartbeatPeriodS = 1.0;
@@ -79,15 +82,21 @@ class MpiSession {
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     MPI_Comm_size(MPI_COMM_WORLD, &size_);
   }
-  ~MpiSession() { MPI_Finalize(); }
+  ~MpiSession() {
+    if (finalize_) MPI_Finalize();
+  }
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
   int rank() const { return rank_; }
   int size() const { return size_; }
+  // After a rank died: MPI_Finalize would wait for it for ever, and the
+  // results are safe already (mpirun --enable-recovery accepts the exit).
+  void skip_finalize() { finalize_ = false; }
 
  private:
   int rank_ = 0;
   int size_ = 1;
+  bool finalize_ = true;
 };
 
 inline void send_bytes(const void* data, std::size_t bytes, int to, Tag tag) {
@@ -122,8 +131,9 @@ inline std::string host_name() {
   return name;
 }
 
-// The two roles, each run by run_mpi_sweep once the sweep file is shared.
-int run_worker_rank(const SweepArguments& args, const std::vector<SweepJob>& jobs, int rank);
-int run_manager_rank(const SweepArguments& args, const std::vector<SweepJob>& jobs, int ranks);
+// The two roles, each run by run_mpi_sweep once the sweep file is shared;
+// each tells `mpi` to skip MPI_Finalize when a rank was lost.
+int run_worker_rank(const SweepArguments& args, const std::vector<SweepJob>& jobs, MpiSession& mpi);
+int run_manager_rank(const SweepArguments& args, const std::vector<SweepJob>& jobs, MpiSession& mpi);
 
 }  // namespace agvsim::cli::mpi

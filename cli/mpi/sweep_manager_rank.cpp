@@ -26,7 +26,8 @@ struct RankState {
   std::string host = "?";
   std::optional<std::size_t> job;  // running
   SweepClock::time_point last_heard = SweepClock::now();
-  bool stopped = false;  // told there is no more work
+  bool waiting = false;  // asked for work while none was left: told to wait
+  bool stopped = false;  // told the sweep is over
   bool dead = false;     // silent too long while running a job
 };
 
@@ -35,6 +36,10 @@ class Manager {
   Manager(const SweepArguments& args, const std::vector<SweepJob>& jobs, int ranks)
       : args_(args), jobs_(jobs), ranks_(static_cast<std::size_t>(ranks)), records_(jobs.size()),
         progress_(jobs.size()) {}
+
+  bool lost_a_rank() const {
+    return std::any_of(ranks_.begin(), ranks_.end(), [](const RankState& r) { return r.dead; });
+  }
 
   int run() {
     std::filesystem::remove_all(scratch_.folder);
@@ -45,8 +50,10 @@ class Manager {
       bool busy = run_own_job();
       busy = receive_messages() || busy;
       notice_dead_ranks();
+      tell_waiting_ranks_to_wait();
       if (next_ == jobs_.size() && running_ == 0) {
         if (!work_ended) work_ended = SweepClock::now();
+        stop_waiting_ranks();
         // A rank that never asked for work (died at start) is waited for
         // one timeout, then given up.
         if (all_ranks_released() || seconds_since(*work_ended) > args_.rank_timeout_s) break;
@@ -136,15 +143,42 @@ class Manager {
 
   void hand_out(int to) {
     RankState& rank = ranks_[static_cast<std::size_t>(to)];
-    if (next_ < jobs_.size() && !rank.dead) {
+    if (rank.dead) {  // given up but only slow: it gets nothing more
+      send_stop(to);
+      return;
+    }
+    if (next_ < jobs_.size()) {
       const auto job = static_cast<std::int64_t>(next_);
       check(MPI_Send(&job, 1, MPI_INT64_T, to, kJob, MPI_COMM_WORLD), "MPI_Send");
       rank.job = next_++;
       ++running_;
       return;
     }
-    send_bytes(nullptr, 0, to, kStop);
+    rank.waiting = true;  // kStop once every running job has ended
+  }
+
+  // Sends to a rank that may have died since it last spoke ignore errors:
+  // its job, if any, is accounted for by give_up.
+  void send_stop(int to) {
+    const std::int64_t rank_lost = lost_a_rank() ? 1 : 0;
+    (void)MPI_Send(&rank_lost, 1, MPI_INT64_T, to, kStop, MPI_COMM_WORLD);
+    RankState& rank = ranks_[static_cast<std::size_t>(to)];
+    rank.waiting = false;
     rank.stopped = true;
+  }
+
+  void stop_waiting_ranks() {
+    for (std::size_t r = 1; r < ranks_.size(); ++r) {
+      if (ranks_[r].waiting) send_stop(static_cast<int>(r));
+    }
+  }
+
+  void tell_waiting_ranks_to_wait() {
+    if (seconds_since(last_wait_told_) < kHeartbeatPeriodS) return;
+    last_wait_told_ = SweepClock::now();
+    for (std::size_t r = 1; r < ranks_.size(); ++r) {
+      if (ranks_[r].waiting) (void)MPI_Send(nullptr, 0, MPI_BYTE, static_cast<int>(r), kHeartbeat, MPI_COMM_WORLD);
+    }
   }
 
   void notice_dead_ranks() {
@@ -193,12 +227,16 @@ class Manager {
   pid_t own_pid_ = 0;
   std::size_t own_job_ = 0;
   SweepClock::time_point own_started_;
+  SweepClock::time_point last_wait_told_ = SweepClock::now();
 };
 
 }  // namespace
 
-int run_manager_rank(const SweepArguments& args, const std::vector<SweepJob>& jobs, int ranks) {
-  return Manager(args, jobs, ranks).run();
+int run_manager_rank(const SweepArguments& args, const std::vector<SweepJob>& jobs, MpiSession& mpi) {
+  Manager manager(args, jobs, mpi.size());
+  const int exit_code = manager.run();
+  if (manager.lost_a_rank()) mpi.skip_finalize();
+  return exit_code;
 }
 
 }  // namespace agvsim::cli::mpi

@@ -66,7 +66,7 @@ std::optional<std::vector<SweepJob>> share_sweep_file(const mpi::MpiSession& mpi
 }  // namespace
 
 int run_mpi_sweep(const SweepArguments& args) {
-  const mpi::MpiSession mpi;
+  mpi::MpiSession mpi;
   if (args.jobs != 0) {
     if (mpi.rank() != 0) return kExitOk;  // rank 0 reports it; a non-zero exit here would end rank 0 first
     throw std::invalid_argument(
@@ -74,8 +74,8 @@ int run_mpi_sweep(const SweepArguments& args) {
   }
   const auto jobs = share_sweep_file(mpi, args);
   if (!jobs) return kExitOk;  // rank 0 failed and reports why (see above)
-  if (mpi.rank() != 0) return mpi::run_worker_rank(args, *jobs, mpi.rank());
-  return mpi::run_manager_rank(args, *jobs, mpi.size());
+  if (mpi.rank() != 0) return mpi::run_worker_rank(args, *jobs, mpi);
+  return mpi::run_manager_rank(args, *jobs, mpi);
 }
 
 }  // namespace agvsim::cli

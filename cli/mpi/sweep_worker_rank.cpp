@@ -29,9 +29,15 @@ std::string read_binary(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// Waits for rank 0's answer, giving up when rank 0 is silent too long.
-std::optional<std::int64_t> next_job_from_manager(double timeout_s) {
-  const auto start = SweepClock::now();
+struct ManagerAnswer {
+  std::optional<std::int64_t> job;  // none: the sweep is over
+  bool rank_lost = false;
+};
+
+// Waits for rank 0's answer, giving up when rank 0 is silent too long (it
+// sends heartbeats while it has no job to give yet).
+ManagerAnswer next_job_from_manager(double timeout_s) {
+  auto last_heard = SweepClock::now();
   PollBackoff backoff;
   while (true) {
     int found = 0;
@@ -39,26 +45,35 @@ std::optional<std::int64_t> next_job_from_manager(double timeout_s) {
     MPI_Status status;
     check(MPI_Improbe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &found, &message, &status), "MPI_Improbe");
     if (found != 0) {
-      std::int64_t job = -1;
-      check(MPI_Mrecv(&job, status.MPI_TAG == kJob ? 1 : 0, MPI_INT64_T, &message, &status), "MPI_Mrecv");
-      if (status.MPI_TAG == kStop) return std::nullopt;
-      return job;
+      std::int64_t value = -1;
+      check(MPI_Mrecv(&value, status.MPI_TAG == kHeartbeat ? 0 : 1, MPI_INT64_T, &message, &status), "MPI_Mrecv");
+      if (status.MPI_TAG == kJob) return {value, false};
+      if (status.MPI_TAG == kStop) return {std::nullopt, value != 0};
+      last_heard = SweepClock::now();
+      continue;
     }
-    if (seconds_since(start) > timeout_s) throw std::runtime_error("rank 0 stopped answering");
+    if (seconds_since(last_heard) > timeout_s) throw std::runtime_error("rank 0 stopped answering");
     backoff.wait();
   }
 }
 
 }  // namespace
 
-int run_worker_rank(const SweepArguments& args, const std::vector<SweepJob>& jobs, int rank) {
+int run_worker_rank(const SweepArguments& args, const std::vector<SweepJob>& jobs, MpiSession& mpi) {
+  const int rank = mpi.rank();
   // Node-local scratch: the shard travels to rank 0 as bytes.
   const SweepScratch scratch{std::filesystem::temp_directory_path() /
                              fmt::format("agvsim-sweep-{}-rank{}", ::getpid(), rank)};
   std::filesystem::create_directories(scratch.folder);
   const std::string host = host_name();
   send_bytes(host.data(), host.size(), 0, kReady);
-  while (const auto next = next_job_from_manager(args.rank_timeout_s)) {
+  while (true) {
+    const ManagerAnswer answer = next_job_from_manager(args.rank_timeout_s);
+    if (!answer.job) {
+      if (answer.rank_lost) mpi.skip_finalize();
+      break;
+    }
+    const auto next = answer.job;
     const auto j = static_cast<std::size_t>(*next);
     const auto started = SweepClock::now();
     const pid_t pid = start_job_process(jobs.at(j), scratch.shard(j), scratch.error(j));
