@@ -45,9 +45,7 @@ int run_local_sweep(const SweepArguments& args) {
   { const ResultStore check(args.db); }  // a bad OUT fails before any job; closed before fork
   const std::size_t workers =
       args.jobs != 0 ? args.jobs : std::max<std::size_t>(1, std::thread::hardware_concurrency());
-  const SweepScratch scratch{std::filesystem::path(args.db).concat(".shards")};
-  std::filesystem::remove_all(scratch.folder);
-  std::filesystem::create_directories(scratch.folder);
+  const SweepScratch scratch = SweepScratch::fresh_beside(args.db);
 
   std::vector<SweepJobRecord> records(jobs.size());
   std::vector<Slot> slots(workers);

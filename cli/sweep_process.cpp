@@ -56,6 +56,13 @@ double seconds_since(SweepClock::time_point start) {
   return std::chrono::duration<double>(SweepClock::now() - start).count();
 }
 
+SweepScratch SweepScratch::fresh_beside(const std::string& db) {
+  SweepScratch scratch{std::filesystem::path(db).concat(".shards")};
+  std::filesystem::remove_all(scratch.folder);
+  std::filesystem::create_directories(scratch.folder);
+  return scratch;
+}
+
 std::string SweepScratch::shard(std::size_t job) const {
   return (folder / fmt::format("job-{:06}.sqlite", job)).string();
 }

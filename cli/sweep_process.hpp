@@ -30,6 +30,9 @@ double seconds_since(SweepClock::time_point start);
 
 // Where a sweep keeps a job's shard and error text until the merge.
 struct SweepScratch {
+  // OUT.sqlite.shards/, emptied: what an earlier sweep into OUT left is gone.
+  static SweepScratch fresh_beside(const std::string& db);
+
   std::filesystem::path folder;
   // Zero-padded so that `agvsim merge OUT FOLDER/job-*.sqlite` takes the
   // shards in the file's order after an aborted sweep.

@@ -17,25 +17,11 @@
 namespace agvsim {
 namespace {
 
+using test::group;
 using test::parse_xml;
 using test::XmlElement;
 
-// The <g id="..."> of a chart; fails the test when there is none.
-const XmlElement& group(const XmlElement& root, const std::string& id) {
-  for (const auto* g : root.all("g")) {
-    if (g->attribute("id") == id) return *g;
-  }
-  ADD_FAILURE() << "no group " << id;
-  static const XmlElement none;
-  return none;
-}
-
-bool has_group(const XmlElement& root, const std::string& id) {
-  for (const auto* g : root.all("g")) {
-    if (g->attribute("id") == id) return true;
-  }
-  return false;
-}
+bool has_group(const XmlElement& root, const std::string& id) { return root.find_group(id) != nullptr; }
 
 bool contains(const std::vector<std::string>& texts, const std::string& wanted) {
   for (const auto& t : texts) {

@@ -30,6 +30,7 @@ using test::kD1;
 using test::kP1;
 using test::kP2;
 using test::kR1;
+using test::group;
 using test::parse_xml;
 using test::XmlElement;
 using test::XmlResult;
@@ -209,15 +210,6 @@ class ReportFiguresTest : public ::testing::Test {
 
   fs::path dir_;
 };
-
-const XmlElement& group(const XmlElement& root, const std::string& id) {
-  for (const auto* g : root.all("g")) {
-    if (g->attribute("id") == id) return *g;
-  }
-  ADD_FAILURE() << "no group " << id;
-  static const XmlElement none;
-  return none;
-}
 
 bool shows(const XmlElement& root, const std::string& text) {
   const auto texts = root.texts();

@@ -42,8 +42,6 @@ class Manager {
   }
 
   int run() {
-    std::filesystem::remove_all(scratch_.folder);
-    std::filesystem::create_directories(scratch_.folder);
     std::optional<SweepClock::time_point> work_ended;
     PollBackoff backoff;
     while (true) {
@@ -222,7 +220,7 @@ class Manager {
   std::vector<RankState> ranks_;
   std::vector<SweepJobRecord> records_;
   SweepProgress progress_;
-  const SweepScratch scratch_{std::filesystem::path(args_.db).concat(".shards")};
+  const SweepScratch scratch_ = SweepScratch::fresh_beside(args_.db);
   std::size_t next_ = 0, running_ = 0, done_ = 0, failed_ = 0;
   pid_t own_pid_ = 0;
   std::size_t own_job_ = 0;

@@ -21,6 +21,7 @@
 #include "../command.hpp"
 #include "mpi_protocol.hpp"
 
+#include "agvsim/io/csv.hpp"
 #include "agvsim/io/result_store.hpp"
 #include "agvsim/io/text_file.hpp"
 
@@ -34,8 +35,6 @@
 namespace agvsim::cli {
 namespace {
 
-inline constexpr std::size_t kMaxSweepFileBytes = std::size_t{64} << 20;
-
 // Rank 0 reads the sweep file and every rank parses the same text, so the
 // file need only be readable where rank 0 runs (the inputs it names must be
 // readable on every host). An empty broadcast means rank 0 failed: its
@@ -43,12 +42,13 @@ inline constexpr std::size_t kMaxSweepFileBytes = std::size_t{64} << 20;
 // stop with 0 (mpirun would otherwise end rank 0 before it says why).
 std::optional<std::vector<SweepJob>> share_sweep_file(const mpi::MpiSession& mpi, const SweepArguments& args) {
   std::string text;
+  std::vector<SweepJob> jobs;
   std::int64_t length = -1;
   std::exception_ptr failure;
   if (mpi.rank() == 0) {
     try {
-      text = read_text_file(args.file, kMaxSweepFileBytes);
-      (void)parse_sweep(text, args.file);
+      text = read_text_file(args.file, CsvLimits{}.max_bytes);  // read_sweep_file's limit
+      jobs = parse_sweep(text, args.file);
       { const ResultStore check_out(args.db); }  // a bad OUT fails before any job
       length = static_cast<std::int64_t>(text.size());
     } catch (...) {
@@ -60,6 +60,7 @@ std::optional<std::vector<SweepJob>> share_sweep_file(const mpi::MpiSession& mpi
   if (length < 0) return std::nullopt;
   text.resize(static_cast<std::size_t>(length));
   mpi::check(MPI_Bcast(text.data(), static_cast<int>(length), MPI_BYTE, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  if (mpi.rank() == 0) return jobs;
   return parse_sweep(text, args.file);
 }
 

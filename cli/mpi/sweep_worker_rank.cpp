@@ -5,6 +5,8 @@
 
 #include "../command.hpp"
 
+#include "agvsim/io/text_file.hpp"
+
 #include <fmt/format.h>
 
 #include <sys/wait.h>
@@ -14,20 +16,13 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <thread>
 
 namespace agvsim::cli::mpi {
 namespace {
-
-std::string read_binary(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(fmt::format("cannot read the shard {}", path));
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 struct ManagerAnswer {
   std::optional<std::int64_t> job;  // none: the sweep is over
@@ -94,7 +89,7 @@ int run_worker_rank(const SweepArguments& args, const std::vector<SweepJob>& job
     std::string shard;
     if (error.empty()) {
       try {
-        shard = read_binary(scratch.shard(j));
+        shard = read_text_file(scratch.shard(j), std::numeric_limits<std::size_t>::max());  // bytes, not text
       } catch (const std::exception& e) {
         error = e.what();
       }

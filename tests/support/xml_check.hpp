@@ -6,6 +6,8 @@
 // Not supported (refused): DOCTYPE and entity declarations, CDATA.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cstddef>
 #include <map>
 #include <memory>
@@ -37,6 +39,14 @@ struct XmlElement {
   std::string attribute(const std::string& key) const {
     const auto it = attributes.find(key);
     return it == attributes.end() ? std::string() : it->second;
+  }
+  // The first <g id="..."> of the subtree (how the SVG writers name a
+  // chart's or figure's parts), or nullptr.
+  const XmlElement* find_group(std::string_view id) const {
+    for (const auto* g : all("g")) {
+      if (g->attribute("id") == id) return g;
+    }
+    return nullptr;
   }
 
  private:
@@ -233,5 +243,14 @@ class Parser {
 }  // namespace xml_detail
 
 inline XmlResult parse_xml(std::string_view text) { return xml_detail::Parser(text).parse(); }
+
+// The <g id="..."> that a test expects; fails the test (and returns an empty
+// element) when there is none.
+inline const XmlElement& group(const XmlElement& root, std::string_view id) {
+  if (const XmlElement* g = root.find_group(id)) return *g;
+  ADD_FAILURE() << "no group " << id;
+  static const XmlElement none;
+  return none;
+}
 
 }  // namespace agvsim::test
