@@ -42,12 +42,16 @@ ScenarioArguments experiment_scenario() {
 
 struct ExperimentArguments {
   ScenarioArguments scenario = experiment_scenario();
-  std::size_t seeds = 3;
+  std::size_t seeds = 5;
   // Small enough that the defaults finish in minutes on 2 cores (README).
-  std::size_t episodes = 4;
-  // A tabular episode costs ~0.03 s against seconds for a MADDPG one, so
-  // Q-learning gets a budget of its own.
-  std::size_t qlearning_episodes = 500;
+  std::size_t episodes = 20;
+  // A tabular episode costs less than a MADDPG one, so Q-learning gets a budget of its own.
+  std::size_t qlearning_episodes = 40;
+  LearnerArguments learner = [] {
+    LearnerArguments a;
+    a.evaluate_every = 5;  // greedy evaluations keep the best parameters (early stopping)
+    return a;
+  }();
   std::string db;
   std::vector<std::string> policies;  // empty: all
 };
@@ -84,7 +88,7 @@ struct Evaluation {
 Evaluation evaluate_once(const Scenario& scenario, RoutingPolicy& policy, std::uint64_t seed) {
   SimulationConfig config = scenario.simulation;
   config.seed = seed;
-  Simulation sim(scenario.layout, scenario.tasks, config, policy);
+  Simulation sim(scenario.layout, scenario.tasks, config, policy, nullptr, make_dispatcher(scenario.dispatcher));
   TraceRecorder trace;
   sim.add_observer(trace);
   Evaluation e;
@@ -230,23 +234,30 @@ std::optional<Evaluation> run_variant(const ExperimentContext& c, const PolicyVa
   RunInfo info;
   info.policy = v.policy;
   info.layout = args.scenario.layout;
-  info.tasks_file = args.scenario.tasks;
+  info.tasks_file = args.scenario.tasks_file();
   info.seed = seed;
   info.energy_preset = args.scenario.energy;
   info.scenario = "experiment";
   info.params = {{"role", "evaluation"}, {"seed", fmt::format("{}", seed)}};
   Evaluation evaluation;
   if (v.learner) {
-    auto policy = make_learning_policy(v.policy, c.scenario.layout, seed, v.options);
-    const std::size_t episodes = episodes_for(args, v);
-    const LearnerRun run{v.policy, v.options, seed, episodes, args.scenario.max_sim_time_s};
+    LearnerRun run;
+    apply_learner_options(args.learner, run);
+    run.options.epsilon = v.options.epsilon;
+    run.policy = v.policy;
+    run.seed = seed;
+    run.evaluation_seed = seed;  // the evaluation below: early stopping selects on this scenario
+    run.episodes = episodes_for(args, v);
+    run.max_sim_time_s = args.scenario.max_sim_time_s;
+    const std::size_t episodes = run.episodes;
+    auto policy = make_learning_policy(v.policy, c.scenario.layout, seed, run.options);
     const auto on_episode = [&](const EpisodeStats& s) {
       c.progress.step(
           fmt::format("seed {}/{} {} episode {}/{}", seed, args.seeds, v.label, s.episode + 1, episodes),
           s.episode + 1 == episodes);
     };
-    const TrainingOutcome outcome = train_learner(c.scenario, args.scenario.layout, args.scenario.tasks, *policy,
-                                                  run, c.store, &c.interrupt, on_episode);
+    const TrainingOutcome outcome = train_learner(c.scenario, args.scenario.layout, args.scenario.tasks_file(),
+                                                  *policy, run, c.store, &c.interrupt, on_episode);
     if (c.store != nullptr) {
       c.store->finish_training_run(outcome.training_run, outcome.interrupted ? "interrupted" : "completed", "");
     }
@@ -255,6 +266,12 @@ std::optional<Evaluation> run_variant(const ExperimentContext& c, const PolicyVa
     evaluation = evaluate_once(c.scenario, *policy, seed);
     info.params.emplace_back("episodes", fmt::format("{}", episodes));
     info.params.emplace_back("epsilon", fmt::format("{}", v.options.epsilon));
+    info.params.emplace_back("actions", args.learner.actions);
+    info.params.emplace_back("reward", args.learner.reward);
+    if (outcome.best_evaluation) {
+      info.params.emplace_back("best_after_episodes",
+                               fmt::format("{}", outcome.evaluations[*outcome.best_evaluation].after_episodes));
+    }
     if (c.store != nullptr) info.params.emplace_back("training_run", fmt::format("{}", outcome.training_run));
   } else {
     auto policy = make_policy(v.policy, c.scenario.layout, seed);
@@ -322,6 +339,7 @@ void add_experiment_command(CLI::App& app, CommandActions& actions) {
   CLI::App* cmd = app.add_subcommand(
       "experiment", "Train and evaluate every learner and run every classical policy over several seeds");
   add_scenario_options(*cmd, args->scenario);
+  add_learner_options(*cmd, args->learner);
   cmd->add_option("--seeds", args->seeds, "Seeds 1..N per policy")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--episodes", args->episodes, "Training episodes per MADDPG learner and seed")
       ->check(CLI::PositiveNumber)

@@ -110,10 +110,9 @@ int run_simulate(const SimulateArguments& args) {
 
   std::unique_ptr<RoutingPolicy> policy;
   if (!args.model.empty()) {
-    auto learner = make_learning_policy(args.policy, layout, args.seed);
-    load_model(args.model, args.policy, layout, config.agv_count ? config.agv_count : fleet_size_for(tasks),
-               *learner);
-    learner->set_training(false);  // greedy: no exploration, no updates
+    // Greedy: no exploration, no updates.
+    auto learner = load_learner(args.model, args.policy, layout,
+                                config.agv_count ? config.agv_count : fleet_size_for(tasks), args.seed);
     fmt::print("model            {} (greedy)\n", args.model);
     policy = std::move(learner);
   } else {

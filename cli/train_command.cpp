@@ -34,6 +34,7 @@ struct TrainArguments {
   std::uint64_t seed = 1;
   std::string save;
   std::string db;
+  LearnerArguments learner;
 };
 
 int run_train(const TrainArguments& args) {
@@ -56,15 +57,22 @@ int run_train(const TrainArguments& args) {
 
   LearnerRun run;
   run.policy = args.policy;
+  try {
+    apply_learner_options(args.learner, run);
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "agvsim: {}\n", e.what());
+    return kExitUsage;
+  }
+  run.evaluation_seed = args.seed;
   run.options.epsilon = args.epsilon;
   run.seed = args.seed;
   run.episodes = args.episodes;
   run.max_sim_time_s = args.scenario.max_sim_time_s;
   auto policy = make_learning_policy(args.policy, scenario.layout, args.seed, run.options);
 
-  fmt::print("training {} | {} episodes | seed {} | {} AGVs, {} tasks{}\n", args.policy, args.episodes, args.seed,
-             scenario.agents, scenario.tasks.size(),
-             args.policy == "eps-maddpg" ? fmt::format(" | epsilon {}", args.epsilon) : "");
+  fmt::print("training {} | {} actions, {} reward | {} episodes | seed {} | {} AGVs, {} tasks{}\n", args.policy,
+             args.learner.actions, args.learner.reward, args.episodes, args.seed, scenario.agents,
+             scenario.tasks.size(), args.policy == "eps-maddpg" ? fmt::format(" | epsilon {}", args.epsilon) : "");
   const auto started = std::chrono::steady_clock::now();
   std::deque<double> recent_rewards;
   const auto progress = [&](const EpisodeStats& s) {
@@ -84,25 +92,38 @@ int run_train(const TrainArguments& args) {
     std::fflush(stdout);
   };
 
+  const auto on_evaluation = [&](const EvaluationStats& e) {
+    fmt::print("greedy after {:>5} episodes | tasks {:>3}/{} | energy {:>8.1f} kJ | conflicts {:>4} | {}{}\n",
+               e.after_episodes, e.stats.tasks_completed, scenario.tasks.size(), e.stats.total_energy_j / 1e3,
+               e.stats.conflicts, to_string(e.stats.status), e.best_so_far ? " | best so far" : "");
+    std::fflush(stdout);
+  };
   TrainingOutcome outcome;
   {
     const InterruptFlag interrupt;
-    outcome = train_learner(scenario, args.scenario.layout, args.scenario.tasks, *policy, run, store.get(),
-                            &interrupt, progress);
+    outcome = train_learner(scenario, args.scenario.layout, args.scenario.tasks_file(), *policy, run, store.get(),
+                            &interrupt, progress, on_evaluation);
   }
   if (outcome.interrupted) {
     fmt::print("interrupted after {} of {} episodes\n", outcome.episodes.size(), args.episodes);
   }
+  if (outcome.best_evaluation) {
+    const EvaluationStats& best = outcome.evaluations[*outcome.best_evaluation];
+    fmt::print("kept the parameters of the greedy evaluation after {} episodes ({}/{} tasks, {:.1f} kJ)\n",
+               best.after_episodes, best.stats.tasks_completed, scenario.tasks.size(),
+               best.stats.total_energy_j / 1e3);
+  }
 
   std::string model_file;
   if (!args.save.empty()) {
-    if (policy->agent_count() == 0) {
+    if (outcome.episodes.empty()) {
       fmt::print("no episode ran, so no model was saved\n");
     } else {
       save_model(args.save, args.policy, scenario.layout, *policy);
       model_file = args.save;
-      fmt::print("saved model to {} ({} AGVs, after {} episodes)\n", args.save, policy->agent_count(),
-                 outcome.episodes.size());
+      fmt::print("saved model to {} ({})\n", args.save,
+                 policy->portable() ? std::string("any layout and fleet size")
+                                    : fmt::format("{} AGVs of this layout", policy->agent_count()));
     }
   }
   if (store) {
@@ -133,6 +154,7 @@ void add_train_command(CLI::App& app, CommandActions& actions) {
       ->capture_default_str();
   cmd->add_option("--save", args->save, "Model file to write at the end (also after Ctrl-C)");
   cmd->add_option("--db", args->db, "SQLite file for training_runs and training_episodes");
+  add_learner_options(*cmd, args->learner);
   cmd->footer("Exit codes: 0 done, 1 bad input, 2 usage, 130 stopped by Ctrl-C (rows and model kept).");
   actions.push_back({cmd, [args] { return run_train(*args); }});
 }

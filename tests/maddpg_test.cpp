@@ -14,6 +14,7 @@
 #include "agvsim/policies/learning/maddpg.hpp"
 #include "agvsim/policies/maddpg_policy.hpp"
 #include "agvsim/policies/training.hpp"
+#include "agvsim/graph/shortest_path.hpp"
 
 #include <gtest/gtest.h>
 
@@ -270,6 +271,143 @@ TEST(MaddpgPolicy, LearnsToCarryOutATaskInAShortCorridor) {
     if ((solved = solves_corridor(seed))) break;
   }
   EXPECT_TRUE(solved);
+}
+
+// A world frozen where the test puts it (one AGV; every move granted), so
+// decide() and observe() can be driven one call at a time.
+class FrozenWorld final : public WorldView {
+ public:
+  FrozenWorld(const Layout& layout, EnergyConfig energy = {}) : layout_(&layout), energy_(energy) {}
+  const Layout& layout() const override { return *layout_; }
+  const MotionConfig& motion() const override { return motion_; }
+  const EnergyModel& energy() const override { return energy_; }
+  double now_s() const override { return 0.0; }
+  std::size_t agv_count() const override { return 1; }
+  AgvSnapshot agv(std::size_t /*index*/) const override { return me; }
+  std::optional<std::size_t> node_holder(NodeIndex /*node*/) const override { return std::nullopt; }
+  bool can_move(std::size_t /*agv*/, NodeIndex /*to*/) const override { return true; }
+
+  AgvSnapshot me;
+
+ private:
+  const Layout* layout_;
+  MotionConfig motion_;
+  EnergyModel energy_;
+};
+
+// Puts the AGV at `node` and asks the policy for its action there.
+Action decide_at(MaddpgPolicy& policy, FrozenWorld& world, NodeIndex node, double heading_rad,
+                 TaskPhase phase, NodeIndex goal, double payload_kg = 0.0) {
+  world.me = AgvSnapshot{node, kNoNode, heading_rad, AgvActivity::idle, phase, goal};
+  DecisionContext ctx;
+  ctx.node = node;
+  ctx.heading_rad = heading_rad;
+  ctx.phase = phase;
+  ctx.goal = goal;
+  ctx.payload_kg = payload_kg;
+  ctx.world = &world;
+  return policy.decide(ctx).action;
+}
+
+Transition move_east(const testing::ScenarioBuilder& s, TaskPhase phase, NodeIndex goal) {
+  Transition t;
+  t.from = s.at("c");
+  t.to = s.at("d");
+  t.goal = goal;
+  t.phase = phase;
+  t.action = Action::forward;
+  t.speed_mps = 1.0;
+  t.duration_s = 1.5;
+  t.energy_j = 60.0;
+  t.distance_m = 1.5;
+  t.reached_goal = t.to == goal;
+  return t;
+}
+
+MaddpgPolicyConfig small_policy(double epsilon) {
+  MaddpgPolicyConfig c;
+  c.epsilon = epsilon;
+  c.snapshot_capacity = 4096;
+  return c;
+}
+
+TEST(MaddpgPolicy, ObservationCarriesTheValidActionsAtTheLearnersMaskRow) {
+  const auto s = corridor();
+  FrozenWorld world(s.layout);
+  MaddpgPolicy policy(s.layout, small_policy(0.0), "maddpg");
+  EXPECT_EQ(policy.config().maddpg.mask_row, ObservationBuilder::kMaskRow);
+  ObservationBuilder builder(s.layout);
+  EXPECT_EQ(builder.dim(), 42);
+  world.me = AgvSnapshot{s.at("d"), kNoNode, 0.0, AgvActivity::idle, TaskPhase::loaded, s.at("b")};
+  Eigen::VectorXd o(builder.dim());
+  builder.build(world, 0, 0.0, o);
+  // At the dead end d facing east: backward (to c) and halt.
+  EXPECT_EQ(o.segment(ObservationBuilder::kMaskRow, kActionCount),
+            (Eigen::VectorXd(5) << 0, 1, 0, 0, 1).finished());
+}
+
+TEST(MaddpgPolicy, NeverTakesAnInvalidActionWhetherRandomSampledOrGreedy) {
+  const auto s = corridor();
+  for (const double epsilon : {1.0, 0.0}) {  // eps-maddpg's random action; the actor's Gumbel sample
+    FrozenWorld world(s.layout);
+    MaddpgPolicy policy(s.layout, small_policy(epsilon), "eps-maddpg");
+    policy.start_run(world);
+    int backward = 0;
+    const int draws = 1000;
+    for (int k = 0; k < draws; ++k) {
+      const Action a = decide_at(policy, world, s.at("d"), 0.0, TaskPhase::loaded, s.at("b"));
+      ASSERT_TRUE(a == Action::backward || a == Action::halt) << to_string(a) << " epsilon " << epsilon;
+      backward += a == Action::backward ? 1 : 0;
+    }
+    // Uniform over the two valid actions: 500 each, give or take 16.
+    if (epsilon == 1.0) EXPECT_NEAR(backward, draws / 2, 80);
+    policy.set_training(false);
+    const Action greedy = decide_at(policy, world, s.at("d"), 0.0, TaskPhase::loaded, s.at("b"));
+    EXPECT_TRUE(greedy == Action::backward || greedy == Action::halt) << to_string(greedy);
+  }
+}
+
+TEST(MaddpgPolicy, RewardCountsThePayloadOfTheTaskNotTheDefault) {
+  const auto s = corridor();
+  EnergyConfig physical;
+  physical.preset = EnergyPreset::physical;  // where payload costs energy
+  FrozenWorld world(s.layout, physical);
+  const MaddpgPolicyConfig config = small_policy(0.0);
+  MaddpgPolicy policy(s.layout, config, "maddpg");
+  policy.start_run(world);
+  const NodeIndex goal = s.at("d");
+  decide_at(policy, world, s.at("c"), 0.0, TaskPhase::loaded, goal, 400.0);
+  const Transition t = move_east(s, TaskPhase::loaded, goal);
+  policy.observe(t);
+  RoutePlanner planner(s.layout);
+  const std::vector<double> route = planner.distances_to(goal);
+  const EnergyModel energy(physical);
+  const auto reward_with = [&](double payload_kg) {
+    return compute_reward(config.reward, t,
+                          make_reward_context(s.layout, t, goal, route, world.motion(), energy, payload_kg))
+        .total;
+  };
+  ASSERT_NE(reward_with(400.0), reward_with(physical.default_payload_kg));
+  EXPECT_DOUBLE_EQ(policy.episode_reward(), reward_with(400.0));
+}
+
+TEST(MaddpgPolicy, TruncatedEndBootstrapsAndOnlyARealEndIsTerminal) {
+  const auto s = corridor();
+  for (const bool truncated : {true, false}) {
+    FrozenWorld world(s.layout);
+    MaddpgPolicy policy(s.layout, small_policy(0.0), "maddpg");
+    policy.start_run(world);
+    decide_at(policy, world, s.at("c"), 0.0, TaskPhase::to_load, s.at("d"));
+    Transition t = move_east(s, TaskPhase::to_load, s.at("d"));
+    t.episode_done = true;
+    t.truncated = truncated;
+    world.me.node = s.at("d");
+    policy.observe(t);
+    ASSERT_NE(policy.experience(), nullptr);
+    ASSERT_EQ(policy.experience()->transition_count(0), 1u);
+    std::mt19937_64 rng(1);
+    EXPECT_EQ(policy.experience()->sample(0, 1, rng).dones[0], truncated ? 0.0f : 1.0f);
+  }
 }
 
 }  // namespace

@@ -152,7 +152,8 @@ class ReportFiguresTest : public ::testing::Test {
 
   // Runs 1-2 dstar-lite, 3-4 shortest (the first of each traced), 5 a traced
   // run whose layout is gone, 6 an eps-maddpg evaluation of training run 2,
-  // 7 a shift; training runs 1 (qlearning, 3 episodes) and 2 (eps-maddpg, 2).
+  // 7 a shift; training runs 1 (qlearning, 3 episodes) and 2 (eps-maddpg, 2,
+  // with greedy evaluations after 0 and 2 episodes).
   void fill(ResultStore& store) const {
     const auto goods = three_goods();
     const auto layout = map_layout();
@@ -180,6 +181,14 @@ class ReportFiguresTest : public ::testing::Test {
       row.reward = -50.0;
       row.status = "completed";
       store.write_training_episode(m, row);
+    }
+    for (const std::size_t after : {0U, 2U}) {
+      TrainingEvaluationRow row;
+      row.after_episodes = after;
+      row.tasks_completed = after;
+      row.status = "completed";
+      row.best = true;
+      store.write_training_evaluation(m, row);
     }
     RunInfo evaluation = paper_info("eps-maddpg", 2);
     evaluation.params = {{"epsilon", "0.05"}, {"training_run", std::to_string(m)}};
@@ -228,8 +237,8 @@ TEST_F(ReportFiguresTest, WritesEachFigureTheStoreHasDataFor) {
   fill(store);
   const auto names = written(write_report_figures(store, {}, out_dir()));
   // No route map for run 5: its layout cannot be loaded.
-  EXPECT_EQ(names, (std::set<std::string>{"fig4_reward_convergence.svg", "fig5_energy_by_goods.svg",
-                                          "fig6_route_map_run1.svg", "fig6_route_map_run3.svg",
+  EXPECT_EQ(names, (std::set<std::string>{"fig4_reward_convergence.svg", "fig4_greedy_tasks.svg",
+                                          "fig5_energy_by_goods.svg", "fig6_route_map_run1.svg", "fig6_route_map_run3.svg",
                                           "shift_orders_per_hour_run7.svg", "shift_energy_per_hour_run7.svg",
                                           "shift_battery_run7.svg", "shift_utilisation_run7.svg"}));
   for (const auto& name : names) {
@@ -349,7 +358,8 @@ TEST_F(ReportFiguresTest, ARunFilterKeepsThoseRunsAndTheirTraining) {
   ReportFilter filter;
   filter.runs = {6};
   const auto names = written(write_report_figures(store, filter, out_dir()));
-  EXPECT_EQ(names, (std::set<std::string>{"fig4_reward_convergence.svg", "fig5_energy_by_goods.svg"}));
+  EXPECT_EQ(names, (std::set<std::string>{"fig4_reward_convergence.svg", "fig4_greedy_tasks.svg",
+                                          "fig5_energy_by_goods.svg"}));
   const auto fig4 = figure("fig4_reward_convergence.svg");
   ASSERT_TRUE(fig4.ok()) << fig4.problem;
   EXPECT_EQ(group(*fig4.root, "series").all("polyline").size(), 1u);

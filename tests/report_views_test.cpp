@@ -52,7 +52,12 @@ TEST_F(ReportViewsTest, EveryStoreHasTheViewsAndTheStudentTable) {
   const ResultStore store(db_path());
   EXPECT_EQ(
       store.query("SELECT name FROM sqlite_schema WHERE type = 'view' ORDER BY name"),
-      (Rows{{"paired_comparison"}, {"policy_comparison"}, {"shift_kpis"}, {"task_results"}, {"training_curves"}}));
+      (Rows{{"paired_comparison"},
+            {"policy_comparison"},
+            {"shift_kpis"},
+            {"task_results"},
+            {"training_curves"},
+            {"training_evaluation_curves"}}));
   EXPECT_EQ(only_value(store, "SELECT count(*) FROM student_t"), "200");
   for (const int df : {1, 2, 30, 31, 120, 200}) {
     EXPECT_DOUBLE_EQ(number(only_value(store, "SELECT t975 FROM student_t WHERE df = " + std::to_string(df))),
@@ -63,7 +68,7 @@ TEST_F(ReportViewsTest, EveryStoreHasTheViewsAndTheStudentTable) {
 TEST_F(ReportViewsTest, ReopeningAStoreKeepsOneCopyOfEachView) {
   { const ResultStore first(db_path()); }
   const ResultStore again(db_path());
-  EXPECT_EQ(only_value(again, "SELECT count(*) FROM sqlite_schema WHERE type = 'view'"), "5");
+  EXPECT_EQ(only_value(again, "SELECT count(*) FROM sqlite_schema WHERE type = 'view'"), "6");
   EXPECT_EQ(only_value(again, "SELECT count(*) FROM student_t"), "200");
 }
 
@@ -206,6 +211,30 @@ TEST_F(ReportViewsTest, TrainingCurvesAverageTheLastTenEpisodes) {
   EXPECT_EQ(rows[11][7], "11");
   EXPECT_EQ(store.query("SELECT episode, reward_avg10 FROM training_curves WHERE policy = 'maddpg' ORDER BY episode"),
             (Rows{{"0", "100"}, {"1", "150"}}));
+}
+
+TEST_F(ReportViewsTest, TrainingEvaluationCurvesGiveEachRunsEvaluationsAndTheOneItKept) {
+  ResultStore store(db_path());
+  const auto kept = write_hand_training(store, "qlearning", 3, {1.0});
+  const auto unkept = write_hand_training(store, "maddpg", 4, {1.0});  // e.g. interrupted: none kept
+  for (const auto run : {kept, unkept}) {
+    for (const std::size_t after : {0U, 5U}) {
+      TrainingEvaluationRow row;
+      row.after_episodes = after;
+      row.tasks_completed = after / 5 + static_cast<std::size_t>(run);
+      row.energy_j = 100.0 * static_cast<double>(after + 1);
+      row.status = "completed";
+      row.best = true;
+      store.write_training_evaluation(run, row);
+    }
+  }
+  store.set_training_best(kept, 5);
+  EXPECT_EQ(store.query("SELECT training_run, policy, seed, epsilon, after_episodes, tasks_completed, energy_j, "
+                        "best, kept FROM training_evaluation_curves ORDER BY training_run, after_episodes"),
+            (Rows{{std::to_string(kept), "qlearning", "3", "0.1", "0", "1", "100", "1", "0"},
+                  {std::to_string(kept), "qlearning", "3", "0.1", "5", "2", "600", "1", "1"},
+                  {std::to_string(unkept), "maddpg", "4", "0.1", "0", "2", "100", "1", "0"},
+                  {std::to_string(unkept), "maddpg", "4", "0.1", "5", "3", "600", "1", "0"}}));
 }
 
 // Policy names a user may well type, and ones that would break pasted SQL.

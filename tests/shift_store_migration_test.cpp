@@ -53,7 +53,7 @@ TEST(ShiftStoreMigration, AVersionTwoFileIsMigratedAndKeepsItsRows) {
   const std::string path = scratch.path("results.db");
   write_version_two_file(path);
   ResultStore store(path);
-  EXPECT_EQ(store.schema_version(), 3);
+  EXPECT_EQ(store.schema_version(), ResultStore::kSchemaVersion);  // through version 3 to the latest
   EXPECT_EQ(store.query("SELECT run_id, policy, makespan_s, total_energy_j, events FROM runs"),
             (Rows{{"1", "shortest", "40.5", "900.5", "12"}}));
   EXPECT_EQ(store.query("SELECT task_id, complete_s, energy_j FROM tasks"), (Rows{{"T1", "40.5", "700.5"}}));

@@ -11,6 +11,7 @@
 #include <sqlite3.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace agvsim {
@@ -76,6 +77,46 @@ TEST(StoreMerge, OverlappingIdsAreRemappedAndEveryChildRowFollowsItsRun) {
   EXPECT_EQ(merged.query("PRAGMA foreign_key_check"), Rows{});
 }
 
+// Greedy evaluations after 0 and 2 episodes (tasks `first`, then `second`),
+// the later one kept.
+void write_evaluations(const std::string& path, std::int64_t training_run, std::size_t first, std::size_t second) {
+  ResultStore store(path);
+  for (const auto& [after, tasks] : {std::pair{std::size_t{0}, first}, std::pair{std::size_t{2}, second}}) {
+    TrainingEvaluationRow row;
+    row.after_episodes = after;
+    row.tasks_completed = tasks;
+    row.status = "completed";
+    row.best = true;
+    store.write_training_evaluation(training_run, row);
+  }
+  store.set_training_best(training_run, 2);
+}
+
+TEST(StoreMerge, GreedyEvaluationsFollowTheirTrainingRunWithItsIdShifted) {
+  ScratchFolder scratch;
+  const std::string a = scratch.path("a.sqlite"), b = scratch.path("b.sqlite"), out = scratch.path("out.sqlite");
+  write_shard(a, {"a1"}, 0);
+  write_shard(b, {"b1", "b2"}, 0);  // training ids 1 and 2 again
+  write_evaluations(a, 1, 1, 2);
+  write_evaluations(b, 2, 5, 6);  // b1 (training run 1 of b) has none
+  merge_stores(out, {a, b});
+
+  const ResultStore merged(out);
+  // b's training run 2 is the output's 3: 1 (a1) + 2.
+  EXPECT_EQ(merged.query("SELECT t.id, t.policy, v.after_episodes, v.tasks_completed, v.best "
+                         "FROM training_evaluations v JOIN training_runs t ON t.id = v.run ORDER BY t.id, "
+                         "v.after_episodes"),
+            (Rows{{"1", "a1", "0", "1", "1"}, {"1", "a1", "2", "2", "1"}, {"3", "b2", "0", "5", "1"},
+                  {"3", "b2", "2", "6", "1"}}));
+  // best_after_episodes counts episodes, not ids: it is copied as it was.
+  EXPECT_EQ(merged.query("SELECT id, best_after_episodes FROM training_runs ORDER BY id"),
+            (Rows{{"1", "2"}, {"2", ""}, {"3", "2"}}));
+  EXPECT_EQ(merged.query("SELECT training_run, policy, after_episodes, kept FROM training_evaluation_curves "
+                         "WHERE kept = 1 ORDER BY training_run"),
+            (Rows{{"1", "a1", "2", "1"}, {"3", "b2", "2", "1"}}));
+  EXPECT_EQ(merged.query("PRAGMA foreign_key_check"), Rows{});
+}
+
 TEST(StoreMerge, MergingOneShardIntoTwoOutputsCopiesItOnceIntoEachAndLeavesItAsItWas) {
   ScratchFolder scratch;
   const std::string shard = scratch.path("shard.sqlite");
@@ -127,7 +168,9 @@ TEST(StoreMerge, AShardAtAnotherSchemaVersionOrWithAnUnknownTableIsRefused) {
     merge_store(out, empty);
     ADD_FAILURE() << "merged an empty file";
   } catch (const StoreError& e) {
-    EXPECT_NE(std::string(e.what()).find("schema version 0, not 3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("schema version 0, not " + std::to_string(ResultStore::kSchemaVersion)),
+              std::string::npos)
+        << e.what();
   }
   const std::string extra = scratch.path("extra.sqlite");
   write_shard(extra, {"x"}, 0);

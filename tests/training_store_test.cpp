@@ -1,5 +1,7 @@
-// The results store's training tables (schema version 2): training_runs and
-// training_episodes, written row by row, and the migration from version 1.
+// The results store's training tables: training_runs and training_episodes
+// (schema version 2) and the greedy evaluations during training with the
+// learner's kept evaluation, action space and reward (version 4), written
+// row by row, and the migrations from versions 1 and 3.
 #include "agvsim/io/result_store.hpp"
 
 #include "io_test_files.hpp"
@@ -42,6 +44,22 @@ TrainingEpisodeRow episode(std::size_t e, double reward) {
   row.epsilon = 0.5;
   row.status = "completed";
   row.wall_s = 0.25;
+  return row;
+}
+
+// The greedy evaluation after `after` episodes; `best`: the best so far.
+TrainingEvaluationRow evaluation(std::size_t after, std::size_t tasks, bool best) {
+  TrainingEvaluationRow row;
+  row.after_episodes = after;
+  row.tasks_completed = tasks;
+  row.energy_j = 2000.0 + static_cast<double>(after);
+  row.makespan_s = 70.5;
+  row.conflicts = 1;
+  row.collisions = 2;
+  row.reward = -4.5;
+  row.status = "sim_time_limit";
+  row.wall_s = 0.125;
+  row.best = best;
   return row;
 }
 
@@ -119,10 +137,12 @@ TEST(TrainingStore, DeletingATrainingRunDeletesItsEpisodes) {
     ResultStore store(path);
     const std::int64_t run = store.begin_training_run(qlearning_run());
     store.write_training_episode(run, episode(0, -1.0));
+    store.write_training_evaluation(run, evaluation(0, 1, true));
   }
   execute_raw(path, "PRAGMA foreign_keys = ON; DELETE FROM training_runs;");
   const ResultStore store(path);
   EXPECT_EQ(store.query("SELECT count(*) FROM training_episodes"), (Rows{{"0"}}));
+  EXPECT_EQ(store.query("SELECT count(*) FROM training_evaluations"), (Rows{{"0"}}));
 }
 
 TEST(TrainingStore, AVersionOneFileIsMigratedAndKeepsItsRuns) {
@@ -141,6 +161,173 @@ TEST(TrainingStore, AVersionOneFileIsMigratedAndKeepsItsRuns) {
   const std::int64_t run = store.begin_training_run(qlearning_run());
   store.write_training_episode(run, episode(0, -1.0));
   EXPECT_EQ(store.query("SELECT count(*) FROM training_episodes"), (Rows{{"1"}}));
+}
+
+TEST(TrainingStore, GreedyEvaluationsAreStoredWithTheBestFlagAndTheKeptOneIsRecorded) {
+  ScratchFolder scratch;
+  ResultStore store(scratch.path("results.db"));
+  TrainingRunInfo info = qlearning_run();
+  info.actions = "route";
+  info.reward_kind = "energy";
+  const std::int64_t run = store.begin_training_run(info);
+  const std::string id = std::to_string(run);
+  store.write_training_evaluation(run, evaluation(0, 0, true));
+  store.write_training_evaluation(run, evaluation(2, 3, true));
+  store.write_training_evaluation(run, evaluation(4, 1, false));
+  EXPECT_EQ(store.query("SELECT run, after_episodes, tasks_completed, energy_j, makespan_s, conflicts, collisions, "
+                        "reward, status, wall_s, best FROM training_evaluations ORDER BY after_episodes"),
+            (Rows{{id, "0", "0", "2000", "70.5", "1", "2", "-4.5", "sim_time_limit", "0.125", "1"},
+                  {id, "2", "3", "2002", "70.5", "1", "2", "-4.5", "sim_time_limit", "0.125", "1"},
+                  {id, "4", "1", "2004", "70.5", "1", "2", "-4.5", "sim_time_limit", "0.125", "0"}}));
+  // Until training ends nothing says which parameters were kept.
+  EXPECT_EQ(store.query("SELECT best_after_episodes IS NULL, actions, reward_kind FROM training_runs"),
+            (Rows{{"1", "route", "energy"}}));
+  store.set_training_best(run, 2);
+  store.finish_training_run(run, "completed", "q.model");
+  EXPECT_EQ(store.query("SELECT best_after_episodes, status FROM training_runs"), (Rows{{"2", "completed"}}));
+}
+
+TEST(TrainingStore, ALearnerWithoutRecordedActionsOrRewardStoresNull) {
+  ScratchFolder scratch;
+  ResultStore store(scratch.path("results.db"));
+  store.begin_training_run(qlearning_run());  // actions and reward_kind left empty
+  EXPECT_EQ(store.query("SELECT actions IS NULL, reward_kind IS NULL, best_after_episodes IS NULL "
+                        "FROM training_runs"),
+            (Rows{{"1", "1", "1"}}));
+}
+
+TEST(TrainingStore, EvaluationRowsAreCommittedOneByOne) {
+  ScratchFolder scratch;
+  const std::string path = scratch.path("results.db");
+  ResultStore writer(path);
+  const std::int64_t run = writer.begin_training_run(qlearning_run());
+  writer.write_training_evaluation(run, evaluation(0, 0, true));
+  // An interrupted training keeps every evaluation that finished.
+  const ResultStore reader(path);
+  EXPECT_EQ(reader.query("SELECT count(*) FROM training_evaluations"), (Rows{{"1"}}));
+}
+
+TEST(TrainingStore, RefusesANaNEvaluationAndWritesNothingOfIt) {
+  ScratchFolder scratch;
+  ResultStore store(scratch.path("results.db"));
+  const std::int64_t run = store.begin_training_run(qlearning_run());
+  TrainingEvaluationRow bad = evaluation(0, 0, true);
+  bad.energy_j = std::numeric_limits<double>::infinity();
+  try {
+    store.write_training_evaluation(run, bad);
+    FAIL() << "an infinite energy was stored";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("training_evaluations.energy_j: the value is infinite"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(store.query("SELECT count(*) FROM training_evaluations"), (Rows{{"0"}}));
+  store.write_training_evaluation(run, evaluation(0, 0, true));  // the statement is usable afterwards
+  EXPECT_EQ(store.query("SELECT count(*) FROM training_evaluations"), (Rows{{"1"}}));
+}
+
+TEST(TrainingStore, AnEvaluationOfAnUnknownRunOrTwiceAfterTheSameEpisodesIsRefused) {
+  ScratchFolder scratch;
+  ResultStore store(scratch.path("results.db"));
+  EXPECT_THROW(store.write_training_evaluation(42, evaluation(0, 0, true)), StoreError);
+  const std::int64_t run = store.begin_training_run(qlearning_run());
+  store.write_training_evaluation(run, evaluation(5, 1, true));
+  EXPECT_THROW(store.write_training_evaluation(run, evaluation(5, 2, true)), StoreError);
+  EXPECT_EQ(store.query("SELECT tasks_completed FROM training_evaluations"), (Rows{{"1"}}));
+}
+
+TEST(TrainingStore, TheKeptEvaluationMustBeAnEvaluationOfThatRun) {
+  ScratchFolder scratch;
+  ResultStore store(scratch.path("results.db"));
+  const std::int64_t run = store.begin_training_run(qlearning_run());
+  const std::int64_t other = store.begin_training_run(qlearning_run());
+  store.write_training_evaluation(run, evaluation(2, 1, true));
+  try {
+    store.set_training_best(run, 3);
+    FAIL() << "kept an evaluation that was never stored";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("training_runs.best_after_episodes: training run " + std::to_string(run) +
+                                         " has no evaluation after 3 episodes"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(store.set_training_best(other, 2), StoreError);
+  EXPECT_THROW(store.set_training_best(42, 2), StoreError);
+  EXPECT_EQ(store.query("SELECT count(*) FROM training_runs WHERE best_after_episodes IS NOT NULL"), (Rows{{"0"}}));
+}
+
+TEST(TrainingStore, TheEvaluationCurvesViewNamesTheLearnerAndTheKeptEvaluation) {
+  ScratchFolder scratch;
+  ResultStore store(scratch.path("results.db"));
+  const std::int64_t run = store.begin_training_run(qlearning_run());
+  store.write_training_evaluation(run, evaluation(0, 0, true));
+  store.write_training_evaluation(run, evaluation(2, 3, true));
+  store.write_training_evaluation(run, evaluation(4, 3, false));
+  store.set_training_best(run, 2);
+  EXPECT_EQ(store.query("SELECT training_run, policy, seed, epsilon, after_episodes, tasks_completed, energy_j, "
+                        "best, kept FROM training_evaluation_curves ORDER BY after_episodes"),
+            (Rows{{std::to_string(run), "qlearning", "7", "0.05", "0", "0", "2000", "1", "0"},
+                  {std::to_string(run), "qlearning", "7", "0.05", "2", "3", "2002", "1", "1"},
+                  {std::to_string(run), "qlearning", "7", "0.05", "4", "3", "2004", "0", "0"}}));
+}
+
+// A file as version 3 wrote it: one run and one training run with an episode.
+void write_version_three_file(const std::string& path) {
+  execute_raw(path, test::kStoreSchemaV1);
+  execute_raw(path, test::kStoreSchemaV2Additions);
+  execute_raw(path, test::kStoreSchemaV3Additions);
+  execute_raw(path, "INSERT INTO runs (policy, scenario, seed, layout, tasks_file, energy_preset, agvs, tasks, "
+                    "tasks_completed, makespan_s, end_s, total_energy_j, energy_lower_bound_j, conflicts, "
+                    "conflicts_vertex, conflicts_head_on, conflicts_following, deadlocks, wait_s, events, status, "
+                    "wall_s, dispatcher) VALUES ('qlearning', 'old', 7, 'l', 't', 'paper', 1, 1, 1, 1.0, 1.0, 1.0, "
+                    "1.0, 0, 0, 0, 0, 0, 0.0, 1, 'completed', 0.1, 'fixed');"
+                    "INSERT INTO run_params (run_id, key, value) VALUES (1, 'training_run', '1');"
+                    "INSERT INTO training_runs (policy, seed, episodes, epsilon, layout, tasks_file, model_file, "
+                    "status) VALUES ('qlearning', 7, 3, 0.05, 'l', 't', 'q.model', 'completed');"
+                    "INSERT INTO training_episodes (run, episode, reward, energy_j, makespan_s, tasks_completed, "
+                    "conflicts, collisions, epsilon, status, wall_s) VALUES "
+                    "(1, 0, -2.5, 1000.0, 50.5, 2, 3, 4, 0.5, 'completed', 0.25);"
+                    "PRAGMA user_version = 3;");
+}
+
+TEST(TrainingStore, AVersionThreeFileIsMigratedKeepsItsTrainingAndTakesEvaluations) {
+  ScratchFolder scratch;
+  const std::string path = scratch.path("results.db");
+  write_version_three_file(path);
+  ResultStore store(path);
+  EXPECT_EQ(store.schema_version(), 4);
+  EXPECT_EQ(store.query("SELECT policy, scenario FROM runs"), (Rows{{"qlearning", "old"}}));
+  EXPECT_EQ(store.query("SELECT id, policy, model_file, status FROM training_runs"),
+            (Rows{{"1", "qlearning", "q.model", "completed"}}));
+  EXPECT_EQ(store.query("SELECT run, episode, reward, tasks_completed FROM training_episodes"),
+            (Rows{{"1", "0", "-2.5", "2"}}));
+  // Version 3 recorded none of it: NULL, and no evaluations.
+  EXPECT_EQ(store.query("SELECT best_after_episodes IS NULL, actions IS NULL, reward_kind IS NULL "
+                        "FROM training_runs"),
+            (Rows{{"1", "1", "1"}}));
+  EXPECT_EQ(store.query("SELECT count(*) FROM training_evaluations"), (Rows{{"0"}}));
+  EXPECT_EQ(store.query("SELECT count(*) FROM training_evaluation_curves"), (Rows{{"0"}}));
+
+  // The migrated file takes a new training run with evaluations like a new one.
+  TrainingRunInfo info = qlearning_run();
+  info.actions = "paper";
+  info.reward_kind = "paper";
+  const std::int64_t run = store.begin_training_run(info);
+  EXPECT_EQ(run, 2);
+  store.write_training_evaluation(run, evaluation(0, 1, true));
+  store.set_training_best(run, 0);
+  EXPECT_EQ(store.query("SELECT id, best_after_episodes, actions, reward_kind FROM training_runs ORDER BY id"),
+            (Rows{{"1", "", "", ""}, {"2", "0", "paper", "paper"}}));
+}
+
+TEST(TrainingStore, AMigratedVersionThreeFileHasTheSchemaOfANewOne) {
+  ScratchFolder scratch;
+  const std::string old_path = scratch.path("old.db");
+  write_version_three_file(old_path);
+  const std::string schema_sql =
+      "SELECT type, name, tbl_name, sql FROM sqlite_schema WHERE name NOT LIKE 'sqlite_%' ORDER BY name";
+  const ResultStore migrated(old_path);
+  const ResultStore fresh(scratch.path("new.db"));
+  EXPECT_EQ(migrated.query(schema_sql), fresh.query(schema_sql));
 }
 
 }  // namespace

@@ -117,6 +117,7 @@ class SimulationEngine final : public WorldView {
   AgvSnapshot agv(std::size_t index) const override;
   std::optional<std::size_t> node_holder(NodeIndex node) const override;
   bool can_move(std::size_t agv, NodeIndex to) const override;
+  double state_of_charge(std::size_t agv) const override { return current_soc(agv); }
 
  private:
   friend class EngineDispatchCosts;

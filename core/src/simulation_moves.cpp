@@ -35,7 +35,9 @@ void SimulationEngine::finish_pending(std::size_t agv) {
   t.duration_s = now_s() - a.pending_start_s;
   t.energy_j = result_.agvs[agv].energy_j - a.pending_energy_start_j;
   t.reached_goal = a.node == t.goal;
-  t.episode_done = stop_.has_value() || (no_more_work(agv) && a.phase == TaskPhase::idle);
+  const bool work_done = no_more_work(agv) && a.phase == TaskPhase::idle;
+  t.episode_done = stop_.has_value() || work_done;
+  t.truncated = t.episode_done && !work_done;
   policy_->observe(t);
 }
 

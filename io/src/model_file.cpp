@@ -200,12 +200,14 @@ void check_model_fits(const ModelFile& model, const std::string& path, const std
   if (h.policy != policy) {
     fail(path, fmt::format("the model was trained by policy '{}', not '{}'", h.policy, policy));
   }
-  if (const std::uint64_t here = layout_fingerprint(layout); h.layout_fingerprint != here) {
+  // A portable model (egocentric observations, parameters shared by the
+  // fleet) names no layout and no fleet size: 0 in both fields.
+  if (const std::uint64_t here = layout_fingerprint(layout); h.layout_fingerprint != 0 && h.layout_fingerprint != here) {
     fail(path, fmt::format("the model was trained on another layout (fingerprint {:016x}, this layout has "
                            "{:016x})",
                            h.layout_fingerprint, here));
   }
-  if (h.agents != agents) {
+  if (h.agents != 0 && h.agents != agents) {
     fail(path, fmt::format("the model was trained for {} AGVs, this scenario has {}", h.agents, agents));
   }
 }

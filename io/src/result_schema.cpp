@@ -289,8 +289,36 @@ SELECT run_id, policy, dispatcher, tasks AS orders, tasks_completed AS completed
 FROM runs;
 )sql";
 
+// Schema version 4 adds the greedy evaluations that training runs between
+// episodes (TrainingConfig::evaluate_every) and, per training run, which
+// evaluation's parameters the model kept and the learner's action space and
+// reward. Training runs of version 3 had no evaluations and did not record
+// those, so the new columns are nullable and stay NULL for them. Of an
+// evaluation only its position and best flag are NOT NULL: a learner that
+// has no number for a greedy run (e.g. no reward) stores NULL, not a made-up 0.
+constexpr std::string_view kSchemaV4 = R"sql(
+ALTER TABLE training_runs ADD COLUMN best_after_episodes INTEGER;
+ALTER TABLE training_runs ADD COLUMN actions TEXT;
+ALTER TABLE training_runs ADD COLUMN reward_kind TEXT;
+CREATE TABLE training_evaluations (
+  run INTEGER NOT NULL REFERENCES training_runs(id) ON DELETE CASCADE,
+  after_episodes INTEGER NOT NULL,
+  tasks_completed INTEGER,
+  energy_j REAL,
+  makespan_s REAL,
+  conflicts INTEGER,
+  collisions INTEGER,
+  reward REAL,
+  status TEXT,
+  wall_s REAL,
+  best INTEGER NOT NULL CHECK (best IN (0, 1)),
+  PRIMARY KEY (run, after_episodes)
+) STRICT;
+)sql";
+
 // kMigrations[v] brings a file at schema version v to v + 1 (version 0 = empty file).
-constexpr std::array<std::string_view, ResultStore::kSchemaVersion> kMigrations{kSchemaV1, kSchemaV2, kSchemaV3};
+constexpr std::array<std::string_view, ResultStore::kSchemaVersion> kMigrations{kSchemaV1, kSchemaV2, kSchemaV3,
+                                                                                kSchemaV4};
 
 std::int64_t count_schema_objects(const sqlite::Database& db) {
   sqlite::Statement statement(db, "SELECT count(*) FROM sqlite_schema");

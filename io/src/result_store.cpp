@@ -31,6 +31,13 @@ std::string join_agvs(const std::vector<std::size_t>& agvs) {
   return text;
 }
 
+// Optional text the caller leaves empty when it did not record it: NULL in
+// the store, as docs/sql.md promises for "not recorded".
+std::optional<std::string> empty_as_null(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  return text;
+}
+
 }  // namespace
 
 struct ResultStore::Connection {
@@ -64,12 +71,18 @@ struct ResultStore::Connection {
       db, "deadlocks", {"run_id", "deadlock_index", "time_s", "agvs", "node", "resolved_s", "mover", "resolution"}};
   TableInsert events{
       db, "events", {"run_id", "seq", "time_s", "kind", "agv", "node", "to_node", "aisle", "value"}};
-  TableInsert training_runs{
-      db, "training_runs", {"policy", "seed", "episodes", "epsilon", "layout", "tasks_file", "status"}};
+  TableInsert training_runs{db,
+                            "training_runs",
+                            {"policy", "seed", "episodes", "epsilon", "layout", "tasks_file", "status", "actions",
+                             "reward_kind"}};
   TableInsert training_episodes{db,
                                 "training_episodes",
                                 {"run", "episode", "reward", "energy_j", "makespan_s", "tasks_completed",
                                  "conflicts", "collisions", "epsilon", "status", "wall_s"}};
+  TableInsert training_evaluations{db,
+                                   "training_evaluations",
+                                   {"run", "after_episodes", "tasks_completed", "energy_j", "makespan_s",
+                                    "conflicts", "collisions", "reward", "status", "wall_s", "best"}};
   ShiftInserts shift{db};
 };
 
@@ -190,7 +203,8 @@ std::int64_t ResultStore::begin_training_run(const TrainingRunInfo& info) {
   sqlite::ImmediateTransaction transaction(c.db);
   RowWriter(c.training_runs)
       .text(info.policy).count(info.seed).count(info.episodes).real(info.epsilon).text(info.layout)
-      .text(info.tasks_file).text("running")
+      .text(info.tasks_file).text("running").text_or_null(empty_as_null(info.actions))
+      .text_or_null(empty_as_null(info.reward_kind))
       .insert();
   const std::int64_t id = sqlite3_last_insert_rowid(c.db.get());
   transaction.commit();
@@ -205,6 +219,41 @@ void ResultStore::write_training_episode(std::int64_t training_run, const Traini
       .count(row.tasks_completed).count(row.conflicts).count(row.collisions).real(row.epsilon).text(row.status)
       .real(row.wall_s)
       .insert();
+  transaction.commit();
+}
+
+void ResultStore::write_training_evaluation(std::int64_t training_run, const TrainingEvaluationRow& row) {
+  Connection& c = *connection_;
+  sqlite::ImmediateTransaction transaction(c.db);
+  RowWriter(c.training_evaluations)
+      .integer(training_run).count(row.after_episodes).count(row.tasks_completed).real(row.energy_j)
+      .real(row.makespan_s).count(row.conflicts).count(row.collisions).real(row.reward).text(row.status)
+      .real(row.wall_s).integer(row.best ? 1 : 0)
+      .insert();
+  transaction.commit();
+}
+
+void ResultStore::set_training_best(std::int64_t training_run, std::size_t after_episodes) {
+  Connection& c = *connection_;
+  if (after_episodes > kIntegerMax) {
+    throw StoreError(path(), fmt::format("training_runs.best_after_episodes: {} is above 2^63 - 1", after_episodes));
+  }
+  const auto after = static_cast<std::int64_t>(after_episodes);
+  sqlite::ImmediateTransaction transaction(c.db);
+  // The column names an evaluation; SQLite cannot add a composite foreign key
+  // to an existing table, so the evaluation's existence is checked here.
+  sqlite::Statement exists(c.db, "SELECT count(*) FROM training_evaluations WHERE run = ?1 AND after_episodes = ?2");
+  exists.bind_integer(1, training_run);
+  exists.bind_integer(2, after);
+  if (!exists.step("cannot read training_evaluations") || exists.column_integer(0) != 1) {
+    throw StoreError(path(), fmt::format("training_runs.best_after_episodes: training run {} has no evaluation "
+                                         "after {} episodes",
+                                         training_run, after_episodes));
+  }
+  sqlite::Statement update(c.db, "UPDATE training_runs SET best_after_episodes = ?1 WHERE id = ?2");
+  update.bind_integer(1, after);
+  update.bind_integer(2, training_run);
+  update.step("cannot update training_runs");
   transaction.commit();
 }
 

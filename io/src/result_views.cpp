@@ -110,21 +110,30 @@ constexpr std::string_view kTrainingCurves = R"sql(SELECT e.run AS training_run,
        e.energy_j, e.makespan_s, e.tasks_completed, e.conflicts, e.collisions, e.status
 FROM training_episodes e JOIN training_runs tr ON tr.id = e.run)sql";
 
+// Greedy evaluations during training, with their training run's learner:
+// the numbers of the second Figure 4 chart. kept marks the evaluation whose
+// parameters the model kept (training_runs.best_after_episodes).
+constexpr std::string_view kTrainingEvaluationCurves = R"sql(SELECT v.run AS training_run, tr.policy, tr.seed,
+       tr.epsilon, v.after_episodes, v.tasks_completed, v.energy_j, v.best,
+       coalesce(v.after_episodes = tr.best_after_episodes, 0) AS kept
+FROM training_evaluations v JOIN training_runs tr ON tr.id = v.run)sql";
+
 struct ViewDefinition {
   std::string name;
   std::string create_sql;  // exactly as sqlite_schema.sql keeps it
 };
 
-std::array<ViewDefinition, 4> view_definitions() {
+std::array<ViewDefinition, 5> view_definitions() {
   const auto create = [](std::string_view name, std::string_view body) {
     return ViewDefinition{std::string(name), fmt::format("CREATE VIEW {} AS {}", name, body)};
   };
   return {create("policy_comparison", policy_comparison_sql()),
           create("paired_comparison", paired_comparison_sql()), create("task_results", kTaskResults),
-          create("training_curves", kTrainingCurves)};
+          create("training_curves", kTrainingCurves),
+          create("training_evaluation_curves", kTrainingEvaluationCurves)};
 }
 
-bool views_are_current(const sqlite::Database& db, const std::array<ViewDefinition, 4>& views) {
+bool views_are_current(const sqlite::Database& db, const std::array<ViewDefinition, 5>& views) {
   for (const ViewDefinition& view : views) {
     sqlite::Statement statement(db, "SELECT count(*) FROM sqlite_schema WHERE type = 'view' AND name = ?1 AND sql = ?2");
     statement.bind_text(1, view.name);

@@ -56,6 +56,7 @@ constexpr TableIds kTables[] = {
     {"rack_fill", "run_id", IdKind::run},
     {"training_runs", "id", IdKind::training_run},
     {"training_episodes", "run", IdKind::training_run},
+    {"training_evaluations", "run", IdKind::training_run},
     {"sweep_jobs", "", IdKind::none},
 };
 

@@ -34,9 +34,10 @@ JointExperience::SnapshotId JointExperience::add_snapshot(const Eigen::MatrixXd&
 }
 
 void JointExperience::add_transition(std::size_t agent, SnapshotId from, SnapshotId to,
-                                     double reward, bool done) {
+                                     double reward, bool done, std::optional<double> discount) {
   assert(from <= to && to < next_id_);
-  transitions_.at(agent).push_back({from, to, reward, done});
+  assert(!discount || *discount >= 0.0);
+  transitions_.at(agent).push_back({from, to, reward, done, discount.value_or(-1.0)});
 }
 
 void JointExperience::drop_expired(std::size_t agent) {
@@ -100,6 +101,7 @@ void JointExperience::sample(std::size_t agent, std::size_t batch, std::mt19937_
   out.to.resize(batch);
   out.rewards.resize(b);
   out.dones.resize(b);
+  out.discounts.resize(b);
   for (Eigen::Index c = 0; c < b; ++c) {
     const auto k = static_cast<std::size_t>(c);
     const Transition& t = list[static_cast<std::size_t>(picked_[k])];
@@ -107,6 +109,7 @@ void JointExperience::sample(std::size_t agent, std::size_t batch, std::mt19937_
     out.to[k] = slot_column_[static_cast<std::size_t>(slot(t.to))] - out.first_to_column;
     out.rewards[c] = static_cast<float>(t.reward);
     out.dones[c] = t.done ? 1.0f : 0.0f;
+    out.discounts[c] = static_cast<float>(t.discount);
   }
   for (const Eigen::Index s : slots) slot_use_[static_cast<std::size_t>(s)] = 0;
 }
@@ -144,6 +147,7 @@ JointBatch dense_joint_batch(const Eigen::MatrixXf& observations, const Eigen::M
   out.to = out.from;
   out.rewards = rewards;
   out.dones = dones;
+  out.discounts = Eigen::RowVectorXf::Constant(b, -1.0f);
   return out;
 }
 

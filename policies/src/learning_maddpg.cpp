@@ -26,12 +26,16 @@ MaddpgLearner::MaddpgLearner(std::size_t agents, Eigen::Index observation_dim,
   for (std::size_t g = 0; g < groups; ++g) {
     Mlp a(actor, rng);
     Mlp c(critic, rng);
+    auto& params = a.parameters();
+    for (std::size_t p = params.size() - 2; p < params.size(); ++p) {
+      params[p] *= static_cast<float>(config.actor_output_init_scale);
+    }
     AdamConfig actor_adam;
     actor_adam.learning_rate = config.actor_learning_rate;
     AdamConfig critic_adam;
     critic_adam.learning_rate = config.critic_learning_rate;
     nets_.push_back(Networks{a, c, a, c, Adam(actor_adam, a.parameters()),
-                             Adam(critic_adam, c.parameters())});
+                             Adam(critic_adam, c.parameters()), 0});
   }
 }
 
@@ -76,9 +80,25 @@ void MaddpgLearner::critic_first_layer_gradients(std::size_t agent, const Eigen:
   }
 }
 
+void MaddpgLearner::shape_logits(const Eigen::Ref<const Eigen::MatrixXf>& observations,
+                                 Eigen::MatrixXf& logits) const {
+  const Eigen::Index k = action_dim_;
+  if (config_.residual_logit_bound > 0.0) {
+    const auto c = static_cast<float>(config_.residual_logit_bound);
+    logits = c * (logits / c).array().tanh();
+  }
+  if (config_.prior_row >= 0) logits += observations.middleRows(config_.prior_row, k);
+  if (config_.mask_row >= 0) {
+    // A large finite penalty, not -inf: softmax and its gradient stay finite.
+    logits.array() -= kMaskedLogitPenalty * (1.0f - observations.middleRows(config_.mask_row, k).array());
+  }
+}
+
 Eigen::MatrixXf MaddpgLearner::actor_logits(std::size_t agent,
                                             const Eigen::MatrixXf& observations) const {
-  return nets(agent).actor.predict(with_identity(agent, observations));
+  Eigen::MatrixXf logits = nets(agent).actor.predict(with_identity(agent, observations));
+  shape_logits(observations, logits);
+  return logits;
 }
 
 Eigen::RowVectorXf MaddpgLearner::critic_value(std::size_t agent, const Eigen::MatrixXf& x,
@@ -101,16 +121,21 @@ Eigen::RowVectorXf MaddpgLearner::td_targets(std::size_t agent, const JointBatch
   // agent i decides at o', with its target actor (one forward, not N); its
   // stored action is swapped for the sample in the pre-activation, W0 being
   // linear in the input.
-  const Eigen::MatrixXf logits =
-      net.target_actor.predict(with_identity(agent, next_x.middleRows(i * d, d)(Eigen::all, batch.to)));
+  const Eigen::MatrixXf next_own = next_x.middleRows(i * d, d)(Eigen::all, batch.to);
+  Eigen::MatrixXf logits = net.target_actor.predict(with_identity(agent, next_own));
+  shape_logits(next_own, logits);
   const Eigen::MatrixXf sample = gumbel_softmax(logits, config_.gumbel_temperature, rng);
   Eigen::MatrixXf z0 =
       critic_first_preactivation(net.target_critic, agent, next_x, next_a)(Eigen::all, batch.to);
   z0.noalias() += net.target_critic.parameters()[0].middleCols(n * d + i * k, k) *
                   (sample - next_a.middleRows(i * k, k)(Eigen::all, batch.to));
   const Eigen::RowVectorXf next_q = net.target_critic.predict_from_first_preactivation(std::move(z0));
-  const auto discount = static_cast<float>(config_.discount);
-  return batch.rewards.array() + discount * (1.0f - batch.dones.array()) * next_q.array();
+  const auto own = static_cast<float>(config_.discount);
+  Eigen::RowVectorXf discount = Eigen::RowVectorXf::Constant(batch.size(), own);
+  if (batch.discounts.size() == batch.size()) {
+    discount = (batch.discounts.array() < 0.0f).select(discount, batch.discounts);
+  }
+  return batch.rewards.array() + discount.array() * (1.0f - batch.dones.array()) * next_q.array();
 }
 
 MaddpgUpdateStats MaddpgLearner::update(std::size_t agent, const JointBatch& batch,
@@ -140,10 +165,14 @@ MaddpgUpdateStats MaddpgLearner::update(std::size_t agent, const JointBatch& bat
   critic_first_layer_gradients(agent, column_delta, x, a, critic_grads);
 
   // Actor: climb Q_i with agent i's action replaced by its relaxed sample (Eq. 3).
-  const Eigen::MatrixXf logits =
-      net.actor.forward(with_identity(agent, x.middleRows(i * d, d)(Eigen::all, batch.from)));
+  // The mask and the prior only shift the logits, so the gradient reaches
+  // the network's own output unchanged (and ~0 for masked actions).
+  const Eigen::MatrixXf own = x.middleRows(i * d, d)(Eigen::all, batch.from);
+  const Eigen::MatrixXf logits = net.actor.forward(with_identity(agent, own));
+  Eigen::MatrixXf shaped = logits;
+  shape_logits(own, shaped);
   const Eigen::MatrixXf noise = sample_gumbel<float>(k, b, rng);
-  const Eigen::MatrixXf sample = gumbel_softmax_with_noise(logits, noise, config_.gumbel_temperature);
+  const Eigen::MatrixXf sample = gumbel_softmax_with_noise(shaped, noise, config_.gumbel_temperature);
   const auto own_weights = net.critic.parameters()[0].middleCols(n * d + i * k, k);
   z0.noalias() += own_weights * (sample - a.middleRows(i * k, k)(Eigen::all, batch.from));
   const Eigen::RowVectorXf q_actor = net.critic.forward_from_first_preactivation(std::move(z0));
@@ -153,15 +182,20 @@ MaddpgUpdateStats MaddpgLearner::update(std::size_t agent, const JointBatch& bat
   const Eigen::MatrixXf actor_delta =
       net.critic.first_layer_delta(Eigen::RowVectorXf::Constant(b, -inv_b), nullptr);
   const Eigen::MatrixXf d_sample = own_weights.transpose() * actor_delta;
-  const Eigen::MatrixXf d_logits = gumbel_softmax_backward(sample, d_sample, config_.gumbel_temperature) +
-                                   2.0f * penalty_scale * logits;
+  Eigen::MatrixXf d_shaped = gumbel_softmax_backward(sample, d_sample, config_.gumbel_temperature);
+  if (config_.residual_logit_bound > 0.0) {  // through c * tanh(raw / c)
+    const auto c = static_cast<float>(config_.residual_logit_bound);
+    d_shaped.array() *= 1.0f - (logits / c).array().tanh().square();
+  }
+  const Eigen::MatrixXf d_logits = d_shaped + 2.0f * penalty_scale * logits;
   ParameterList actor_grads = net.actor.parameter_gradients(d_logits);
 
   // Steps only now: both gradients above read the critic's current weights.
   clip_by_global_norm(critic_grads, config_.gradient_clip_norm);
   net.critic_optimizer.step(net.critic.parameters(), critic_grads);
   clip_by_global_norm(actor_grads, config_.gradient_clip_norm);
-  net.actor_optimizer.step(net.actor.parameters(), actor_grads);
+  // The actor follows the critic only once the critic has seen some data.
+  if (++net.updates > config_.actor_delay_updates) net.actor_optimizer.step(net.actor.parameters(), actor_grads);
 
   soft_update(net.target_critic, net.critic, config_.tau);
   soft_update(net.target_actor, net.actor, config_.tau);

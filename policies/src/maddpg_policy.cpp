@@ -2,6 +2,7 @@
 
 #include "agvsim/policies/learning/gumbel_softmax.hpp"
 
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <istream>
@@ -15,7 +16,9 @@ MaddpgPolicy::MaddpgPolicy(const Layout& layout, MaddpgPolicyConfig config, std:
       config_(std::move(config)),
       name_(std::move(name)),
       rng_(config_.seed),
-      observations_(layout, config_.observation) {}
+      observations_(layout, config_.observation) {
+  config_.maddpg.mask_row = ObservationBuilder::kMaskRow;
+}
 
 MaddpgPolicy::~MaddpgPolicy() = default;
 
@@ -59,13 +62,20 @@ Decision MaddpgPolicy::decide(const DecisionContext& ctx) {
   Eigen::Index choice = 0;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   if (training_ && config_.epsilon > 0.0 && unit(rng_) < config_.epsilon) {
-    std::uniform_int_distribution<int> any(0, kActionCount - 1);
-    choice = any(rng_);
+    const auto valid = joint_observation_.col(i).segment(ObservationBuilder::kMaskRow, kActionCount);
+    std::array<Eigen::Index, kActionCount> allowed{};
+    int count = 0;
+    for (Eigen::Index a = 0; a < kActionCount; ++a) {
+      if (valid[a] > 0.5) allowed[static_cast<std::size_t>(count++)] = a;
+    }
+    assert(count > 0);  // halt is always valid
+    choice = allowed[static_cast<std::size_t>(std::uniform_int_distribution<int>(0, count - 1)(rng_))];
   } else if (training_) {
     learning::gumbel_softmax(logits, config_.maddpg.gumbel_temperature, rng_).col(0).maxCoeff(&choice);
   } else {
     logits.col(0).maxCoeff(&choice);
   }
+  agents_[ctx.agv].payload_kg = ctx.payload_kg;
   joint_action_.col(i).setZero();
   joint_action_(choice, i) = 1.0;
   if (training_) {
@@ -86,14 +96,13 @@ void MaddpgPolicy::observe(const Transition& t) {
   AgentState& me = agents_.at(t.agv);
   me.last_speed_mps = t.speed_mps;
   const NodeIndex goal = t.goal != kNoNode ? t.goal : t.to;
-  const double payload_kg =
-      t.phase == TaskPhase::loaded ? energy_.config().default_payload_kg : 0.0;
   const RewardContext rc = make_reward_context(*layout_, t, goal, observations_.distances_to(goal),
-                                               world_->motion(), energy_, payload_kg);
+                                               world_->motion(), energy_, me.payload_kg);
   const double r = compute_reward(config_.reward, t, rc).total;
   episode_reward_ += r;
   me.reward = me.reward.value_or(0.0) + r;
-  if (t.episode_done) close_transition(t.agv, true);
+  // Cut short with work left: not terminal, the snapshot now is the next state.
+  if (t.episode_done) close_transition(t.agv, !t.truncated);
 }
 
 void MaddpgPolicy::close_transition(std::size_t agent, bool done) {
@@ -119,7 +128,10 @@ void MaddpgPolicy::train_round() {
 }
 
 void MaddpgPolicy::end_run(const WorldView& /*world*/) {
-  for (std::size_t j = 0; j < agents_.size(); ++j) close_transition(j, true);
+  // Every AGV that finished its work closed its transition as terminal when
+  // it did; one still open here was cut short between a transition and its
+  // next decision (loading, say), so it is not terminal either.
+  for (std::size_t j = 0; j < agents_.size(); ++j) close_transition(j, false);
   world_ = nullptr;
 }
 

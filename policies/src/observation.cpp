@@ -3,11 +3,13 @@
 #include "agvsim/graph/geometry.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cassert>
 #include <cmath>
 
 namespace agvsim {
 namespace {
-constexpr Eigen::Index kFixedFeatures = 2 + 2 + 1 + 4 + 3 + 5 + 8;
+constexpr Eigen::Index kFixedFeatures = ObservationBuilder::kMaskRow + kActionCount;
 constexpr Eigen::Index kPerNeighbour = 4;
 constexpr std::array<Action, 4> kDirections = {Action::forward, Action::left, Action::backward,
                                                Action::right};
@@ -80,6 +82,10 @@ void ObservationBuilder::build(const WorldView& world, std::size_t agv, double l
       out[k + 1] = world.can_move(agv, m->arc.to) ? 1.0 : 0.0;
     }
     k += 2;
+  }
+  assert(k == kMaskRow);
+  for (const Action a : kAllActions) {
+    out[k++] = a == Action::halt || resolve_action(*layout_, me.node, me.heading_rad, a) ? 1.0 : 0.0;
   }
   // Nearest other AGVs, nearest first; missing ones stay zero.
   std::vector<std::pair<double, std::size_t>> others;

@@ -22,6 +22,11 @@ int heading_sector(double heading_rad) {
   return static_cast<int>(((sector % 4) + 4) % 4);
 }
 
+constexpr std::size_t kHaltIndex = static_cast<std::size_t>(Action::halt);
+static_assert(kAllActions[kHaltIndex] == Action::halt);
+
+bool is_valid(unsigned valid, std::size_t action) { return (valid >> action) & 1U; }
+
 }  // namespace
 
 QLearningPolicy::QLearningPolicy(const Layout& layout, QLearningConfig config)
@@ -36,6 +41,7 @@ QLearningPolicy::StateKey QLearningPolicy::state_key(NodeIndex node, TaskPhase p
 }
 
 void QLearningPolicy::start_run(const WorldView& world) {
+  world_ = &world;
   energy_ = world.energy();
   motion_ = world.motion();
   if (tables_.size() < world.agv_count()) tables_.resize(world.agv_count());
@@ -52,20 +58,51 @@ void QLearningPolicy::start_run(const WorldView& world) {
   }
 }
 
-void QLearningPolicy::end_run(const WorldView& /*world*/) {
-  // A run cut short leaves decisions without a successor state; they carry no
-  // terminal meaning (the task was not finished), so they are dropped.
-  for (AgentStep& step : steps_) step = AgentStep{};
+void QLearningPolicy::end_run(const WorldView& world) {
+  world_ = &world;
+  // A run cut short while an AGV was between a transition and its next
+  // decision (loading, say) leaves a step whose reward is known: not a
+  // terminal state either, so it bootstraps from where the AGV stands. A step
+  // still unobserved has no reward and is dropped.
+  for (std::size_t i = 0; i < steps_.size(); ++i) {
+    const AgentStep& step = steps_[i];
+    if (training_ && step.open && step.observed) {
+      update(i, step, step.reward + config_.discount * bootstrap_value(i));
+    }
+    steps_[i] = AgentStep{};
+  }
   if (training_) ++training_episodes_;
+  world_ = nullptr;
 }
 
-QLearningPolicy::StateKey QLearningPolicy::observe_state(const DecisionContext& ctx) const {
-  unsigned mask = 0;
+QLearningPolicy::StateView QLearningPolicy::observe_state(const WorldView& world, std::size_t agv,
+                                                          NodeIndex node, double heading_rad,
+                                                          TaskPhase phase) const {
+  unsigned free_mask = 0;
+  unsigned valid = 1U << kHaltIndex;
   for (std::size_t i = 0; i < kMoveActions.size(); ++i) {
-    const auto m = resolve_action(*layout_, ctx.node, ctx.heading_rad, kMoveActions[i]);
-    if (m && ctx.world->can_move(ctx.agv, m->arc.to)) mask |= 1U << i;
+    const auto m = resolve_action(*layout_, node, heading_rad, kMoveActions[i]);
+    if (!m) continue;
+    valid |= 1U << static_cast<unsigned>(kMoveActions[i]);
+    if (world.can_move(agv, m->arc.to)) free_mask |= 1U << i;
   }
-  return state_key(ctx.node, ctx.phase, heading_sector(ctx.heading_rad), mask);
+  return {state_key(node, phase, heading_sector(heading_rad), free_mask), valid};
+}
+
+double QLearningPolicy::max_valid(std::size_t agv, const StateView& state) {
+  const ActionValues& q = values(agv, state.key);
+  double best = q[kHaltIndex];  // halt is always valid
+  for (std::size_t a = 0; a < q.size(); ++a) {
+    if (is_valid(state.valid, a)) best = std::max(best, q[a]);
+  }
+  return best;
+}
+
+double QLearningPolicy::bootstrap_value(std::size_t agv) {
+  assert(world_ != nullptr);
+  const AgvSnapshot now = world_->agv(agv);
+  if (now.node == kNoNode) return 0.0;
+  return max_valid(agv, observe_state(*world_, agv, now.node, now.heading_rad, now.phase));
 }
 
 QLearningPolicy::ActionValues& QLearningPolicy::values(std::size_t agv, StateKey state) {
@@ -79,25 +116,34 @@ void QLearningPolicy::update(std::size_t agv, const AgentStep& step, double targ
   q += config_.learning_rate * (target - q);
 }
 
-int QLearningPolicy::choose_action(const ActionValues& q) {
-  if (epsilon_ > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < epsilon_) {
-    return std::uniform_int_distribution<int>(0, kActionCount - 1)(rng_);
+int QLearningPolicy::choose_action(const ActionValues& q, unsigned valid) {
+  std::array<int, kActionCount> allowed{};
+  int count = 0;
+  for (int a = 0; a < kActionCount; ++a) {
+    if (is_valid(valid, static_cast<std::size_t>(a))) allowed[static_cast<std::size_t>(count++)] = a;
   }
-  // Ties go to the first action, so greedy play is deterministic.
-  return static_cast<int>(std::max_element(q.begin(), q.end()) - q.begin());
+  assert(count > 0);  // halt
+  if (epsilon_ > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < epsilon_) {
+    return allowed[static_cast<std::size_t>(std::uniform_int_distribution<int>(0, count - 1)(rng_))];
+  }
+  // Ties go to the first valid action, so greedy play is deterministic.
+  int best = allowed[0];
+  for (int k = 1; k < count; ++k) {
+    const int a = allowed[static_cast<std::size_t>(k)];
+    if (q[static_cast<std::size_t>(a)] > q[static_cast<std::size_t>(best)]) best = a;
+  }
+  return best;
 }
 
 Decision QLearningPolicy::decide(const DecisionContext& ctx) {
   assert(ctx.world != nullptr && ctx.agv < steps_.size());
-  const StateKey state = observe_state(ctx);
+  const StateView state = observe_state(*ctx.world, ctx.agv, ctx.node, ctx.heading_rad, ctx.phase);
   AgentStep& step = steps_[ctx.agv];
   if (training_ && step.open && step.observed) {
-    const ActionValues& next = values(ctx.agv, state);
-    update(ctx.agv, step,
-           step.reward + config_.discount * *std::max_element(next.begin(), next.end()));
+    update(ctx.agv, step, step.reward + config_.discount * max_valid(ctx.agv, state));
   }
-  const int action = choose_action(values(ctx.agv, state));
-  step = AgentStep{true, false, state, action, 0.0, ctx.payload_kg};
+  const int action = choose_action(values(ctx.agv, state.key), state.valid);
+  step = AgentStep{true, false, state.key, action, 0.0, ctx.payload_kg};
   return Decision::act(kAllActions[static_cast<std::size_t>(action)]);
 }
 
@@ -120,6 +166,12 @@ void QLearningPolicy::observe(const Transition& t) {
   last_rewards_[t.agv] = terms;
   episode_reward_ += terms.total;
 
+  if (t.truncated) {
+    // Cut short with work left: the value of where it stands still follows.
+    if (training_) update(t.agv, step, terms.total + config_.discount * bootstrap_value(t.agv));
+    step = AgentStep{};
+    return;
+  }
   // Back at the park spot after the last task: nothing follows (the engine
   // sends an AGV home only when it has no more work).
   const bool terminal = t.episode_done || (t.reached_goal && t.phase == TaskPhase::returning);

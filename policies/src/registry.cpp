@@ -4,6 +4,8 @@
 #include "agvsim/policies/maddpg_policy.hpp"
 #include "agvsim/policies/q_learning_policy.hpp"
 #include "agvsim/policies/reserve_policy.hpp"
+#include "agvsim/policies/route_maddpg_policy.hpp"
+#include "agvsim/policies/route_q_learning_policy.hpp"
 #include "agvsim/policies/shortest_policy.hpp"
 
 #include <stdexcept>
@@ -14,8 +16,8 @@ std::vector<PolicyInfo> list_policies() {
   return {
       {"shortest", "A* on distance with a turn penalty; waits when blocked"},
       {"dstar-lite", "D* Lite per AGV; replans incrementally around a blocked node (Koenig & Likhachev 2002)"},
-      {"qlearning", "independent tabular Q-learning per AGV with the paper's reward (Eq. 4); train first"},
-      {"maddpg", "MADDPG (Lowe et al. 2017): per-AGV actor, centralised critic, trained in the engine; train first"},
+      {"qlearning", "tabular Q-learning over route-level actions, one table for the fleet, energy reward; train first"},
+      {"maddpg", "MADDPG (Lowe et al. 2017): shared actor, critic over the AGV and its nearest AGVs; train first"},
       {"eps-maddpg", "the paper's epsilon-greedy MADDPG (Algorithm 1), epsilon 0.1 by default; train first"},
       {"reserve", "prioritised planning in a space-time reservation table with safe intervals (Silver 2005; Phillips & Likhachev 2011)"},
   };
@@ -25,9 +27,48 @@ bool is_learning_policy(std::string_view name) {
   return name == "qlearning" || name == "maddpg" || name == "eps-maddpg";
 }
 
+std::string_view to_string(LearnerActions actions) {
+  return actions == LearnerActions::paper ? "paper" : "route";
+}
+
+std::optional<LearnerActions> parse_learner_actions(std::string_view text) {
+  if (text == "route") return LearnerActions::route;
+  if (text == "paper") return LearnerActions::paper;
+  return std::nullopt;
+}
+
+namespace {
+
+std::unique_ptr<LearningPolicy> make_route_learner(std::string_view name, const Layout& layout, std::uint64_t seed,
+                                                   const LearnerOptions& options) {
+  if (name == "qlearning") {
+    RouteQLearningConfig config;
+    config.seed = seed;
+    config.reward.kind = options.reward;
+    config.mask_actions = options.mask_actions;
+    config.use_prior = options.use_prior;
+    config.share_parameters = options.share_parameters.value_or(true);
+    return std::make_unique<RouteQLearningPolicy>(layout, config);
+  }
+  RouteMaddpgConfig config;
+  config.seed = seed;
+  config.reward.kind = options.reward;
+  config.mask_actions = options.mask_actions;
+  config.use_prior = options.use_prior;
+  config.share_parameters = options.share_parameters.value_or(true);
+  config.epsilon = name == "eps-maddpg" ? options.epsilon : 0.0;
+  return std::make_unique<RouteMaddpgPolicy>(layout, config, std::string(name));
+}
+
+}  // namespace
+
 std::unique_ptr<LearningPolicy> make_learning_policy(std::string_view name, const Layout& layout,
                                                      std::uint64_t seed,
                                                      const LearnerOptions& options) {
+  if (!is_learning_policy(name)) {
+    throw std::invalid_argument("'" + std::string(name) + "' is not a learning policy");
+  }
+  if (options.actions == LearnerActions::route) return make_route_learner(name, layout, seed, options);
   if (name == "qlearning") {
     QLearningConfig config;
     config.seed = seed;
@@ -36,7 +77,7 @@ std::unique_ptr<LearningPolicy> make_learning_policy(std::string_view name, cons
   if (name == "maddpg" || name == "eps-maddpg") {
     MaddpgPolicyConfig config;
     config.seed = seed;
-    config.maddpg.share_parameters = options.share_parameters;
+    config.maddpg.share_parameters = options.share_parameters.value_or(false);
     config.epsilon = name == "eps-maddpg" ? options.epsilon : 0.0;
     return std::make_unique<MaddpgPolicy>(layout, config, std::string(name));
   }

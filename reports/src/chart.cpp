@@ -33,6 +33,8 @@ constexpr double kLegendSwatch_px = 22.0;
 // a four-episode curve is not mistaken for a continuous one.
 constexpr std::size_t kMaxDottedPoints = 24;
 constexpr double kDotRadius_px = 3.0;
+constexpr double kRingRadius_px = 7.0;  // well outside a dot, so a dotted point stays visible inside
+constexpr double kRingWidth_px = 2.5;
 constexpr double kBarBandFill = 0.8;  // share of a category's width its bars take
 constexpr double kAreaOpacity = 0.25;
 // Rough glyph width of the sans-serif font relative to its size, for
@@ -188,10 +190,12 @@ std::string render_line_chart(const LineChart& chart, const ChartStyle& style) {
   Range xs, ys;
   std::size_t legend_entries = 0;
   for (const auto& s : chart.series) {
-    for (const auto& p : s.points) {
-      if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-      xs.add(p.x);
-      ys.add(p.y);
+    for (const auto* points : {&s.points, &s.rings}) {
+      for (const auto& p : *points) {
+        if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+        xs.add(p.x);
+        ys.add(p.y);
+      }
     }
     legend_entries += s.in_legend ? 1 : 0;
   }
@@ -226,6 +230,15 @@ std::string render_line_chart(const LineChart& chart, const ChartStyle& style) {
     if (s.in_legend) legend.push_back({s.label, colour, dash, false});
   }
   svg.end_group();
+  const bool ringed = std::any_of(chart.series.begin(), chart.series.end(), [](auto& s) { return !s.rings.empty(); });
+  if (ringed) svg.begin_group(fill_style("none"), "rings");
+  for (std::size_t i = 0; i < chart.series.size(); ++i) {
+    const auto ring = stroke_style(colour_for(chart.series[i].colour, i), kRingWidth_px);
+    for (const auto& p : chart.series[i].rings) {
+      if (std::isfinite(p.x) && std::isfinite(p.y)) svg.circle(x.px(p.x), y.px(p.y), kRingRadius_px, ring);
+    }
+  }
+  if (ringed) svg.end_group();
   if (with_legend) draw_legend(svg, area, legend, style);
   return svg.finish();
 }

@@ -58,6 +58,8 @@ std::string policy_label(const std::string& policy, const std::string& epsilon);
 using Figure = std::pair<std::string, std::string>;
 
 std::vector<Figure> reward_convergence_figure(const ResultStore& store, const ReportFilter& filter);
+// Figure 4's companion: tasks completed per greedy evaluation (training_evaluations).
+std::vector<Figure> greedy_evaluation_figure(const ResultStore& store, const ReportFilter& filter);
 std::vector<Figure> energy_by_goods_figure(const ResultStore& store, const ReportFilter& filter);
 std::vector<Figure> route_map_figures(const ResultStore& store, const ReportFilter& filter,
                                       const FigureLimits& limits);

@@ -1,5 +1,6 @@
-// The paper's Figures 4 (reward per training episode) and 5 (energy per
-// policy by kind of goods) for the runs in the store.
+// The paper's Figures 4 (reward per training episode, and next to it the
+// tasks completed in the greedy evaluations during training) and 5 (energy
+// per policy by kind of goods) for the runs in the store.
 #include "figure_parts.hpp"
 
 #include "agvsim/core/task.hpp"
@@ -19,6 +20,11 @@ namespace {
 constexpr double kJoulesPerKilojoule = 1e3;
 constexpr std::array<TaskType, 3> kGoods = {TaskType::delivered, TaskType::transported, TaskType::relocated};
 
+// A training run's legend entry from a row starting id, policy, epsilon, seed.
+std::string training_run_label(const std::vector<std::string>& row) {
+  return fmt::format("{} \u03b5={} seed {} (#{})", row[1], row[2], row[3], row[0]);
+}
+
 }  // namespace
 
 std::vector<Figure> reward_convergence_figure(const ResultStore& store, const ReportFilter& filter) {
@@ -35,7 +41,7 @@ std::vector<Figure> reward_convergence_figure(const ResultStore& store, const Re
   chart.y = {"reward per episode", "dimensionless", false};
   for (const auto& row : rows) {
     LineSeries series;
-    series.label = fmt::format("{} \u03b5={} seed {} (#{})", row[1], row[2], row[3], row[0]);
+    series.label = training_run_label(row);
     for (const auto& e :
          store.query("SELECT episode, reward FROM training_episodes WHERE run = ? ORDER BY episode", {row[0]})) {
       series.points.push_back({to_number(e[0]), to_number(e[1])});
@@ -45,6 +51,41 @@ std::vector<Figure> reward_convergence_figure(const ResultStore& store, const Re
   // One line has no legend: the subtitle names it.
   if (chart.series.size() == 1) chart.subtitle += ": " + chart.series.front().label;
   return {{"fig4_reward_convergence.svg", render_line_chart(chart)}};
+}
+
+std::vector<Figure> greedy_evaluation_figure(const ResultStore& store, const ReportFilter& filter) {
+  // The ringed evaluation is the one whose parameters the model kept; a run
+  // that did not record one (e.g. interrupted before the end) rings its last
+  // best-so-far evaluation, which is its best.
+  SqlQuery runs{"SELECT t.id, t.policy, t.epsilon, t.seed, coalesce(t.best_after_episodes, "
+                "(SELECT max(v.after_episodes) FROM training_evaluations v WHERE v.run = t.id AND v.best = 1)) "
+                "FROM training_runs t WHERE 1 = 1",
+                {}};
+  append_training_filter(runs, filter, "t");
+  runs.sql += " AND EXISTS (SELECT 1 FROM training_evaluations v WHERE v.run = t.id) ORDER BY t.id";
+  const auto rows = store.query(runs.sql, runs.params);
+  if (rows.empty()) return {};
+
+  LineChart chart;
+  chart.title = "Tasks completed in greedy evaluation during training (next to Figure 4)";
+  chart.subtitle = "training_evaluations.tasks_completed, the learner without exploration on the full scenario; "
+                   "ring: best evaluation";
+  // After N episodes is where episode N (0-based) starts on Figure 4's x axis.
+  chart.x = {"training episodes before the evaluation", "number", true};
+  chart.y = {"tasks completed", "tasks", true};
+  for (const auto& row : rows) {
+    LineSeries series;
+    series.label = training_run_label(row);  // as in Figure 4, so the two legends match
+    for (const auto& v : store.query(
+             "SELECT after_episodes, tasks_completed FROM training_evaluations WHERE run = ? ORDER BY after_episodes",
+             {row[0]})) {
+      series.points.push_back({to_number(v[0]), to_number(v[1])});
+      if (!row[4].empty() && v[0] == row[4]) series.rings.push_back(series.points.back());
+    }
+    chart.series.push_back(std::move(series));
+  }
+  if (chart.series.size() == 1) chart.subtitle += ": " + chart.series.front().label;
+  return {{"fig4_greedy_tasks.svg", render_line_chart(chart)}};
 }
 
 std::vector<Figure> energy_by_goods_figure(const ResultStore& store, const ReportFilter& filter) {

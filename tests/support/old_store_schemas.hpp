@@ -1,6 +1,6 @@
-// The results store's schema as versions 1 and 2 of agvsim wrote it, frozen
-// here so that migration tests start from a real old file rather than from a
-// new one with parts dropped.
+// The results store's schema as versions 1, 2 and 3 of agvsim wrote it,
+// frozen here so that migration tests start from a real old file rather than
+// from a new one with parts dropped.
 #pragma once
 
 namespace agvsim::test {
@@ -146,6 +146,107 @@ CREATE TABLE training_episodes (
   wall_s REAL NOT NULL,
   PRIMARY KEY (run, episode)
 ) STRICT;
+)sql";
+
+// What version 3 added on top of version 2: the shift columns and tables and
+// the view shift_kpis (without the back-fill of version 2's KPIs, which a
+// file created at version 3 never needed).
+inline constexpr const char* kStoreSchemaV3Additions = R"sql(
+ALTER TABLE runs ADD COLUMN dispatcher TEXT;
+ALTER TABLE runs ADD COLUMN shift_s REAL;
+ALTER TABLE runs ADD COLUMN orders_refused INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE runs ADD COLUMN orders_per_hour REAL;
+ALTER TABLE runs ADD COLUMN lead_p50_s REAL;
+ALTER TABLE runs ADD COLUMN lead_p90_s REAL;
+ALTER TABLE runs ADD COLUMN lead_p95_s REAL;
+ALTER TABLE runs ADD COLUMN lead_max_s REAL;
+ALTER TABLE runs ADD COLUMN lead_mean_s REAL;
+ALTER TABLE runs ADD COLUMN energy_per_order_j REAL;
+ALTER TABLE runs ADD COLUMN energy_per_hour_j REAL;
+ALTER TABLE runs ADD COLUMN late_orders INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE runs ADD COLUMN max_charger_queue INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE runs ADD COLUMN flat_batteries INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE runs ADD COLUMN breakdowns INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE tasks ADD COLUMN due_s REAL;
+ALTER TABLE tasks ADD COLUMN priority INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE tasks ADD COLUMN dispatch_wait_s REAL;
+ALTER TABLE tasks ADD COLUMN travel_empty_s REAL;
+ALTER TABLE tasks ADD COLUMN travel_loaded_s REAL;
+ALTER TABLE tasks ADD COLUMN door_wait_s REAL;
+ALTER TABLE tasks ADD COLUMN service_s REAL;
+ALTER TABLE tasks ADD COLUMN other_s REAL;
+ALTER TABLE tasks ADD COLUMN refused TEXT;
+ALTER TABLE agvs ADD COLUMN final_soc REAL NOT NULL DEFAULT 1.0;
+ALTER TABLE agvs ADD COLUMN charges INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE agvs ADD COLUMN breakdowns INTEGER NOT NULL DEFAULT 0;
+CREATE TABLE agv_states (
+  run_id INTEGER NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  agv INTEGER NOT NULL,
+  state TEXT NOT NULL,
+  seconds REAL NOT NULL,
+  PRIMARY KEY (run_id, agv, state)
+) STRICT;
+CREATE TABLE charges (
+  run_id INTEGER NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  charge_index INTEGER NOT NULL,
+  agv INTEGER NOT NULL,
+  charger TEXT,
+  requested_s REAL NOT NULL,
+  start_s REAL,
+  end_s REAL,
+  queue_s REAL,
+  soc_start REAL NOT NULL,
+  soc_end REAL NOT NULL,
+  PRIMARY KEY (run_id, charge_index)
+) STRICT;
+CREATE TABLE breakdowns (
+  run_id INTEGER NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  breakdown_index INTEGER NOT NULL,
+  agv INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  node TEXT,
+  repair_node TEXT,
+  repaired_s REAL,
+  PRIMARY KEY (run_id, breakdown_index)
+) STRICT;
+CREATE TABLE flat_batteries (
+  run_id INTEGER NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  agv INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  node TEXT,
+  task_index INTEGER,
+  task_id TEXT,
+  PRIMARY KEY (run_id, agv)
+) STRICT;
+CREATE TABLE battery_samples (
+  run_id INTEGER NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  sample INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  agv INTEGER NOT NULL,
+  soc REAL NOT NULL,
+  PRIMARY KEY (run_id, sample, agv)
+) STRICT, WITHOUT ROWID;
+CREATE TABLE charger_queue (
+  run_id INTEGER NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  sample INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  queue_length INTEGER NOT NULL,
+  chargers_busy INTEGER NOT NULL,
+  PRIMARY KEY (run_id, sample)
+) STRICT;
+CREATE TABLE rack_fill (
+  run_id INTEGER NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  change_index INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  node TEXT NOT NULL,
+  fill INTEGER NOT NULL,
+  PRIMARY KEY (run_id, change_index)
+) STRICT;
+CREATE VIEW shift_kpis AS
+SELECT run_id, policy, dispatcher, tasks AS orders, tasks_completed AS completed, orders_refused AS refused,
+       orders_per_hour, lead_p50_s, lead_p90_s, lead_p95_s, lead_max_s, lead_mean_s,
+       energy_per_order_j, energy_per_hour_j
+FROM runs;
 )sql";
 
 }  // namespace agvsim::test

@@ -39,6 +39,8 @@ class WorldView {
   virtual std::optional<std::size_t> node_holder(NodeIndex node) const = 0;
   // Would the safety layer grant agv the move from its node to `to` right now?
   virtual bool can_move(std::size_t agv, NodeIndex to) const = 0;
+  // Battery state of charge in [0, 1]; 1 where batteries are not modelled.
+  virtual double state_of_charge(std::size_t /*agv*/) const { return 1.0; }
 };
 
 struct DecisionContext {
@@ -85,6 +87,11 @@ struct Transition {
   bool invalid = false;   // no edge in that direction (would have hit an obstacle)
   bool reached_goal = false;
   bool episode_done = false;
+  // episode_done because the run was cut short (a time limit, a gridlock)
+  // while this AGV still had work: not a terminal state, so learners
+  // bootstrap from where it stands (Pardo et al., "Time Limits in
+  // Reinforcement Learning", ICML 2018).
+  bool truncated = false;
 };
 
 class RoutingPolicy {

@@ -15,8 +15,8 @@ inline constexpr std::int64_t kModelFormatVersion = 1;
 
 struct ModelHeader {
   std::string policy;                 // e.g. "maddpg"
-  std::uint64_t layout_fingerprint = 0;
-  std::size_t agents = 0;
+  std::uint64_t layout_fingerprint = 0;  // 0: any layout (a portable model)
+  std::size_t agents = 0;                // 0: any fleet size (a portable model)
   std::int64_t format_version = kModelFormatVersion;
 };
 
@@ -36,7 +36,8 @@ struct ModelFile {
 // Throws InputError naming the file for a missing/unreadable file, a file that
 // is not an agvsim model, or a newer format version.
 ModelFile read_model_file(const std::string& path);
-// Throws InputError unless the model was trained for this policy, layout and fleet.
+// Throws InputError unless the model was trained for this policy, layout and
+// fleet (a portable model fits every layout and fleet).
 void check_model_fits(const ModelFile& model, const std::string& path, const std::string& policy,
                       const Layout& layout, std::size_t agents);
 

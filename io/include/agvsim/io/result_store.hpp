@@ -37,6 +37,8 @@ struct TrainingRunInfo {
   double epsilon = 0.0;      // LearnerOptions::epsilon (eps-maddpg's exploration)
   std::string layout;        // path as given
   std::string tasks_file;    // path as given
+  std::string actions;       // the learner's action space, "route" | "paper"; empty: NULL (not recorded)
+  std::string reward_kind;   // its reward, "energy" | "paper"; empty: NULL (not recorded)
 };
 
 // One training episode (training_episodes).
@@ -51,6 +53,21 @@ struct TrainingEpisodeRow {
   double epsilon = 0.0;        // exploration rate in the episode
   std::string status;          // RunStatus as text
   double wall_s = 0.0;
+};
+
+// One greedy evaluation during training (training_evaluations), taken after
+// `after_episodes` training episodes (0: before the first).
+struct TrainingEvaluationRow {
+  std::size_t after_episodes = 0;
+  std::size_t tasks_completed = 0;
+  double energy_j = 0.0;
+  double makespan_s = 0.0;
+  std::size_t conflicts = 0;
+  std::size_t collisions = 0;  // as in TrainingEpisodeRow
+  double reward = 0.0;         // summed over the fleet
+  std::string status;          // RunStatus as text
+  double wall_s = 0.0;
+  bool best = false;  // the best evaluation so far of its training run
 };
 
 // A store that cannot be opened, has an unknown schema, or refuses a value.
@@ -70,7 +87,7 @@ class ResultStore {
  public:
   // PRAGMA user_version of the schema this build writes; older files are
   // migrated on open, newer ones refused.
-  static constexpr std::int64_t kSchemaVersion = 3;
+  static constexpr std::int64_t kSchemaVersion = 4;
   static constexpr int kBusyTimeoutMs = 10'000;
 
   // Opens or creates the file: WAL journal, foreign keys on, schema created
@@ -98,6 +115,14 @@ class ResultStore {
   // Appends one episode in its own transaction, so whatever was written
   // survives an interrupted training. Throws StoreError for NaN/infinite values.
   void write_training_episode(std::int64_t training_run, const TrainingEpisodeRow& row);
+  // Appends one greedy evaluation in its own transaction, like an episode.
+  // Throws StoreError for NaN/infinite values, an unknown training run or a
+  // second evaluation after the same number of episodes.
+  void write_training_evaluation(std::int64_t training_run, const TrainingEvaluationRow& row);
+  // Records which evaluation's parameters the model kept
+  // (training_runs.best_after_episodes). Throws StoreError for an unknown
+  // training run or when it has no evaluation after `after_episodes` episodes.
+  void set_training_best(std::int64_t training_run, std::size_t after_episodes);
   // Sets the final status ("completed", "interrupted", "failed") and the model
   // file written (empty: none).
   void finish_training_run(std::int64_t training_run, const std::string& status, const std::string& model_file);

@@ -19,7 +19,8 @@ struct MergeCounts {
 
 // Copies every row of `shard_path` into `out_path` (created or migrated like
 // any ResultStore) in one transaction: run_id += max(run_id) of the output,
-// training_runs.id (and training_episodes.run, run_params training_run) +=
+// training_runs.id (and training_episodes.run, training_evaluations.run,
+// run_params training_run) +=
 // max(id) of the output. The shard is only read; one that is missing, not a
 // store, or at another schema version throws StoreError, and a failure
 // leaves the output as it was before this shard.

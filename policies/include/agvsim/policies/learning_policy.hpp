@@ -24,6 +24,10 @@ class LearningPolicy : public RoutingPolicy {
   // Writes / reads the learnt parameters. read throws std::runtime_error when
   // the payload does not fit this policy (another agent count, sizes, version).
   virtual void save(std::ostream& out) const = 0;
+  // True when the parameters fit any layout and fleet size (egocentric
+  // observations, parameters shared by the fleet): the model file then names
+  // neither, and agent_count() is 0.
+  virtual bool portable() const { return false; }
   virtual void load(std::istream& in) = 0;
 };
 

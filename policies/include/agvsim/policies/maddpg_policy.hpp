@@ -6,7 +6,16 @@
 // The engine is event-driven, so each AGV decides on its own clock (at
 // nodes). The critic's joint observation and joint action are the latest
 // observation and action of every AGV at the moment agent i decides
-// (joint_experience.hpp). Reward: the paper's Eq. 4 (reward.hpp).
+// (joint_experience.hpp). Reward: the paper's Eq. 4 (reward.hpp), with the
+// payload the AGV carried when it decided.
+//
+// Invalid actions (no edge in their sector; halt is always valid) are masked
+// (Huang & Ontañón 2022): the observation carries their mask at
+// ObservationBuilder::kMaskRow, the constructor points MaddpgConfig::mask_row
+// there, so the learner masks the logits when acting, in TD targets and in
+// the actor's update; epsilon's random action is uniform over valid ones.
+// A run cut short (Transition::truncated) closes the open transition with
+// done = false, so the TD target bootstraps from where the AGV stands.
 // docs/learning.md describes the observation, the reward terms and the
 // training schedule.
 #pragma once
@@ -68,12 +77,15 @@ class MaddpgPolicy final : public LearningPolicy {
   const MaddpgPolicyConfig& config() const { return config_; }
   std::size_t updates() const { return updates_; }
   const learning::MaddpgUpdateStats& last_update() const { return last_update_; }
+  // The replay store, null until the first training run (inspection, tests).
+  learning::JointExperience* experience() { return experience_.get(); }
 
  private:
   struct AgentState {
     std::optional<learning::JointExperience::SnapshotId> from;  // the open transition
     std::optional<double> reward;  // observed, waiting for the next snapshot
     double last_speed_mps = 0.0;
+    double payload_kg = 0.0;  // carried at the last decision: what the move cost
   };
   void ensure_learner(std::size_t agents);
   void refresh_observation(std::size_t agent);

@@ -10,8 +10,14 @@
 //   static layout) as one of the 5 actions, one-hot                    5
 //   per relative direction (forward, left, backward, right): an edge
 //   leads there (0/1), and the safety layer would grant it now (0/1)   8
+//   per action of kAllActions (forward, backward, left, right, halt):
+//   1 if it is valid (an edge in its sector; halt always), else 0      5
 //   the nearest `nearest_agvs` AGVs: position relative to this one in
 //   its own frame / distance scale, and relative heading (cos, sin)    4 each
+// 30 + 4 * nearest_agvs numbers (42 with 3 neighbours). The validity mask
+// sits at the fixed row kMaskRow, before the neighbours, so its place does
+// not depend on nearest_agvs: MaddpgConfig::mask_row points there and the
+// learner masks invalid actions' logits with it.
 // Everything is relative to the AGV's heading where it can be, so one
 // action means the same thing in every place.
 #pragma once
@@ -33,6 +39,9 @@ struct ObservationConfig {
 
 class ObservationBuilder {
  public:
+  // First row of the per-action validity mask (kActionCount rows).
+  static constexpr Eigen::Index kMaskRow = 2 + 2 + 1 + 4 + 3 + kActionCount + 8;
+
   ObservationBuilder(const Layout& layout, ObservationConfig config = {});
   Eigen::Index dim() const;
   // last_speed_mps: the signed speed of the AGV's previous move (0 at start).

@@ -8,6 +8,15 @@
 // directions (forward, backward, left, right) lead over an edge to a node the
 // safety layer would grant now. One task per AGV (the paper's dispatch), so
 // the phase names the goal. Actions: the five actions of motion.hpp.
+//
+// Invalid actions (no edge in that sector, resolve_action; halt is always
+// valid) are masked out of the random choice, the greedy argmax and the max
+// of the TD target (S. Huang, S. Ontañón, "A Closer Look at Invalid Action
+// Masking in Policy Gradient Algorithms", FLAIRS 2022): their values would
+// otherwise only ever learn "this hits a wall", at the price of exploration.
+// A transition cut short by a limit (Transition::truncated) is not terminal:
+// its target bootstraps from the state where the AGV stands (Pardo et al.,
+// "Time Limits in Reinforcement Learning", ICML 2018).
 #pragma once
 
 #include "agvsim/core/energy_model.hpp"
@@ -86,13 +95,25 @@ class QLearningPolicy final : public LearningPolicy {
     double payload_kg = 0.0;
   };
 
-  StateKey observe_state(const DecisionContext& ctx) const;
+  // A state and which actions are valid there (bit i: kAllActions[i]).
+  struct StateView {
+    StateKey key = 0;
+    unsigned valid = 0;
+  };
+
+  StateView observe_state(const WorldView& world, std::size_t agv, NodeIndex node,
+                          double heading_rad, TaskPhase phase) const;
   ActionValues& values(std::size_t agv, StateKey state);
+  // max over the valid actions of the state's values (creating its row).
+  double max_valid(std::size_t agv, const StateView& state);
+  // The value of the state the AGV stands in now, for a run cut short.
+  double bootstrap_value(std::size_t agv);
   void update(std::size_t agv, const AgentStep& step, double target);
-  int choose_action(const ActionValues& q);
+  int choose_action(const ActionValues& q, unsigned valid);
   const std::vector<double>& route_distances_m(NodeIndex goal);
 
   const Layout* layout_;  // not owned
+  const WorldView* world_ = nullptr;  // valid between start_run and end_run
   QLearningConfig config_;
   std::mt19937_64 rng_;
   RoutePlanner planner_;

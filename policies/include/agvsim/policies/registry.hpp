@@ -3,9 +3,11 @@
 
 #include "agvsim/core/policy.hpp"
 #include "agvsim/policies/learning_policy.hpp"
+#include "agvsim/policies/route_reward.hpp"
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,9 +20,22 @@ struct PolicyInfo {
 };
 
 // Options the learners share; each learner's own config keeps its defaults.
+enum class LearnerActions : std::uint8_t { route, paper };
+std::string_view to_string(LearnerActions actions);
+std::optional<LearnerActions> parse_learner_actions(std::string_view text);
+
 struct LearnerOptions {
   double epsilon = 0.1;  // eps-maddpg: probability of a uniformly random action
-  bool share_parameters = false;  // maddpg: one actor and critic for the whole fleet
+  // route: route-level actions (route_actions.hpp, the default); paper: the
+  // paper's five motions (q_learning_policy.hpp, maddpg_policy.hpp).
+  LearnerActions actions = LearnerActions::route;
+  // Route-level learners only: the reward, and the ablations of docs/learning.md.
+  RewardKind reward = RewardKind::energy;
+  bool mask_actions = true;
+  bool use_prior = true;
+  // One table / actor and critic for the whole fleet; unset: the mode's
+  // default (route: shared; paper: one per AGV, as the paper).
+  std::optional<bool> share_parameters;
 };
 
 // Every policy the factory knows, in a stable order.

@@ -13,6 +13,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace agvsim {
@@ -29,6 +31,27 @@ struct TrainingConfig {
   // unresolvable_deadlock_retry_s), so exploration keeps producing experience.
   // Evaluation keeps the caller's setting (by default the run ends there).
   double training_deadlock_retry_s = 10.0;
+  // Dispatcher of every episode (core/dispatch.hpp); empty: the paper's fixed one.
+  std::string dispatcher;
+
+  // Greedy evaluations during training: one before the first episode and one
+  // every `evaluate_every` training episodes (0: none), on the full scenario
+  // with simulation seed `evaluation_seed`.
+  std::size_t evaluate_every = 0;
+  std::uint64_t evaluation_seed = 1;
+  // Early stopping: at the end the policy gets back the parameters of its
+  // best greedy evaluation (most tasks done, then completed, then least
+  // energy); training stops after `patience` evaluations without a better one (0: never).
+  bool keep_best = true;
+  std::size_t patience = 0;
+  // Curriculum: train on the first `tasks` tasks (and so that many AGVs with
+  // the paper's dispatch) for `episodes` episodes, stage after stage; the
+  // episodes left after the stages use every task. Empty: every task always.
+  struct Stage {
+    std::size_t tasks = 0;
+    std::size_t episodes = 0;
+  };
+  std::vector<Stage> curriculum;
 };
 
 struct EpisodeStats {
@@ -48,6 +71,24 @@ struct EpisodeStats {
 };
 
 using EpisodeProgressFn = std::function<void(const EpisodeStats&)>;
+
+// One greedy evaluation during training.
+struct EvaluationStats {
+  std::size_t after_episodes = 0;  // training episodes run before it
+  EpisodeStats stats;
+  bool best_so_far = false;
+};
+using EvaluationProgressFn = std::function<void(const EvaluationStats&)>;
+
+struct TrainingResult {
+  std::vector<EpisodeStats> episodes;
+  std::vector<EvaluationStats> evaluations;
+  std::optional<std::size_t> best_evaluation;  // index into evaluations, restored when keep_best
+  bool stopped_early = false;                  // by patience
+};
+
+// Better greedy result: more tasks done, then a completed run, then less energy.
+bool better_evaluation(const EpisodeStats& a, const EpisodeStats& b);
 // Asked before every episode; true ends the loop early (e.g. after Ctrl-C).
 using EpisodeStopFn = std::function<bool()>;
 
@@ -58,6 +99,14 @@ std::vector<EpisodeStats> train(const Layout& layout, const std::vector<Task>& t
                                 const TrainingConfig& config,
                                 const EpisodeProgressFn& progress = {},
                                 const EpisodeStopFn& should_stop = {});
+// train() with greedy evaluations, early stopping and a curriculum
+// (TrainingConfig). should_stop ends it between episodes; the best
+// parameters are restored then too.
+TrainingResult train_with_evaluations(const Layout& layout, const std::vector<Task>& tasks,
+                                      const SimulationConfig& simulation, LearningPolicy& policy,
+                                      const TrainingConfig& config, const EpisodeProgressFn& progress = {},
+                                      const EvaluationProgressFn& on_evaluation = {},
+                                      const EpisodeStopFn& should_stop = {});
 // The same, greedy and without learning (set_training(false)); the policy's
 // training flag is restored afterwards.
 std::vector<EpisodeStats> evaluate(const Layout& layout, const std::vector<Task>& tasks,

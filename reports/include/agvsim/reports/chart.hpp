@@ -57,6 +57,9 @@ struct LineSeries {
   double width_px = 2.0;
   double opacity = 1.0;
   bool in_legend = true;  // false for one of many look-alike series (one line per AGV)
+  // Points to single out (e.g. the best evaluation): an open ring in the
+  // series' colour, drawn above every line so that no other series hides it.
+  std::vector<ChartPoint> rings;
 };
 
 struct LineChart {

@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -45,6 +46,10 @@ struct JointBatch {
   std::vector<Eigen::Index> to;           // per sample: its o', a' among the o' columns
   Eigen::RowVectorXf rewards;             // 1 x batch
   Eigen::RowVectorXf dones;               // 1 x batch: 1 where the episode ended
+  // 1 x batch: the discount of each sample's next value (gamma^dt when
+  // decisions come at irregular times, a semi-MDP); negative where the
+  // learner's own MaddpgConfig::discount applies.
+  Eigen::RowVectorXf discounts;
 
   Eigen::Index size() const { return rewards.cols(); }
   Eigen::Index to_columns() const { return snapshot_observations.cols() - first_to_column; }
@@ -69,7 +74,10 @@ class JointExperience {
 
   // observations: observation_dim x N, actions: action_dim x N (stored as float).
   SnapshotId add_snapshot(const Eigen::MatrixXd& observations, const Eigen::MatrixXd& actions);
-  void add_transition(std::size_t agent, SnapshotId from, SnapshotId to, double reward, bool done);
+  // discount: the next value's discount for this transition (see
+  // JointBatch::discounts); none = the learner's per-step discount.
+  void add_transition(std::size_t agent, SnapshotId from, SnapshotId to, double reward, bool done,
+                      std::optional<double> discount = std::nullopt);
   // Transitions of the agent whose snapshots are still stored.
   std::size_t transition_count(std::size_t agent);
   // batch transitions of the agent, uniformly with replacement; needs transition_count > 0.
@@ -86,6 +94,7 @@ class JointExperience {
     SnapshotId to;
     double reward;
     bool done;
+    double discount;  // negative: the learner's
   };
   Eigen::Index slot(SnapshotId id) const {
     return static_cast<Eigen::Index>(id % config_.snapshot_capacity);

@@ -35,7 +35,27 @@ struct MaddpgConfig {
   double gumbel_temperature = 1.0;
   double actor_logit_penalty = 1e-3;   // reference: 1e-3 * mean(logits^2)
   bool share_parameters = false;
+  // Where the observation carries, per action, 1 if the action may be taken
+  // (masked logits: Huang & Ontañón 2022) and a fixed prior logit added to
+  // the actor's (a residual policy over a planner: Silver et al. 2018,
+  // "Residual Policy Learning"); -1: not used. Both apply when acting, in
+  // the TD target's next action and in the actor's update.
+  Eigen::Index mask_row = -1;
+  Eigen::Index prior_row = -1;
+  // The actor's output layer is scaled by this at initialisation: with a
+  // prior, a small value starts the policy at the prior's choices.
+  double actor_output_init_scale = 1.0;
+  // > 0: the network's logits pass through c * tanh(logits / c) before the
+  // prior is added, so the learnt part may re-rank only actions whose prior
+  // logits lie within 2c of each other (a trust region around the prior).
+  double residual_logit_bound = 0.0;
+  // Critic-only updates before the actor starts following the critic (its
+  // early gradients are noise; cf. TD3's delayed policy updates, Fujimoto et al. 2018).
+  std::size_t actor_delay_updates = 0;
 };
+
+// Subtracted from the logit of a masked action.
+inline constexpr float kMaskedLogitPenalty = 1e4f;
 
 struct MaddpgUpdateStats {
   double critic_loss = 0.0;
@@ -52,7 +72,8 @@ class MaddpgLearner {
   Eigen::Index action_dim() const { return action_dim_; }
   const MaddpgConfig& config() const { return config_; }
 
-  // Logits of agent i's actor (online network) for observations (obs_dim x B).
+  // Logits of agent i's actor (online network) for observations (obs_dim x B),
+  // masked and shifted by the prior where the config says so.
   Eigen::MatrixXf actor_logits(std::size_t agent, const Eigen::MatrixXf& observations) const;
   // Q_i of the online critic for a joint batch.
   Eigen::RowVectorXf critic_value(std::size_t agent, const Eigen::MatrixXf& joint_observations,
@@ -79,7 +100,9 @@ class MaddpgLearner {
   struct Networks {
     Mlp actor, critic, target_actor, target_critic;
     Adam actor_optimizer, critic_optimizer;
+    std::size_t updates = 0;
   };
+  void shape_logits(const Eigen::Ref<const Eigen::MatrixXf>& observations, Eigen::MatrixXf& logits) const;
   Networks& nets(std::size_t agent) { return nets_[config_.share_parameters ? 0 : agent]; }
   const Networks& nets(std::size_t agent) const { return nets_[config_.share_parameters ? 0 : agent]; }
   // Appends the agent's one-hot index when parameters are shared.
