@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -44,12 +45,12 @@ struct ExperimentArguments {
   ScenarioArguments scenario = experiment_scenario();
   std::size_t seeds = 5;
   // Small enough that the defaults finish in minutes on 2 cores (README).
-  std::size_t episodes = 20;
+  std::size_t episodes = 10;
   // A tabular episode costs less than a MADDPG one, so Q-learning gets a budget of its own.
-  std::size_t qlearning_episodes = 40;
+  std::size_t qlearning_episodes = 60;
   LearnerArguments learner = [] {
     LearnerArguments a;
-    a.evaluate_every = 5;  // greedy evaluations keep the best parameters (early stopping)
+    a.evaluate_every = 2;  // greedy evaluations keep the best parameters (early stopping)
     return a;
   }();
   std::string db;
@@ -136,11 +137,13 @@ class ProgressLine {
 
 struct PolicyRows {
   std::string label;
+  std::vector<std::uint64_t> seeds;  // of the runs below, in order
   std::vector<double> energy_kj, energy_per_task_kj, makespan_s, conflicts, tasks, ratio;
   std::size_t completed_runs = 0;
   std::size_t violations = 0;
 
-  void add(const RunResult& r, std::size_t checker_violations) {
+  void add(std::uint64_t seed, const RunResult& r, std::size_t checker_violations) {
+    seeds.push_back(seed);
     energy_kj.push_back(r.total_energy_j / 1e3);
     // A run without a finished task has no energy per task; it shows in `tasks`.
     if (r.tasks_completed > 0) {
@@ -155,10 +158,16 @@ struct PolicyRows {
   }
 };
 
+bool all_equal(const std::vector<double>& values) {
+  return std::adjacent_find(values.begin(), values.end(), std::not_equal_to<>()) == values.end();
+}
+
 std::string cell(const std::vector<double>& values, int decimals) {
   const SampleSummary s = summarize(values);
   if (s.n == 0) return "-";
   if (s.n < 2) return fmt::format("{:.{}f}", s.mean, decimals);
+  // An interval over seeds that changed nothing would claim a precision the runs do not have.
+  if (all_equal(values)) return fmt::format("{:.{}f} (every seed)", s.mean, decimals);
   return fmt::format("{:.{}f} +- {:.{}f}", s.mean, decimals, s.ci95_half_width, decimals);
 }
 
@@ -189,6 +198,45 @@ void print_table(const std::vector<PolicyRows>& rows, std::size_t task_count) {
     fmt::print("{}\n", text);
     if (i == 0) fmt::print("{}\n", std::string(text.size(), '-'));
   }
+}
+
+// A - B on equal seeds, for the runs where both completed every task (a
+// run cut short spends less energy for less work: not comparable).
+void print_paired(const std::vector<PolicyRows>& rows, std::size_t task_count) {
+  const auto find = [&rows](const std::string& label) -> const PolicyRows* {
+    for (const PolicyRows& r : rows) {
+      if (r.label == label) return &r;
+    }
+    return nullptr;
+  };
+  std::vector<std::pair<std::string, std::string>> pairs{{"qlearning", "maddpg"}};
+  for (const char* eps : {"eps-maddpg(0.01)", "eps-maddpg(0.05)", "eps-maddpg(0.1)"}) pairs.emplace_back("maddpg", eps);
+  for (const char* learner : {"qlearning", "maddpg", "eps-maddpg(0.01)", "eps-maddpg(0.05)", "eps-maddpg(0.1)"}) {
+    pairs.emplace_back(learner, "shortest");
+    pairs.emplace_back(learner, "reserve");
+  }
+  std::vector<std::string> lines;
+  for (const auto& [a_label, b_label] : pairs) {
+    const PolicyRows* a = find(a_label);
+    const PolicyRows* b = find(b_label);
+    if (a == nullptr || b == nullptr) continue;
+    std::vector<double> diff;
+    for (std::size_t i = 0; i < a->seeds.size(); ++i) {
+      for (std::size_t j = 0; j < b->seeds.size(); ++j) {
+        const bool both_done = a->tasks[i] == static_cast<double>(task_count) && b->tasks[j] == static_cast<double>(task_count);
+        if (a->seeds[i] == b->seeds[j] && both_done) diff.push_back(a->energy_kj[i] - b->energy_kj[j]);
+      }
+    }
+    if (diff.empty()) continue;
+    std::vector<double> sorted = diff;
+    std::sort(sorted.begin(), sorted.end());
+    const auto distinct = static_cast<std::size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+    lines.push_back(fmt::format("{:<18} - {:<18} {:>2} seeds  {:>24} kJ  ({} distinct)", a_label, b_label, diff.size(),
+                                cell(diff, 1), distinct));
+  }
+  if (lines.empty()) return;
+  fmt::print("\npaired energy differences on equal seeds (runs where both finished every task; mean +- 95% CI)\n");
+  for (const std::string& line : lines) fmt::print("{}\n", line);
 }
 
 bool names_variant(const std::string& name, const PolicyVariant& v) { return name == v.policy || name == v.label; }
@@ -303,6 +351,12 @@ int run_experiment(const ExperimentArguments& args) {
     fmt::print(stderr, "agvsim: no policy left to run\n");
     return kExitUsage;
   }
+  try {
+    (void)parse_curriculum(args.learner.curriculum);  // a bad one fails now, not after the first training
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "agvsim: {}\n", e.what());
+    return kExitUsage;
+  }
   std::unique_ptr<ResultStore> store;
   if (!args.db.empty()) store = std::make_unique<ResultStore>(args.db);
 
@@ -310,20 +364,21 @@ int run_experiment(const ExperimentArguments& args) {
   for (const auto& v : variants) steps_per_seed += v.learner ? episodes_for(args, v) + 1 : 1;
   ProgressLine progress(steps_per_seed * args.seeds);
   std::vector<PolicyRows> rows;
-  for (const auto& v : variants) rows.push_back({v.label, {}, {}, {}, {}, {}, {}, 0, 0});
+  for (const auto& v : variants) rows.push_back({v.label, {}, {}, {}, {}, {}, {}, {}, 0, 0});
 
   const InterruptFlag interrupt;
   const ExperimentContext context{args, scenario, store.get(), interrupt, progress};
   for (std::uint64_t seed = 1; seed <= args.seeds && !interrupt.raised(); ++seed) {
     for (std::size_t i = 0; i < variants.size() && !interrupt.raised(); ++i) {
       if (const auto evaluation = run_variant(context, variants[i], seed)) {
-        rows[i].add(evaluation->result, evaluation->violations);
+        rows[i].add(seed, evaluation->result, evaluation->violations);
       }
     }
   }
   progress.finish();
   if (interrupt.raised()) fmt::print("interrupted: the table covers the runs finished so far\n");
   print_table(rows, scenario.tasks.size());
+  print_paired(rows, scenario.tasks.size());
   if (store) fmt::print("stored every evaluation run and training episode in {}\n", args.db);
 
   if (interrupt.raised()) return kExitInterrupted;

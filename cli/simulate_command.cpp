@@ -117,11 +117,15 @@ int run_simulate(const SimulateArguments& args) {
     policy = std::move(learner);
   } else {
     if (is_learning_policy(args.policy)) {
-      fmt::print("note             {} is untrained; train it with `agvsim train --save FILE` and pass "
-                 "--model FILE\n",
+      fmt::print("note             {} is untrained (greedy: route-level learners then drive on the planner's "
+                 "prior, like shortest); train it with `agvsim train --save FILE` and pass --model FILE\n",
                  args.policy);
+      auto learner = make_learning_policy(args.policy, layout, args.seed);
+      learner->set_training(false);
+      policy = std::move(learner);
+    } else {
+      policy = make_policy(args.policy, layout, args.seed);
     }
-    policy = make_policy(args.policy, layout, args.seed);
   }
   Simulation sim(layout, tasks, config, *policy, nullptr, make_dispatcher(dispatch));
   TraceRecorder trace;

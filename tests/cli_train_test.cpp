@@ -2,6 +2,7 @@
 // runs them, on a two-AGV layout of the tests' own (tests/data/train/tiny).
 #include "support/cli_runner.hpp"
 
+#include "agvsim/io/model_file.hpp"
 #include "agvsim/io/result_store.hpp"
 
 #include <gtest/gtest.h>
@@ -197,6 +198,70 @@ TEST_F(AgvsimTrainCli, ExperimentRefusesAnUnknownPolicy) {
   const auto run = agvsim("experiment --seeds 1 --episodes 1 --policies qlearning,nosuch " + kTinyArgs);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("'nosuch'"), std::string::npos) << run.err;
+}
+
+// One task on the tiny layout: a fleet of one, where training had two AGVs.
+constexpr const char* kOneTask = "id,type,load,unload,release_s,payload_kg,agv\nt1,delivered,Door,Rack,0,50,\n";
+
+TEST_F(AgvsimTrainCli, TrainWithEvaluateEveryStoresEachGreedyEvaluationAndMarksTheBest) {
+  const auto trained = agvsim("train --policy qlearning --episodes 3 --evaluate-every 1 " + kTinyArgs + " --db '" +
+                              path("r.db") + "' --save '" + path("q.model") + "'");
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  const agvsim::ResultStore store(path("r.db"));
+  // One before the first episode, then one after each.
+  EXPECT_EQ(store.query("SELECT after_episodes FROM training_evaluations ORDER BY after_episodes"),
+            (Rows{{"0"}, {"1"}, {"2"}, {"3"}}));
+  EXPECT_EQ(store.query("SELECT count(*) FROM training_evaluations v JOIN training_runs t ON t.id = v.run"),
+            (Rows{{"4"}}));
+  EXPECT_EQ(store.query("SELECT count(*) FROM training_evaluations WHERE tasks_completed BETWEEN 0 AND 2 "
+                        "AND energy_j > 0 AND status <> ''"),
+            (Rows{{"4"}}));
+  // The first evaluation is the best so far by definition, and the run names
+  // the evaluation whose parameters it kept, one marked best.
+  EXPECT_EQ(store.query("SELECT best FROM training_evaluations WHERE after_episodes = 0"), (Rows{{"1"}}));
+  EXPECT_EQ(store.query("SELECT v.best FROM training_runs t JOIN training_evaluations v "
+                        "ON v.run = t.id AND v.after_episodes = t.best_after_episodes"),
+            (Rows{{"1"}}));
+}
+
+TEST_F(AgvsimTrainCli, ASharedModelIsPortableAndSimulateDrivesAnotherFleetSizeWithIt) {
+  const auto trained = agvsim("train --policy qlearning --episodes 3 --evaluate-every 1 " + kTinyArgs + " --db '" +
+                              path("r.db") + "' --save '" + path("q.model") + "'");
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  const agvsim::ModelFile model = agvsim::read_model_file(path("q.model"));
+  EXPECT_EQ(model.header.policy, "qlearning");
+  EXPECT_EQ(model.header.agents, 0U);
+  EXPECT_EQ(model.header.layout_fingerprint, 0U);
+  const std::string text = read_text(path("q.model"));
+  EXPECT_NE(text.find("\nagents 0\n"), std::string::npos) << text.substr(0, 200);
+  EXPECT_NE(text.find("\nlayout_fingerprint 0000000000000000\n"), std::string::npos) << text.substr(0, 200);
+
+  const std::string one = write("one.csv", kOneTask);
+  const auto simulated = agvsim("simulate --policy qlearning --model '" + path("q.model") + "' --layout '" + kTiny +
+                                "' --tasks '" + one + "' --max-sim-time 2000");
+  EXPECT_EQ(simulated.exit_code, 0) << simulated.err << simulated.out;
+  EXPECT_NE(simulated.out.find("model            " + path("q.model")), std::string::npos) << simulated.out;
+  EXPECT_NE(simulated.out.find("tasks done       1 / 1"), std::string::npos) << simulated.out;
+  EXPECT_NE(simulated.out.find("checker          no collisions"), std::string::npos) << simulated.out;
+}
+
+TEST_F(AgvsimTrainCli, APerAgvModelNamesItsFleetAndSimulateRefusesAnotherFleetSize) {
+  const auto trained = agvsim("train --policy qlearning --episodes 1 --no-sharing " + kTinyArgs + " --save '" +
+                              path("q.model") + "'");
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  const agvsim::ModelFile model = agvsim::read_model_file(path("q.model"));
+  EXPECT_EQ(model.header.agents, 2U);
+  EXPECT_NE(model.header.layout_fingerprint, 0U);
+  const std::string one = write("one.csv", kOneTask);
+  const auto run = agvsim("simulate --policy qlearning --model '" + path("q.model") + "' --layout '" + kTiny +
+                          "' --tasks '" + one + "' --max-sim-time 2000");
+  EXPECT_EQ(run.exit_code, 1) << run.out;
+  EXPECT_NE(run.err.find(path("q.model")), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("trained for 2 AGVs"), std::string::npos) << run.err;
+  // The fleet it was trained for runs.
+  const auto same = agvsim("simulate --policy qlearning --model '" + path("q.model") + "' " + kTinyArgs +
+                           " --max-sim-time 2000");
+  EXPECT_TRUE(same.exit_code == 0 || same.exit_code == 3) << same.err;
 }
 
 }  // namespace

@@ -350,6 +350,7 @@ TEST(MaddpgPolicy, NeverTakesAnInvalidActionWhetherRandomSampledOrGreedy) {
   const auto s = corridor();
   for (const double epsilon : {1.0, 0.0}) {  // eps-maddpg's random action; the actor's Gumbel sample
     FrozenWorld world(s.layout);
+    world.me.node = s.at("d");  // the engine places the AGVs before start_run
     MaddpgPolicy policy(s.layout, small_policy(epsilon), "eps-maddpg");
     policy.start_run(world);
     int backward = 0;
@@ -360,7 +361,9 @@ TEST(MaddpgPolicy, NeverTakesAnInvalidActionWhetherRandomSampledOrGreedy) {
       backward += a == Action::backward ? 1 : 0;
     }
     // Uniform over the two valid actions: 500 each, give or take 16.
-    if (epsilon == 1.0) EXPECT_NEAR(backward, draws / 2, 80);
+    if (epsilon == 1.0) {
+      EXPECT_NEAR(backward, draws / 2, 80);
+    }
     policy.set_training(false);
     const Action greedy = decide_at(policy, world, s.at("d"), 0.0, TaskPhase::loaded, s.at("b"));
     EXPECT_TRUE(greedy == Action::backward || greedy == Action::halt) << to_string(greedy);
@@ -374,6 +377,7 @@ TEST(MaddpgPolicy, RewardCountsThePayloadOfTheTaskNotTheDefault) {
   FrozenWorld world(s.layout, physical);
   const MaddpgPolicyConfig config = small_policy(0.0);
   MaddpgPolicy policy(s.layout, config, "maddpg");
+  world.me.node = s.at("c");
   policy.start_run(world);
   const NodeIndex goal = s.at("d");
   decide_at(policy, world, s.at("c"), 0.0, TaskPhase::loaded, goal, 400.0);
@@ -396,6 +400,7 @@ TEST(MaddpgPolicy, TruncatedEndBootstrapsAndOnlyARealEndIsTerminal) {
   for (const bool truncated : {true, false}) {
     FrozenWorld world(s.layout);
     MaddpgPolicy policy(s.layout, small_policy(0.0), "maddpg");
+    world.me.node = s.at("c");
     policy.start_run(world);
     decide_at(policy, world, s.at("c"), 0.0, TaskPhase::to_load, s.at("d"));
     Transition t = move_east(s, TaskPhase::to_load, s.at("d"));

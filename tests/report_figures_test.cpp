@@ -166,7 +166,7 @@ class ReportFiguresTest : public ::testing::Test {
     lost.layout = (dir_ / "no-such-layout").string();
     store.write_run(lost, traced_run({1.0, 1.0, 1.0}), layout, goods, &events);
 
-    const std::int64_t q = store.begin_training_run({"qlearning", 1, 3, 0.1, layout_dir(), "tasks.csv"});
+    const std::int64_t q = store.begin_training_run({"qlearning", 1, 3, 0.1, layout_dir(), "tasks.csv", "", ""});
     for (std::size_t e = 0; e < 3; ++e) {
       TrainingEpisodeRow row;
       row.episode = e;
@@ -174,7 +174,7 @@ class ReportFiguresTest : public ::testing::Test {
       row.status = "completed";
       store.write_training_episode(q, row);
     }
-    const std::int64_t m = store.begin_training_run({"eps-maddpg", 2, 2, 0.05, layout_dir(), "tasks.csv"});
+    const std::int64_t m = store.begin_training_run({"eps-maddpg", 2, 2, 0.05, layout_dir(), "tasks.csv", "", ""});
     for (std::size_t e = 0; e < 2; ++e) {
       TrainingEpisodeRow row;
       row.episode = e;
@@ -238,7 +238,8 @@ TEST_F(ReportFiguresTest, WritesEachFigureTheStoreHasDataFor) {
   const auto names = written(write_report_figures(store, {}, out_dir()));
   // No route map for run 5: its layout cannot be loaded.
   EXPECT_EQ(names, (std::set<std::string>{"fig4_reward_convergence.svg", "fig4_greedy_tasks.svg",
-                                          "fig5_energy_by_goods.svg", "fig6_route_map_run1.svg", "fig6_route_map_run3.svg",
+                                          "fig5_energy_by_goods.svg", "fig6_route_map_run1.svg",
+                                          "fig6_route_map_run3.svg",
                                           "shift_orders_per_hour_run7.svg", "shift_energy_per_hour_run7.svg",
                                           "shift_battery_run7.svg", "shift_utilisation_run7.svg"}));
   for (const auto& name : names) {

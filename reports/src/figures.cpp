@@ -78,8 +78,8 @@ std::vector<std::string> write_report_figures(const ResultStore& store, const Re
                                               const std::string& out_dir) {
   const figures::FigureLimits limits;
   std::vector<figures::Figure> all;
-  for (auto&& part : {figures::reward_convergence_figure(store, filter), figures::greedy_evaluation_figure(store, filter),
-                      figures::energy_by_goods_figure(store, filter),
+  for (auto&& part : {figures::reward_convergence_figure(store, filter),
+                      figures::greedy_evaluation_figure(store, filter), figures::energy_by_goods_figure(store, filter),
                       figures::route_map_figures(store, filter, limits),
                       figures::shift_figures(store, filter, limits)}) {
     all.insert(all.end(), part.begin(), part.end());

@@ -35,7 +35,8 @@ struct RouteMaddpgConfig {
     c.batch_size = 256;        // small: updates come every few dozen decisions
     c.share_parameters = true;
     c.actor_output_init_scale = 0.01;
-    c.residual_logit_bound = 2.0;
+    c.residual_logit_bound = 1.0;
+    c.actor_learning_rate = 1e-3;
     c.actor_delay_updates = 200;
     return c;
   }();

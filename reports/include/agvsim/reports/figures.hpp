@@ -1,7 +1,8 @@
 // The report's pictures: the paper's Figures 4 (reward convergence per
-// episode, with the greedy evaluations' tasks completed beside it), 5 (energy per policy by goods type, error bars over seeds) and 6
-// (a run's route map) for our runs, and for shifts orders and energy per
-// hour, battery levels and utilisation by state. All SVG.
+// episode, with the greedy evaluations' tasks completed beside it), 5
+// (energy per policy by goods type, error bars over seeds) and 6 (a run's
+// route map) for our runs, and for shifts orders and energy per hour,
+// battery levels and utilisation by state. All SVG.
 #pragma once
 
 #include "agvsim/io/result_store.hpp"
