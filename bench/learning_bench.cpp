@@ -42,7 +42,7 @@ void BM_ActorForward(benchmark::State& state) {
 }
 BENCHMARK(BM_ActorForward)->Unit(benchmark::kMicrosecond);
 
-// Acting: one AGV's decision, one observation of 37 numbers (ObservationBuilder
+// Acting: one AGV's decision, one observation of 42 numbers (ObservationBuilder
 // with 3 neighbours) through the learner's actor, as MaddpgPolicy::decide does.
 void BM_ActorForwardOneObservation(benchmark::State& state) {
   constexpr Eigen::Index kObs = 37;
@@ -119,7 +119,7 @@ BENCHMARK(BM_ReplaySample)->Unit(benchmark::kMicrosecond);
 
 namespace {
 
-// 30 AGVs, observations of 37 numbers (ObservationBuilder with 3 neighbours),
+// 30 AGVs, observations of 42 numbers (ObservationBuilder with 3 neighbours),
 // 4096 snapshots; each agent decides at every agent_stride-th snapshot, its
 // transitions running from one of its decisions to the next, as in
 // MaddpgPolicy (so most snapshots of a batch are o of one sample and o' of

@@ -66,7 +66,12 @@ void run_sweep_job(const SweepJob& job, ResultStore& store) {
     if (job.params.epsilon) learner_options.epsilon = *job.params.epsilon;
     auto trained = make_learning_policy(job.policy, scenario.layout, job.seed, learner_options);
     const std::size_t episodes = job.episodes.value_or(kDefaultEpisodes);
-    const LearnerRun run{job.policy, learner_options, job.seed, episodes, config.max_sim_time_s};
+    LearnerRun run;
+    run.policy = job.policy;
+    run.options = learner_options;
+    run.seed = job.seed;
+    run.episodes = episodes;
+    run.max_sim_time_s = config.max_sim_time_s;
     const TrainingOutcome outcome =
         train_learner(scenario, job.layout, tasks_file, *trained, run, &store, nullptr, EpisodeProgressFn{});
     store.finish_training_run(outcome.training_run, "completed", "");

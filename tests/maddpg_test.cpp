@@ -309,25 +309,17 @@ Action decide_at(MaddpgPolicy& policy, FrozenWorld& world, NodeIndex node, doubl
   return policy.decide(ctx).action;
 }
 
+// The corridor's step c -> d at full speed.
 Transition move_east(const testing::ScenarioBuilder& s, TaskPhase phase, NodeIndex goal) {
-  Transition t;
-  t.from = s.at("c");
-  t.to = s.at("d");
-  t.goal = goal;
-  t.phase = phase;
-  t.action = Action::forward;
-  t.speed_mps = 1.0;
-  t.duration_s = 1.5;
-  t.energy_j = 60.0;
-  t.distance_m = 1.5;
-  t.reached_goal = t.to == goal;
-  return t;
+  return Transition{.from = s.at("c"), .to = s.at("d"), .goal = goal, .phase = phase,
+                    .action = Action::forward, .speed_mps = 1.0, .duration_s = 1.5, .energy_j = 60.0,
+                    .distance_m = 1.5, .reached_goal = s.at("d") == goal};
 }
 
 MaddpgPolicyConfig small_policy(double epsilon) {
   MaddpgPolicyConfig c;
   c.epsilon = epsilon;
-  c.snapshot_capacity = 4096;
+  c.snapshot_capacity = 4096;  // a few thousand decisions at most
   return c;
 }
 

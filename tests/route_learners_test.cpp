@@ -59,8 +59,8 @@ TEST(RouteQLearningTarget, IsRewardPlusPerSecondDiscountToTheDurationTimesTheBes
   // Allowed 0, 2, 3, 6: the best is 4.0 (7 and 9 are masked); 0.995^10 = 0.9511101304.
   EXPECT_NEAR(policy.target(-0.5, 10.0, next, {0, 2, 3, 6}), -0.5 + 0.9511101304 * 4.0, 1e-9);
   EXPECT_DOUBLE_EQ(policy.target(-0.5, 10.0, next, {0, 2, 3, 6}), -0.5 + std::pow(0.995, 10.0) * 4.0);
-  // 0.995^120 = 0.5479 ...: a longer decision discounts the future more.
-  EXPECT_NEAR(policy.target(2.0, 120.0, next, {1}), 2.0 + 0.5479 * 7.0, 1e-3);
+  // 0.995^120 = 0.54799: a longer decision discounts the future more.
+  EXPECT_NEAR(policy.target(2.0, 120.0, next, {1}), 2.0 + 0.54799 * 7.0, 1e-4);
   EXPECT_DOUBLE_EQ(policy.target(2.0, 120.0, next, {1}), 2.0 + std::pow(0.995, 120.0) * 7.0);
   // No time passed: no discount; every action allowed: the best of all.
   EXPECT_DOUBLE_EQ(policy.target(1.0, 0.0, next, {0, 1, 2, 3, 4, 5, 6}), 1.0 + 9.0);

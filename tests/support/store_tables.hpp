@@ -15,7 +15,8 @@ using Rows = std::vector<std::vector<std::string>>;
 inline constexpr const char* kResultTables[] = {
     "runs",          "run_params",     "tasks",     "agvs",           "conflicts",     "deadlocks",
     "events",        "agv_states",     "charges",   "battery_samples", "charger_queue", "rack_fill",
-    "breakdowns",    "flat_batteries", "training_runs", "training_episodes", "sweep_jobs"};
+    "breakdowns",    "flat_batteries", "training_runs", "training_episodes", "training_evaluations",
+    "sweep_jobs"};
 
 // Every row of `table` without its wall-clock columns (created_at, wall_s,
 // worker: the only ones allowed to differ), in a fixed order.
