@@ -69,7 +69,8 @@ TEST_F(AgvsimTrainCli, TrainingTwiceWithOneSeedWritesTheSameModel) {
 }
 
 TEST_F(AgvsimTrainCli, SimulateRefusesAModelForAnotherLayoutNamingTheFile) {
-  const auto trained = agvsim("train --episodes 1 " + kTinyArgs + " --save '" + path("q.model") + "'");
+  // One table per AGV: the model is for its layout and fleet (a shared one is portable).
+  const auto trained = agvsim("train --episodes 1 --no-sharing " + kTinyArgs + " --save '" + path("q.model") + "'");
   ASSERT_EQ(trained.exit_code, 0) << trained.err;
   const auto run = agvsim("simulate --policy qlearning --model '" + path("q.model") + "'");  // the paper layout
   EXPECT_EQ(run.exit_code, 1);

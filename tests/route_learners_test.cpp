@@ -27,7 +27,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <iostream>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -383,10 +382,17 @@ SimulationConfig evaluation_run() {
   return c;
 }
 
-void expect_solves_the_head_on(LearningPolicy& policy, std::size_t episodes) {
+// Trains `policy` on the head-on with a greedy evaluation after every episode,
+// then checks that the greedy policy it keeps finishes both tasks without a
+// checker violation. `after_episode` sees the policy during training.
+void expect_solves_the_head_on(LearningPolicy& policy, std::size_t episodes,
+                               const std::function<void()>& after_episode = {}) {
   const ScenarioBuilder s = passing_bay();
-  const TrainingResult trained = train_with_evaluations(s.layout, s.tasks, SimulationConfig{}, policy,
-                                                        with_evaluations(episodes));
+  const TrainingResult trained =
+      train_with_evaluations(s.layout, s.tasks, SimulationConfig{}, policy, with_evaluations(episodes),
+                             [&](const EpisodeStats&) {
+                               if (after_episode) after_episode();
+                             });
   ASSERT_EQ(trained.episodes.size(), episodes);
   ASSERT_EQ(trained.evaluations.size(), episodes + 1);  // before the first, then after each
   for (std::size_t i = 0; i < trained.evaluations.size(); ++i) EXPECT_EQ(trained.evaluations[i].after_episodes, i);
@@ -401,9 +407,12 @@ void expect_solves_the_head_on(LearningPolicy& policy, std::size_t episodes) {
   // same greedy run gives the same result.
   EXPECT_EQ(greedy.result.tasks_completed, best.tasks_completed);
   EXPECT_DOUBLE_EQ(greedy.result.total_energy_j, best.total_energy_j);
-  std::cout << policy.name() << ": " << greedy.result.tasks_completed << " tasks, "
-            << greedy.result.total_energy_j / 1e3 << " kJ, " << greedy.result.conflict_count() << " conflicts, "
-            << greedy.result.deadlocks.size() << " deadlocks, makespan " << greedy.result.makespan_s << " s\n";
+  // The untrained policy (evaluation 0) drives like `shortest`, and the best
+  // evaluation is never worse than that.
+  ShortestPolicy shortest(s.layout);
+  const RunOutput planned = testing::run_scenario(s, shortest, evaluation_run());
+  EXPECT_EQ(trained.evaluations.front().stats.total_energy_j, planned.result.total_energy_j);
+  EXPECT_LE(greedy.result.total_energy_j, planned.result.total_energy_j);
 }
 
 TEST(RouteLearners, QLearningLearnsToPassAHeadOnThroughTheBay) {
@@ -411,8 +420,10 @@ TEST(RouteLearners, QLearningLearnsToPassAHeadOnThroughTheBay) {
   RouteQLearningConfig config;
   config.seed = 3;
   RouteQLearningPolicy policy(s.layout, config);
-  expect_solves_the_head_on(policy, 40);
-  EXPECT_FALSE(policy.tables().front().empty());
+  std::size_t most_entries = 0;
+  expect_solves_the_head_on(policy, 40, [&] { most_entries = std::max(most_entries, policy.tables().front().size()); });
+  // It did learn where the AGVs meet (whether or not those values beat the prior).
+  EXPECT_GT(most_entries, 0U);
 }
 
 TEST(RouteLearners, MaddpgLearnsToPassAHeadOnThroughTheBay) {
@@ -528,7 +539,6 @@ RouteMaddpgConfig busy_maddpg(std::uint64_t seed, bool shared = true, bool prior
   c.min_transitions = 32;
   c.update_every = 4;
   c.use_prior = prior;
-  if (!prior) c.greedy_margin = 0.0;
   c.actions.decide_only_when_contested = false;
   c.share_parameters = shared;
   return c;

@@ -35,7 +35,9 @@ void SimulationEngine::finish_pending(std::size_t agv) {
   t.duration_s = now_s() - a.pending_start_s;
   t.energy_j = result_.agvs[agv].energy_j - a.pending_energy_start_j;
   t.reached_goal = a.node == t.goal;
-  const bool work_done = no_more_work(agv) && a.phase == TaskPhase::idle;
+  // Arriving home after the last task reports the step before the AGV turns idle.
+  const bool home_for_good = a.phase == TaskPhase::returning && a.node == a.goal;
+  const bool work_done = no_more_work(agv) && (a.phase == TaskPhase::idle || home_for_good);
   t.episode_done = stop_.has_value() || work_done;
   t.truncated = t.episode_done && !work_done;
   policy_->observe(t);

@@ -55,7 +55,8 @@ void RouteMaddpgPolicy::start_run(const WorldView& world) {
   const std::size_t n = world.agv_count();
   actions_.start_run(n);
   if (!config_.share_parameters) {
-    if (!learners_.empty() && learners_.size() != n) {
+    // As for the per-AGV Q-tables: training may add AGVs (a curriculum), greedy play may not.
+    if (!training_ && !learners_.empty() && learners_.size() != n) {
       throw std::invalid_argument("this " + name_ + " policy has one learner per AGV for " +
                                   std::to_string(learners_.size()) + " AGVs, not " + std::to_string(n));
     }

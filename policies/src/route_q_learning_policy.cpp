@@ -29,7 +29,15 @@ void RouteQLearningPolicy::start_run(const WorldView& world) {
   energy_ = world.energy();
   reward_.start_run(world);
   actions_.start_run(world.agv_count());
-  if (!config_.share_parameters && tables_.size() < world.agv_count()) tables_.resize(world.agv_count());
+  if (!config_.share_parameters && tables_.size() != world.agv_count()) {
+    // Greedy play of a per-AGV model needs its own fleet; training may grow
+    // it (a curriculum adds AGVs, each with a fresh table).
+    if (!training_ && !tables_.empty()) {
+      throw std::invalid_argument("this qlearning policy has one table per AGV for " + std::to_string(tables_.size()) +
+                                  " AGVs, not " + std::to_string(world.agv_count()));
+    }
+    if (tables_.size() < world.agv_count()) tables_.resize(world.agv_count());
+  }
   steps_.assign(world.agv_count(), AgentStep{});
   episode_reward_ = 0.0;
   epsilon_ = training_ ? std::max(config_.epsilon_min,
