@@ -38,6 +38,19 @@ std::array<double, kRouteActionCount> route_prior_m(const RouteChoice& choice,
   return prior;
 }
 
+DecisionContext context_where_it_stands(const WorldView& world, std::size_t agv, double payload_kg) {
+  const AgvSnapshot me = world.agv(agv);
+  DecisionContext ctx;
+  ctx.agv = agv;
+  ctx.node = me.node;
+  ctx.heading_rad = me.heading_rad;
+  ctx.phase = me.phase;
+  ctx.goal = me.goal;
+  ctx.payload_kg = payload_kg;
+  ctx.world = &world;
+  return ctx;
+}
+
 RouteAction first_valid(const RouteChoice& choice) {
   for (int a = 0; a < kRouteActionCount; ++a) {
     if (choice.options[static_cast<std::size_t>(a)].valid) return static_cast<RouteAction>(a);

@@ -154,14 +154,7 @@ void RouteMaddpgPolicy::refresh_features(std::size_t agv) {
     col.setZero();
     return;
   }
-  DecisionContext ctx;
-  ctx.agv = agv;
-  ctx.node = me.node;
-  ctx.heading_rad = me.heading_rad;
-  ctx.phase = me.phase;
-  ctx.goal = me.goal;
-  ctx.payload_kg = agents_[agv].payload_kg;
-  ctx.world = world_;
+  const DecisionContext ctx = context_where_it_stands(*world_, agv, agents_[agv].payload_kg);
   const RouteChoice choice = actions_.choose_from(ctx);
   build_route_features(config_.features, config_.actions, choice, ctx, world_->energy().config().default_payload_kg,
                        latest_observation_.col(static_cast<Eigen::Index>(agv)));

@@ -165,14 +165,7 @@ Decision RouteQLearningPolicy::decide(const DecisionContext& ctx) {
 double RouteQLearningPolicy::bootstrap_value(std::size_t agv, double payload_kg) {
   const AgvSnapshot me = world_->agv(agv);
   if (me.goal == kNoNode || me.node == kNoNode || me.node == me.goal) return 0.0;
-  DecisionContext ctx;
-  ctx.agv = agv;
-  ctx.node = me.node;
-  ctx.heading_rad = me.heading_rad;
-  ctx.phase = me.phase;
-  ctx.goal = me.goal;
-  ctx.payload_kg = payload_kg;
-  ctx.world = world_;
+  const DecisionContext ctx = context_where_it_stands(*world_, agv, payload_kg);
   const RouteChoice choice = actions_.choose_from(ctx);
   const ActionValues q = q_values(agv, choice, ctx.phase, payload_kg);
   double best = -std::numeric_limits<double>::infinity();

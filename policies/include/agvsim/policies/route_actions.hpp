@@ -85,6 +85,10 @@ struct RouteChoice {
 std::array<double, kRouteActionCount> route_prior_m(const RouteChoice& choice,
                                                      const RouteActionConfig& config);
 
+// The decision context of an AGV where it stands now (not at a decision of
+// its own: a run cut short), for the value of the state it is in.
+DecisionContext context_where_it_stands(const WorldView& world, std::size_t agv, double payload_kg);
+
 // The first valid action in RouteAction order (route 1, else queue, ...): `shortest`.
 RouteAction first_valid(const RouteChoice& choice);
 
