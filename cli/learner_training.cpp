@@ -31,13 +31,18 @@ Scenario load_scenario(const ScenarioArguments& args) {
   Scenario s;
   s.layout = load_layout(args.layout);
   const bool shift = !args.orders.empty();
-  s.tasks = load_tasks(args.tasks_file(), s.layout);
+  s.tasks = load_task_file(args.tasks_file(), s.layout, args.shift.agvs);
   apply_shift_options(args.shift, shift, args.layout, s.layout, s.tasks, s.simulation);
   s.dispatcher = !args.shift.dispatch.empty() ? args.shift.dispatch : (shift ? "fifo-nearest" : "fixed");
   s.simulation.energy.preset = *parse_energy_preset(args.energy);
   s.simulation.max_sim_time_s = args.max_sim_time_s;
   s.agents = s.simulation.agv_count != 0 ? s.simulation.agv_count : fleet_size_for(s.tasks);
   return s;
+}
+
+std::vector<Task> load_task_file(const std::string& path, const Layout& layout, std::size_t max_tasks) {
+  if (path.ends_with(".scen")) return load_movingai_scen(path, layout, max_tasks);
+  return load_tasks(path, layout);
 }
 
 TrainingEpisodeRow to_training_row(const EpisodeStats& stats) {

@@ -45,6 +45,8 @@ struct Scenario {
 };
 // Throws InputError for bad files.
 Scenario load_scenario(const ScenarioArguments& args);
+// A tasks.csv, or a MovingAI .scen whose first max_tasks lines (0: all) become tasks.
+std::vector<Task> load_task_file(const std::string& path, const Layout& layout, std::size_t max_tasks);
 
 struct LearnerRun {
   std::string policy;  // registry name

@@ -95,7 +95,7 @@ int run_simulate(const SimulateArguments& args) {
   const Layout layout = load_layout(args.layout);
   const bool shift = !args.orders.empty();
   const std::string& tasks_file = shift ? args.orders : args.tasks;
-  const std::vector<Task> tasks = load_tasks(tasks_file, layout);
+  const std::vector<Task> tasks = load_task_file(tasks_file, layout, args.shift.agvs);
   SimulationConfig config;
   apply_shift_options(args.shift, shift, args.layout, layout, tasks, config);
   const std::string dispatch =

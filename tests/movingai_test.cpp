@@ -1,5 +1,7 @@
 // MovingAI grid maps as 4-connected waypoint grids, and .scen files as tasks.
+#include "agvsim/core/simulation.hpp"
 #include "agvsim/graph/connectivity.hpp"
+#include "agvsim/policies/shortest_policy.hpp"
 #include "agvsim/io/input_error.hpp"
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/task_io.hpp"
@@ -218,6 +220,40 @@ TEST_F(MovingAiScenErrors, RefusesAGoalThatCannotBeReached) {
   const Layout split = load_movingai_map(maps.write("split.map", map_text(".@.\n.@.\n")));
   EXPECT_TRUE(has_diagnostic(problems("version 1\n0\tsplit.map\t3\t2\t0\t0\t2\t1\t3\n", split),
                              at(2), "goal r1c2 cannot be reached from start r0c0"));
+}
+
+}  // namespace
+}  // namespace agvsim
+
+namespace agvsim {
+namespace {
+
+TEST(MovingAiRun, WithoutParkSpotsEachAgvStartsWhereItsFirstTaskLoads) {
+  const Layout layout = load_movingai_map(kTinyMap);
+  const auto tasks = load_movingai_scen(kData + "/tiny.scen", layout);
+  const auto homes = home_nodes_for(layout, tasks, tasks.size());
+  ASSERT_EQ(homes.size(), 3u);
+  EXPECT_EQ(homes[0], *layout.find("r0c0"));
+  EXPECT_EQ(homes[2], *layout.find("r2c2"));
+}
+
+TEST(MovingAiRun, AnAgentDrivesFromItsStartCellToItsGoalAndBack) {
+  const Layout layout = load_movingai_map(kTinyMap);
+  const auto tasks = load_movingai_scen(kData + "/tiny.scen", layout, 1);
+  ShortestPolicy policy(layout);
+  Simulation sim(layout, tasks, SimulationConfig{}, policy);
+  const RunResult result = sim.run();
+  EXPECT_EQ(result.status, RunStatus::completed);
+  EXPECT_EQ(result.tasks_completed, 1u);
+  // r0c0 -> r3c4 is 7 cells of 1 m; there and back.
+  EXPECT_DOUBLE_EQ(result.agvs[0].distance_m, 14.0);
+}
+
+TEST(MovingAiRun, TwoAgvsCannotStartOnOneCell) {
+  const Layout layout = load_movingai_map(kTinyMap);
+  auto tasks = load_movingai_scen(kData + "/tiny.scen", layout, 2);
+  tasks[1].load_nodes = tasks[0].load_nodes;
+  EXPECT_THROW((void)home_nodes_for(layout, tasks, 2), std::invalid_argument);
 }
 
 }  // namespace

@@ -51,6 +51,25 @@ std::vector<NodeIndex> default_home_nodes(const Layout& layout, std::size_t coun
   return parks;
 }
 
+std::vector<NodeIndex> home_nodes_for(const Layout& layout, const std::vector<Task>& tasks, std::size_t count) {
+  if (!layout.nodes_of_kind(NodeKind::park).empty()) return default_home_nodes(layout, count);
+  // No park spot at all (a MovingAI map): each AGV starts where its first
+  // task loads, as a MovingAI agent starts at its start cell.
+  std::vector<NodeIndex> homes(count, kNoNode);
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const std::size_t agv = tasks[t].agv.value_or(t);
+    if (agv < count && homes[agv] == kNoNode && !tasks[t].load_nodes.empty()) homes[agv] = tasks[t].load_nodes.front();
+  }
+  std::vector<NodeIndex> seen = homes;
+  std::sort(seen.begin(), seen.end());
+  if (std::find(homes.begin(), homes.end(), kNoNode) != homes.end() ||
+      std::adjacent_find(seen.begin(), seen.end()) != seen.end()) {
+    throw std::invalid_argument("the layout has no park spots, so every AGV starts at its first task's load node; "
+                                "that needs one task per AGV with distinct load nodes");
+  }
+  return homes;
+}
+
 std::size_t fleet_size_for(const std::vector<Task>& tasks) {
   std::size_t n = tasks.size();
   for (const Task& t : tasks) {

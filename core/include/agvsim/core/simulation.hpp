@@ -96,6 +96,9 @@ class Simulation {
 
 // Park spots in id order, the first `count` of them; throws when there are fewer.
 std::vector<NodeIndex> default_home_nodes(const Layout& layout, std::size_t count);
+// The homes the engine uses: default_home_nodes, or on a layout without any
+// park spot (a MovingAI map) each AGV's first load node; throws when neither works.
+std::vector<NodeIndex> home_nodes_for(const Layout& layout, const std::vector<Task>& tasks, std::size_t count);
 // Number of AGVs a task list needs with fixed dispatch.
 std::size_t fleet_size_for(const std::vector<Task>& tasks);
 
