@@ -161,7 +161,12 @@ RouteChoice RouteActionSpace::choose_from(const DecisionContext& ctx) {
 
 Decision RouteActionSpace::decision(const RouteChoice& choice, RouteAction action,
                                     const DecisionContext& ctx) const {
-  assert(choice.valid(action));
+  if (!choice.valid(action)) {
+    // Only without masking (the ablation): a blocked way is driven at (and
+    // refused), a way that does not exist is the paper's "forward" into nothing.
+    const NodeIndex next = choice.option(action).next;
+    return next != kNoNode ? Decision::go_to(next) : Decision::act(Action::forward);
+  }
   switch (action) {
     case RouteAction::wait_short: return Decision::halt_until(ctx.world->now_s() + config_.wait_short_s);
     case RouteAction::wait_long: return Decision::halt_until(ctx.world->now_s() + config_.wait_long_s);

@@ -142,9 +142,7 @@ Decision RouteMaddpgPolicy::decide(const DecisionContext& ctx) {
   me.decided_s = now;
   me.payload_kg = ctx.payload_kg;
   const auto chosen = static_cast<RouteAction>(choice_index);
-  if (choice.valid(chosen)) return actions_.decision(choice, chosen, ctx);
-  const NodeIndex next = choice.option(chosen).next;  // unmasked ablation: see route_q_learning_policy.cpp
-  return next != kNoNode ? Decision::go_to(next) : Decision::act(Action::forward);
+  return actions_.decision(choice, chosen, ctx);
 }
 
 void RouteMaddpgPolicy::refresh_features(std::size_t agv) {

@@ -155,11 +155,7 @@ Decision RouteQLearningPolicy::decide(const DecisionContext& ctx) {
   const int action = choose(q, choice, candidates);
   step = AgentStep{true, key, action, prior[static_cast<std::size_t>(action)], 0.0, false, now, ctx.payload_kg, potential};
   const auto chosen = static_cast<RouteAction>(action);
-  if (choice.valid(chosen)) return actions_.decision(choice, chosen, ctx);
-  // Unmasked (ablation) and impossible: a blocked way is driven at (refused),
-  // a way that does not exist is the paper's "forward" into nothing.
-  const NodeIndex next = choice.option(chosen).next;
-  return next != kNoNode ? Decision::go_to(next) : Decision::act(Action::forward);
+  return actions_.decision(choice, chosen, ctx);
 }
 
 double RouteQLearningPolicy::bootstrap_value(std::size_t agv, double payload_kg) {

@@ -101,7 +101,8 @@ class RouteActionSpace {
   // The options at this decision. Also advances the AGV's waiting clock: the
   // time at one node counts from the first decision taken there.
   RouteChoice choose_from(const DecisionContext& ctx);
-  // What the engine is told for an action (it must be valid in `choice`).
+  // What the engine is told for an action; an invalid one (only chosen
+  // without masking) is driven at regardless, as the engine would see it.
   Decision decision(const RouteChoice& choice, RouteAction action, const DecisionContext& ctx) const;
 
   const RouteActionConfig& config() const { return config_; }
