@@ -13,6 +13,7 @@ std::string_view to_string(RunStatus status) {
     case RunStatus::sim_time_limit: return "sim_time_limit";
     case RunStatus::wall_time_limit: return "wall_time_limit";
     case RunStatus::shift_end: return "shift_end";
+    case RunStatus::gridlock: return "gridlock";
   }
   return "?";
 }

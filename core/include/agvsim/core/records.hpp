@@ -20,6 +20,7 @@ enum class RunStatus : std::uint8_t {
   sim_time_limit,
   wall_time_limit,
   shift_end,             // the shift's clock ran out with orders still open (a normal end)
+  gridlock,              // the progress watchdog fired and the resolver could not free the fleet
 };
 std::string_view to_string(RunStatus status);
 
@@ -154,6 +155,20 @@ struct DeadlockRecord {
   std::string resolution;            // e.g. "back-off to halt B12", "none"
 };
 
+// The progress watchdog fired: for SimulationConfig::watchdog_s no AGV
+// reached the goal of an errand or finished a service (and none was charging
+// or being repaired) while work was pending. In a shift the resolver then
+// tries to free the fleet; `freed_s` is when progress resumed, and a gridlock
+// that is never freed ends the run with RunStatus::gridlock.
+struct GridlockRecord {
+  double time_s = 0.0;             // when the watchdog fired
+  double since_s = 0.0;            // the last progress before it
+  std::vector<std::size_t> agvs;   // AGVs with work that stood still (waiting or halted)
+  std::vector<NodeIndex> nodes;    // where each of them stood, parallel to agvs
+  std::size_t orders_affected = 0; // orders assigned to those AGVs or waiting for an AGV
+  std::optional<double> freed_s;   // progress resumed
+};
+
 struct RunResult {
   RunStatus status = RunStatus::completed;
   double makespan_s = 0.0;   // last task completion
@@ -169,6 +184,7 @@ struct RunResult {
   std::vector<AgvRecord> agvs;
   std::vector<ConflictRecord> conflicts;
   std::vector<DeadlockRecord> deadlocks;
+  std::vector<GridlockRecord> gridlocks;
   // Shifts (empty for the paper's single wave unless batteries or stock act).
   std::string dispatcher;           // name of the dispatcher used
   std::optional<double> shift_s;    // the shift's length, when one was set

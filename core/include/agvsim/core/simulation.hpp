@@ -54,6 +54,14 @@ struct SimulationConfig {
   // long instead: a learner that caused the gridlock may choose otherwise,
   // and its episode goes on producing experience (training uses 10 s).
   std::optional<double> unresolvable_deadlock_retry_s;
+  // Progress watchdog: when for this long no AGV reaches the goal of an
+  // errand or finishes a service (and none charges or is repaired) while work
+  // is pending, the fleet is gridlocked (GridlockRecord). Outside a shift the
+  // run ends with status gridlock; in a shift the resolver tries to free the
+  // fleet and the run ends only when a second window passes without progress.
+  // 0 turns it off. 600 s: ten minutes is longer than any single leg on the
+  // shipped and generated layouts, and short against a shift.
+  double watchdog_s = 600.0;
 
   // Shifts.
   IdleRule idle = IdleRule::home;
