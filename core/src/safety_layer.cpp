@@ -8,6 +8,7 @@ namespace agvsim {
 SafetyLayer::SafetyLayer(const Layout& layout)
     : layout_(&layout),
       node_holder_(layout.node_count(), kFree),
+      node_claimer_(layout.node_count(), kFree),
       aisle_traffic_(layout.aisle_count()),
       node_waiters_(layout.node_count()),
       aisle_waiters_(layout.aisle_count()) {}
@@ -25,6 +26,8 @@ int SafetyLayer::direction(NodeIndex from, AisleIndex aisle) const {
 std::optional<Refusal> SafetyLayer::check(std::size_t agv, NodeIndex from, const Arc& arc) const {
   const std::size_t h = node_holder_.at(arc.to);
   if (h != kFree && h != agv) return Refusal{h, arc.to, kNoAisle};
+  const std::size_t c = node_claimer_[arc.to];
+  if (h == kFree && c != kFree && c != agv) return Refusal{c, arc.to, kNoAisle};
   const Aisle& aisle = layout_->aisle(arc.aisle);
   if (aisle.lanes <= 1) {
     const auto& traffic = aisle_traffic_[arc.aisle];
@@ -39,6 +42,7 @@ std::optional<Refusal> SafetyLayer::check(std::size_t agv, NodeIndex from, const
 void SafetyLayer::begin_move(std::size_t agv, NodeIndex from, const Arc& arc) {
   assert(!check(agv, from, arc) && "begin_move needs a granted move");
   node_holder_[arc.to] = agv;
+  if (node_claimer_[arc.to] == agv) node_claimer_[arc.to] = kFree;  // held now, no longer only kept
   auto& traffic = aisle_traffic_[arc.aisle];
   const int d = direction(from, arc.aisle);
   ++traffic.count[d];
@@ -58,6 +62,26 @@ void SafetyLayer::release_node(std::size_t agv, NodeIndex node) {
   assert(node_holder_.at(node) == agv && "only the holder releases a node");
   static_cast<void>(agv);
   node_holder_[node] = kFree;
+}
+
+bool SafetyLayer::claim(std::size_t agv, NodeIndex node) {
+  std::size_t& c = node_claimer_.at(node);
+  if (c != kFree && c != agv) return false;
+  c = agv;
+  return true;
+}
+
+bool SafetyLayer::release_claim(std::size_t agv, NodeIndex node) {
+  std::size_t& c = node_claimer_.at(node);
+  if (c != agv) return false;
+  c = kFree;
+  return true;
+}
+
+std::optional<std::size_t> SafetyLayer::claimer(NodeIndex node) const {
+  const std::size_t c = node_claimer_.at(node);
+  if (c == kFree) return std::nullopt;
+  return c;
 }
 
 std::optional<std::size_t> SafetyLayer::holder(NodeIndex node) const {

@@ -32,8 +32,14 @@ Decision DStarLitePolicy::decide(const DecisionContext& ctx) {
   }
   s.last_node = ctx.node;
   if (ctx.refused_to != kNoNode) {
+    // Behind a flat or broken AGV the wait has no end in sight: only a detour
+    // of any length, if one exists, is worth taking over it.
+    const auto holder = ctx.world ? ctx.world->node_holder(ctx.refused_to) : std::nullopt;
+    const auto activity = holder ? ctx.world->agv(*holder).activity : AgvActivity::idle;
+    const bool for_good = activity == AgvActivity::flat || activity == AgvActivity::broken;
     const double base = s.search->arc_cost(ctx.node, ctx.refused_to);
-    s.search->set_arc_cost(ctx.node, ctx.refused_to, base + config_.blocked_penalty_m);
+    s.search->set_arc_cost(ctx.node, ctx.refused_to,
+                           base + (for_good ? config_.immobile_penalty_m : config_.blocked_penalty_m));
     s.raised.emplace_back(ctx.node, ctx.refused_to);
   }
   const NodeIndex next = s.search->next_hop();

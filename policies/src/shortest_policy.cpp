@@ -3,6 +3,29 @@
 #include <algorithm>
 
 namespace agvsim {
+namespace {
+
+// An AGV that will not move for long: a flat battery, or a breakdown. Waiting
+// behind it is waiting for good, so routes go around it.
+bool immobile(AgvActivity activity) {
+  return activity == AgvActivity::flat || activity == AgvActivity::broken;
+}
+
+bool held_by_immobile(const WorldView& world, NodeIndex node) {
+  const auto h = world.node_holder(node);
+  return h && immobile(world.agv(*h).activity);
+}
+
+std::vector<NodeIndex> immobile_nodes(const WorldView& world, std::size_t self) {
+  std::vector<NodeIndex> nodes;
+  for (std::size_t i = 0; i < world.agv_count(); ++i) {
+    const AgvSnapshot a = world.agv(i);
+    if (i != self && immobile(a.activity)) nodes.push_back(a.node);
+  }
+  return nodes;
+}
+
+}  // namespace
 
 ShortestPolicy::ShortestPolicy(const Layout& layout, ShortestPolicyConfig config)
     : layout_(&layout), config_(config), planner_(layout) {}
@@ -17,13 +40,20 @@ Decision ShortestPolicy::decide(const DecisionContext& ctx) {
                        plan.nodes[plan.at] == ctx.node;
   const bool advanced = plan.goal == ctx.goal && plan.at + 1 < plan.nodes.size() &&
                         plan.nodes[plan.at + 1] == ctx.node;
-  if (advanced) {
-    ++plan.at;
-  } else if (!on_plan) {
+  if (advanced) ++plan.at;
+  const bool blocked_for_good = (on_plan || advanced) && plan.at + 1 < plan.nodes.size() &&
+                                ctx.world && held_by_immobile(*ctx.world, plan.nodes[plan.at + 1]);
+  if ((!on_plan && !advanced) || blocked_for_good) {
     TurnPenalty penalty;
     penalty.per_rad = config_.turn_penalty_m_per_rad;
-    const Route r = planner_.shortest_route_with_turns(ctx.node, ctx.heading_rad, ctx.goal, penalty);
-    plan = Plan{ctx.goal, r.nodes, 0};
+    std::vector<NodeIndex> around;
+    if (blocked_for_good) around = immobile_nodes(*ctx.world, ctx.agv);
+    RouteBlocks blocks;
+    blocks.nodes = around;
+    Route r = planner_.shortest_route_with_turns(ctx.node, ctx.heading_rad, ctx.goal, penalty, blocks);
+    // No way around: keep the route and wait behind it (a repair may free it).
+    if (!r.found() && blocked_for_good) return Decision::go_to(plan.nodes[plan.at + 1]);
+    plan = Plan{ctx.goal, std::move(r.nodes), 0};
   }
   if (plan.at + 1 >= plan.nodes.size()) return Decision::act(Action::halt);  // unreachable
   return Decision::go_to(plan.nodes[plan.at + 1]);

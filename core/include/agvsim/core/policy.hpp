@@ -23,6 +23,8 @@ struct AgvSnapshot {
   AgvActivity activity = AgvActivity::idle;
   TaskPhase phase = TaskPhase::idle;
   NodeIndex goal = kNoNode;
+  // While waiting for the safety layer: the node it waits to enter.
+  NodeIndex waiting_to = kNoNode;
 };
 
 // Read-only facts about the world at decision time.
@@ -39,6 +41,9 @@ class WorldView {
   virtual std::optional<std::size_t> node_holder(NodeIndex node) const = 0;
   // Would the safety layer grant agv the move from its node to `to` right now?
   virtual bool can_move(std::size_t agv, NodeIndex to) const = 0;
+  // Would the aisle to `to` take the move (no opposite traffic on a one-lane
+  // aisle), whoever holds the node `to`? What a rotation of a cycle needs.
+  virtual bool lane_open(std::size_t agv, NodeIndex to) const { return can_move(agv, to); }
   // Battery state of charge in [0, 1]; 1 where batteries are not modelled.
   virtual double state_of_charge(std::size_t /*agv*/) const { return 1.0; }
 };

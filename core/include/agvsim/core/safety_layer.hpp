@@ -6,6 +6,9 @@
 //   that just left it.
 // - A one-lane aisle carries traffic in one direction at a time (no head-on
 //   passing); a wider aisle carries both directions.
+// - A node may be claimed by an AGV clearing a deadlock: the way to its refuge
+//   and the refuge itself are kept for it, so nobody else drives into them
+//   while it gets there (the claimer itself and the node's holder are not held up).
 // Waiting AGVs register on the resource that refused them and are woken when
 // it is released: nothing polls.
 #pragma once
@@ -39,6 +42,12 @@ class SafetyLayer {
   // The AGV no longer holds the node (it has cleared it after leaving).
   void release_node(std::size_t agv, NodeIndex node);
 
+  // Keeps a node for agv (a deadlock's way out); false when another AGV has it claimed.
+  bool claim(std::size_t agv, NodeIndex node);
+  // Gives the claim up (no effect when agv does not hold it); true when it did.
+  bool release_claim(std::size_t agv, NodeIndex node);
+  std::optional<std::size_t> claimer(NodeIndex node) const;
+
   std::optional<std::size_t> holder(NodeIndex node) const;
   std::size_t aisle_users(AisleIndex aisle) const;
 
@@ -56,6 +65,7 @@ class SafetyLayer {
 
   const Layout* layout_;
   std::vector<std::size_t> node_holder_;
+  std::vector<std::size_t> node_claimer_;
   struct AisleTraffic {
     int count[2] = {0, 0};
     std::size_t last_agv[2] = {kFree, kFree};

@@ -22,6 +22,9 @@ struct DStarLitePolicyConfig {
   // Extra metres a blocked arc costs: a detour up to this much longer than
   // the blocked route is taken instead of waiting (~15 s of waiting at 1 m/s).
   double blocked_penalty_m = 15.0;
+  // The same behind a flat or broken AGV: any detour within a few hundred
+  // metres beats waiting for a repair (15 min or more) or for good.
+  double immobile_penalty_m = 1000.0;
 };
 
 class DStarLitePolicy final : public RoutingPolicy {
