@@ -133,7 +133,10 @@ void ReservePolicy::make_plan(const DecisionContext& ctx, double now_s) {
   table_.release(ctx.agv);
   AgvPlan& p = plans_[ctx.agv];
   const std::size_t halts = p.goal == ctx.goal ? p.unplanned_halts : 0;
-  p = AgvPlan{ctx.goal, std::nullopt, 0, halts};
+  AgvPlan fresh{ctx.goal, std::nullopt, 0, halts};
+  fresh.leg_since_s = p.leg_since_s;
+  fresh.leg_patience_s = p.leg_patience_s;
+  p = fresh;
   const double service = service_s(ctx.phase);
   const double hold_s = service == kForever_s ? kForever_s : service + config_.departure_window_s;
   const PlanRequest request{ctx.agv, ctx.node, ctx.heading_rad, now_s, ctx.goal, hold_s};
@@ -194,6 +197,19 @@ Decision ReservePolicy::fallback(const DecisionContext& ctx, double now_s) {
   return Decision::go_to(next);
 }
 
+bool ReservePolicy::past_patience(AgvPlan& p, const DecisionContext& ctx, double now_s) {
+  if (p.goal != ctx.goal) {
+    // A new leg: keep the plan (make_plan replaces it) but restart the clock.
+    const Route route = routes_.shortest_route(ctx.node, ctx.goal);
+    const double drive_s = route.found() ? route.length_m / ctx.world->motion().max_speed_mps : 0.0;
+    p.leg_since_s = now_s;
+    p.leg_patience_s = std::max(config_.leg_patience_min_s, config_.leg_patience_factor * drive_s);
+    p.unplanned_leg = false;
+    return false;
+  }
+  return p.unplanned_leg || now_s - p.leg_since_s > p.leg_patience_s;
+}
+
 Decision ReservePolicy::decide(const DecisionContext& ctx) {
   assert(planner_ && "start_run comes before the first decision");
   const double now_s = ctx.world->now_s();
@@ -203,6 +219,17 @@ Decision ReservePolicy::decide(const DecisionContext& ctx) {
     last_forget_s_ = now_s;
   }
   AgvPlan& p = plans_.at(ctx.agv);
+  if (past_patience(p, ctx, now_s)) {
+    if (!p.unplanned_leg) {
+      p.unplanned_leg = true;
+      p.plan.reset();
+      table_.release(ctx.agv);
+      ++stats_.abandoned_legs;
+    }
+    const Route route = routes_.shortest_route(ctx.node, ctx.goal);
+    if (route.nodes.size() < 2) return Decision::act(Action::halt);
+    return Decision::go_to(route.nodes[1]);
+  }
   if (!follows_plan(p, ctx, now_s)) {
     if (p.plan && p.goal == ctx.goal) ++stats_.replans;
     make_plan(ctx, now_s);

@@ -69,6 +69,14 @@ struct ReservePolicyConfig {
   // the shortest route's next hop and leaves the rest to the safety layer,
   // so two AGVs waiting for each other cannot halt forever.
   std::size_t halts_before_fallback = 5;
+  // Livelock bound: an AGV still on a leg after this many times the leg's
+  // unhindered driving time (and at least leg_patience_min_s) keeps planning
+  // around the same reservations (circling a one-way loop while a door is
+  // booked, say). It gives its reservations up and drives the rest of the
+  // leg on the shortest route, leaving waits to the safety layer and
+  // deadlocks to the resolver, which then make it queue or yield.
+  double leg_patience_factor = 4.0;
+  double leg_patience_min_s = 120.0;
 };
 
 // What the policy did, for tests and tuning.
@@ -81,6 +89,7 @@ struct ReserveStats {
   std::size_t stood_over = 0;  // plans over later plans of the node it stands on
   std::size_t expansions = 0;  // search states expanded, over all searches
   std::size_t failed_searches = 0;  // searches that found no plan
+  std::size_t abandoned_legs = 0;   // legs driven unplanned after the livelock bound
 };
 
 class ReservePolicy final : public RoutingPolicy {
@@ -101,7 +110,12 @@ class ReservePolicy final : public RoutingPolicy {
     std::size_t at = 0;  // index of the step the AGV stands at
     std::size_t unplanned_halts = 0;  // in a row, for this goal
     bool broken = false;  // an AGV standing in its way planned over it
+    double leg_since_s = 0.0;     // when the leg to `goal` began
+    double leg_patience_s = 0.0;  // the livelock bound for this leg
+    bool unplanned_leg = false;   // past the bound: no more plans for this leg
   };
+  // Starts the leg bookkeeping when the goal changes; true once past the bound.
+  bool past_patience(AgvPlan& p, const DecisionContext& ctx, double now_s);
   // Marks the plans of the AGVs that reserved `node` during `during` broken,
   // so that they plan again at their next decision.
   void break_plans_at(std::size_t agv, NodeIndex node, TimeInterval during);
