@@ -55,7 +55,7 @@ class ClearingSearch {
   ClearingSearch(const WorldView& world, const ClearingResolverConfig& config,
                  const std::vector<std::size_t>& cycle, bool without_others)
       : world_(world), layout_(world.layout()), config_(config), without_others_(without_others),
-        in_cycle_(world.agv_count(), 0) {
+        in_cycle_(world.agv_count(), 0), moved_(world.agv_count(), 0) {
     for (std::size_t c : cycle) in_cycle_[c] = 1;
   }
 
@@ -71,6 +71,9 @@ class ClearingSearch {
     for (const Candidate& c : refuge_candidates(agv, start, blocked, not_refuge, pushes_left > 0)) {
       double total_m = 0.0;
       auto moves = push_along(agv, start, c, blocked, not_refuge, pushes_left, total_m);
+      if (cheapest) {  // each candidate starts from the world as it is
+        for (const ClearingMove& m : moves) moved_[m.agv] = 0;
+      }
       if (moves.empty() || total_m >= best_m) continue;
       best = std::move(moves);
       best_m = total_m;
@@ -87,8 +90,14 @@ class ClearingSearch {
   // given that it can be pushed; nullopt when the node is free.
   std::optional<std::size_t> standing_holder(NodeIndex node, std::size_t self) const {
     if (without_others_) return std::nullopt;
-    const auto h = world_.node_holder(node);
+    const auto h = holder(node);
     if (!h || *h == self) return std::nullopt;
+    return h;
+  }
+
+  std::optional<std::size_t> holder(NodeIndex node) const {
+    const auto h = world_.node_holder(node);
+    if (h && moved_[*h]) return std::nullopt;
     return h;
   }
 
@@ -104,18 +113,26 @@ class ClearingSearch {
     std::vector<char> taken = not_refuge;
     for (NodeIndex n : c.path) taken[n] = 1;
     taken[start] = 1;
+    // Undone when this candidate fails, so the next one starts from the world.
+    const auto undo = [&] {
+      for (const ClearingMove& m : moves) moved_[m.agv] = 0;
+      return std::vector<ClearingMove>{};
+    };
     for (std::size_t j = c.path.size(); j-- > 0;) {
       const auto holder = standing_holder(c.path[j], agv);
       if (!holder) continue;
-      if (pushes_left == 0) return {};
+      if (pushes_left == 0) return undo();
       std::vector<char> behind = blocked;
       behind[start] = 1;
       for (std::size_t k = 0; k < j; ++k) behind[c.path[k]] = 1;
       for (const ClearingMove& m : moves) behind[m.path.back()] = 1;
       double sub_m = 0.0;
       auto sub = clear(*holder, behind, taken, pushes_left - 1, sub_m);
-      if (sub.empty()) return {};
-      for (const ClearingMove& m : sub) taken[m.path.back()] = 1;
+      if (sub.empty()) return undo();
+      for (const ClearingMove& m : sub) {
+        taken[m.path.back()] = 1;
+        moved_[m.agv] = 1;
+      }
       total_m += sub_m;
       moves.insert(moves.end(), sub.begin(), sub.end());
     }
@@ -125,7 +142,7 @@ class ClearingSearch {
 
   // May a mover enter `node` on its way (pushing its holder if need be)?
   bool passable(NodeIndex node, std::size_t self, bool may_push) const {
-    const auto h = world_.node_holder(node);
+    const auto h = holder(node);
     if (!h || *h == self) return true;
     if (in_cycle_[*h]) return false;
     const Occupant kind = occupant_kind(world_.agv(*h).activity);
@@ -134,7 +151,7 @@ class ClearingSearch {
   }
 
   bool free_to_stop(NodeIndex node, std::size_t self) const {
-    const auto h = world_.node_holder(node);
+    const auto h = holder(node);
     if (!h || *h == self) return true;
     return without_others_ && !in_cycle_[*h] &&
            occupant_kind(world_.agv(*h).activity) != Occupant::fixed;
@@ -191,6 +208,9 @@ class ClearingSearch {
   const ClearingResolverConfig& config_;
   bool without_others_;
   std::vector<char> in_cycle_;
+  // AGVs a plan under construction already sends to a refuge: their nodes
+  // count as free for the rest of it (their refuges are blocked instead).
+  std::vector<char> moved_;
 };
 
 // The nodes of an AGV's shortest way from where it stands to its goal (just

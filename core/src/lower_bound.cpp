@@ -1,5 +1,6 @@
 #include "agvsim/core/lower_bound.hpp"
 
+#include "agvsim/core/dispatch.hpp"
 #include "agvsim/graph/shortest_path.hpp"
 
 #include <algorithm>
@@ -121,6 +122,83 @@ double order_energy_lower_bound_j(const Layout& layout, const std::vector<Task>&
     total_j += best + service_j;
   }
   return total_j;
+}
+
+namespace {
+
+// Cheapest cost of a leg, 0 when it has none: a run's records name only
+// nodes its AGVs drove between, but a bound must never be infinite.
+double finite_or_zero(double cost_j) { return std::isfinite(cost_j) ? cost_j : 0.0; }
+
+}  // namespace
+
+double energy_lower_bound_done_j(const Layout& layout, const std::vector<Task>& tasks, const RunResult& result,
+                                 const MotionConfig& motion, const EnergyModel& energy, bool empty_legs) {
+  LegCosts legs(layout, motion, energy);
+  const double load_j = energy.stationary_j(motion.load_duration_s);
+  const double unload_j = energy.stationary_j(motion.unload_duration_s);
+  // Per AGV, the records it loaded, in the order it loaded them.
+  std::vector<std::vector<const TaskRecord*>> by_agv(result.agvs.size());
+  for (const TaskRecord& rec : result.tasks) {
+    const bool loaded = rec.pickup_s && rec.load_node != kNoNode;
+    if (!loaded || !rec.agv || *rec.agv >= by_agv.size()) continue;
+    if (rec.complete_s && rec.unload_node == kNoNode) continue;  // not a record a run writes
+    by_agv[*rec.agv].push_back(&rec);
+  }
+  double total_j = 0.0;
+  for (std::size_t agv = 0; agv < by_agv.size(); ++agv) {
+    auto& list = by_agv[agv];
+    std::stable_sort(list.begin(), list.end(),
+                     [](const TaskRecord* a, const TaskRecord* b) { return *a->pickup_s < *b->pickup_s; });
+    NodeIndex at = result.agvs[agv].home_node;
+    for (const TaskRecord* rec : list) {
+      if (empty_legs && at != kNoNode) total_j += finite_or_zero(legs.cost(at, rec->load_node, 0.0));
+      total_j += load_j;
+      at = rec->load_node;
+      if (!rec->complete_s) continue;  // loaded, not delivered: its loading was spent, the rest not
+      const double payload =
+          rec->task < tasks.size() ? tasks[rec->task].payload_kg.value_or(energy.config().default_payload_kg)
+                                   : energy.config().default_payload_kg;
+      total_j += finite_or_zero(legs.cost(rec->load_node, rec->unload_node, payload)) + unload_j;
+      at = rec->unload_node;
+    }
+  }
+  return total_j;
+}
+
+LowerBoundComparison compare_with_lower_bound(const RunResult& result, std::size_t task_count,
+                                              std::optional<double> work_done_bound_j) {
+  LowerBoundComparison c;
+  const bool finished = result.status == RunStatus::completed && result.tasks_completed == task_count &&
+                        result.orders_refused == 0;
+  if (finished) {
+    c.basis = BoundBasis::every_task;
+    c.bound_j = result.energy_lower_bound_j;
+  } else if (work_done_bound_j) {
+    c.basis = BoundBasis::work_done;
+    c.bound_j = *work_done_bound_j;
+  } else {
+    return c;
+  }
+  // Energy below its own bound means the bound does not fit this run (e.g.
+  // a model changed between them): no number rather than a wrong one.
+  if (c.bound_j > 0.0 && result.total_energy_j >= c.bound_j) c.ratio = result.total_energy_j / c.bound_j;
+  return c;
+}
+
+LowerBoundComparison compare_with_lower_bound(const Layout& layout, const std::vector<Task>& tasks,
+                                              const RunResult& result, const MotionConfig& motion,
+                                              const EnergyModel& energy) {
+  const LowerBoundComparison whole = compare_with_lower_bound(result, tasks.size(), std::nullopt);
+  if (whole.basis == BoundBasis::every_task) return whole;
+  bool fixed_agvs = false;
+  try {
+    fixed_agvs = make_dispatcher(result.dispatcher)->uses_fixed_agv();
+  } catch (const std::invalid_argument&) {
+    // A dispatcher the factory does not know: without empty legs it stays a bound.
+  }
+  return compare_with_lower_bound(result, tasks.size(),
+                                  energy_lower_bound_done_j(layout, tasks, result, motion, energy, fixed_agvs));
 }
 
 }  // namespace agvsim

@@ -75,6 +75,7 @@ std::string_view to_string(TraceKind kind) {
     case TraceKind::breakdown: return "breakdown";
     case TraceKind::repaired: return "repaired";
     case TraceKind::flat_battery: return "flat_battery";
+    case TraceKind::gridlock: return "gridlock";
   }
   return "?";
 }

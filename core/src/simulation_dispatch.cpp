@@ -48,9 +48,9 @@ class EngineDispatchCosts final : public DispatchCosts {
 
 void SimulationEngine::claim_park(std::size_t agv, NodeIndex park) {
   AgvRuntime& a = agvs_[agv];
-  if (a.park_claim != kNoNode) park_claimer_[a.park_claim].reset();
-  a.park_claim = park;
-  if (park != kNoNode) park_claimer_[park] = agv;
+  if (a.work.park_claim != kNoNode) parks_.release(a.work.park_claim);
+  a.work.park_claim = park;
+  if (park != kNoNode) parks_.claim(park, agv);
 }
 
 void SimulationEngine::request_dispatch() {
@@ -61,10 +61,11 @@ void SimulationEngine::request_dispatch() {
 
 bool SimulationEngine::available(std::size_t agv) const {
   const AgvRuntime& a = agvs_[agv];
-  if (a.task || a.flat || a.failure_pending || a.breakdown || a.queued_for_charger) return false;
-  if (a.errand == Errand::charge || a.errand == Errand::repair || !a.refuge_path.empty()) return false;
-  if (a.activity != AgvActivity::idle && a.activity != AgvActivity::halted &&
-      a.activity != AgvActivity::waiting) {
+  if (a.work.task || a.power.flat || a.faults.out_of_service() || a.power.queued_for_charger) return false;
+  if (a.work.errand == Errand::charge || a.work.errand == Errand::repair) return false;
+  if (a.motion.backing_off()) return false;
+  if (a.status.activity != AgvActivity::idle && a.status.activity != AgvActivity::halted &&
+      a.status.activity != AgvActivity::waiting) {
     return false;
   }
   return current_soc(agv) >= config_.battery.low_soc;
@@ -75,7 +76,7 @@ void SimulationEngine::on_dispatch() {
   if (waiting_.empty()) return;
   std::vector<DispatchVehicle> idle;
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
-    if (available(i)) idle.push_back({i, agvs_[i].node});
+    if (available(i)) idle.push_back({i, agvs_[i].motion.node});
   }
   if (idle.empty()) return;
   std::vector<DispatchOrder> orders;
@@ -102,20 +103,20 @@ void SimulationEngine::after_order(std::size_t agv) {
 void SimulationEngine::go_rest(std::size_t agv, IdleRule rule) {
   AgvRuntime& a = agvs_[agv];
   switch (rule) {
-    case IdleRule::home: a.goal = homes_[agv]; break;
+    case IdleRule::home: a.work.goal = homes_[agv]; break;
     case IdleRule::nearest_park:
-      if (a.park_claim == kNoNode) claim_park(agv, nearest_free_park(agv));
-      a.goal = a.park_claim;
+      if (a.work.park_claim == kNoNode) claim_park(agv, nearest_free_park(agv));
+      a.work.goal = a.work.park_claim;
       break;
-    case IdleRule::stay: a.goal = kNoNode; break;
+    case IdleRule::stay: a.work.goal = kNoNode; break;
   }
-  a.errand = a.goal == kNoNode ? Errand::none : Errand::park;
-  a.phase = a.goal == kNoNode ? TaskPhase::idle : TaskPhase::returning;
+  a.work.errand = a.work.goal == kNoNode ? Errand::none : Errand::park;
+  a.work.phase = a.work.goal == kNoNode ? TaskPhase::idle : TaskPhase::returning;
 }
 
 void SimulationEngine::start_errand(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  switch (a.activity) {
+  switch (a.status.activity) {
     case AgvActivity::idle:
       end_stationary(agv);
       set_activity(agv, AgvActivity::halted);
@@ -134,47 +135,50 @@ void SimulationEngine::start_errand(std::size_t agv) {
 
 void SimulationEngine::become_idle(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  const bool parked = a.errand == Errand::park;
-  a.errand = Errand::none;
-  a.phase = TaskPhase::idle;
-  a.goal = kNoNode;
+  const bool parked = a.work.errand == Errand::park;
+  a.work.errand = Errand::none;
+  a.work.phase = TaskPhase::idle;
+  a.work.goal = kNoNode;
   set_activity(agv, AgvActivity::idle);
-  a.since_s = now_s();
-  if (parked) emit(TraceKind::park, agv, a.node);
-  if (!a.queued_for_charger && current_soc(agv) < config_.battery.low_soc) {
+  a.status.since_s = now_s();
+  if (parked) emit(TraceKind::park, agv, a.motion.node);
+  if (!a.power.queued_for_charger && current_soc(agv) < config_.battery.low_soc) {
     send_to_charge(agv);
     return;
   }
-  if (no_more_work(agv) && !config_.charge_parked_after_last_task && !a.queued_for_charger) {
+  if (no_more_work(agv) && !config_.charge_parked_after_last_task && !a.power.queued_for_charger) {
     result_.agvs[agv].finished_s = now_s();
   }
   if (!waiting_.empty()) request_dispatch();
 }
 
+namespace {
+// Spot k of `pool` is free for `agv`: no other AGV holds it or stands on it.
+bool free_for(const SpotPool& pool, std::size_t k, std::size_t agv, const SafetyLayer& safety) {
+  const auto standing = safety.holder(pool.spots()[k]);
+  return (!standing || *standing == agv) && pool.free_for(k, agv);
+}
+}  // namespace
+
 NodeIndex SimulationEngine::nearest_free_park(std::size_t agv) const {
-  return nearest_by_route(agv, parks_, [&](std::size_t k) {
-    const NodeIndex c = parks_[k];
-    const auto holder = safety_.holder(c);
-    return (!holder || *holder == agv) && (!park_claimer_[c] || *park_claimer_[c] == agv);
-  });
+  return parks_.nearest([&](NodeIndex n) { return route_m(agv, n); },
+                        [&](std::size_t k) { return free_for(parks_, k, agv, safety_); });
 }
 
 NodeIndex SimulationEngine::nearest_free_charger(std::size_t agv) const {
-  return nearest_by_route(agv, chargers_, [&](std::size_t k) {
-    const auto holder = safety_.holder(chargers_[k]);
-    return (!holder || *holder == agv) && (!charger_holder_[k] || *charger_holder_[k] == agv);
-  });
+  return chargers_.nearest([&](NodeIndex n) { return route_m(agv, n); },
+                           [&](std::size_t k) { return free_for(chargers_, k, agv, safety_); });
 }
 
 void SimulationEngine::nudge_if_idle(std::size_t agv) {
   // An AGV with nothing to do that stands in the way moves to a park spot.
   AgvRuntime& a = agvs_[agv];
-  if (a.activity != AgvActivity::idle || a.errand != Errand::none || a.task) return;
+  if (a.status.activity != AgvActivity::idle || a.work.errand != Errand::none || a.work.task) return;
   go_rest(agv, IdleRule::nearest_park);
-  if (a.goal == kNoNode || a.goal == a.node) {
-    a.goal = kNoNode;
-    a.errand = Errand::none;
-    a.phase = TaskPhase::idle;
+  if (a.work.goal == kNoNode || a.work.goal == a.motion.node) {
+    a.work.goal = kNoNode;
+    a.work.errand = Errand::none;
+    a.work.phase = TaskPhase::idle;
     return;
   }
   start_errand(agv);

@@ -35,14 +35,15 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
       distances_(layout) {
   const std::size_t fleet = config_.agv_count ? config_.agv_count : fleet_size_for(tasks_);
   homes_ = home_nodes_for(layout, tasks_, fleet);
-  parks_ = sorted_by_id(layout, layout.nodes_of_kind(NodeKind::park));
-  chargers_ = sorted_by_id(layout, layout.nodes_of_kind(NodeKind::charger));
-  repairs_ = sorted_by_id(layout, layout.nodes_of_kind(NodeKind::repair));
-  charger_holder_.resize(chargers_.size());
-  repair_holder_.resize(repairs_.size());
-  park_claimer_.resize(layout.node_count());
+  parks_ = SpotPool(sorted_by_id(layout, layout.nodes_of_kind(NodeKind::park)));
+  chargers_ = SpotPool(sorted_by_id(layout, layout.nodes_of_kind(NodeKind::charger)));
+  repairs_ = SpotPool(sorted_by_id(layout, layout.nodes_of_kind(NodeKind::repair)));
   if (config_.idle == IdleRule::home) {
-    for (std::size_t i = 0; i < fleet; ++i) park_claimer_[homes_[i]] = i;  // nobody else rests there
+    // Nobody else rests there. (A home that is no park spot, on a layout
+    // without any, is never chosen as a resting place.)
+    for (std::size_t i = 0; i < fleet; ++i) {
+      if (parks_.contains(homes_[i])) parks_.claim(homes_[i], i);
+    }
   }
   agvs_.resize(fleet);
   tasks_left_.assign(fleet, 0);
@@ -85,17 +86,26 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
 
 AgvSnapshot SimulationEngine::agv(std::size_t index) const {
   const AgvRuntime& a = agvs_.at(index);
-  return AgvSnapshot{a.node, a.move ? a.move->arc.to : kNoNode, a.heading_rad, a.activity,
-                     a.phase, a.goal};
+  const AgvMotion& m = a.motion;
+  const NodeIndex waiting_to = a.status.activity == AgvActivity::waiting ? a.wait.waiting_to : kNoNode;
+  return AgvSnapshot{m.node, m.move ? m.move->arc.to : kNoNode, m.heading_rad, a.status.activity,
+                     a.work.phase, a.work.goal, waiting_to};
 }
 
 std::optional<std::size_t> SimulationEngine::node_holder(NodeIndex node) const {
   return safety_.holder(node);
 }
 
+bool SimulationEngine::lane_open(std::size_t agv, NodeIndex to) const {
+  const auto arc = layout_->arc_between(agvs_.at(agv).motion.node, to);
+  if (!arc) return false;
+  const auto refusal = safety_.check(agv, agvs_[agv].motion.node, *arc);
+  return !refusal || refusal->aisle == kNoAisle;
+}
+
 bool SimulationEngine::can_move(std::size_t agv, NodeIndex to) const {
-  const auto arc = layout_->arc_between(agvs_.at(agv).node, to);
-  return arc && !safety_.check(agv, agvs_[agv].node, *arc);
+  const auto arc = layout_->arc_between(agvs_.at(agv).motion.node, to);
+  return arc && !safety_.check(agv, agvs_[agv].motion.node, *arc);
 }
 
 void SimulationEngine::schedule(double time_s, EventKind kind, std::size_t agv,
@@ -114,14 +124,14 @@ void SimulationEngine::add_energy(std::size_t agv, double energy_j) {
   AgvRuntime& a = agvs_[agv];
   AgvRecord& r = result_.agvs[agv];
   r.energy_j += energy_j;
-  r.energy_by_phase_j[static_cast<std::size_t>(a.phase)] += energy_j;
-  if (a.task) result_.tasks[*a.task].energy_j += energy_j;
+  r.energy_by_phase_j[static_cast<std::size_t>(a.work.phase)] += energy_j;
+  if (a.work.task) result_.tasks[*a.work.task].energy_j += energy_j;
   // On a charger the charger supplies the AGV's own draw.
-  if (a.activity == AgvActivity::charging) return;
-  a.soc_j -= energy_j;
-  if (a.soc_j <= 0.0) {
-    a.soc_j = 0.0;
-    a.flat = true;
+  if (a.status.activity == AgvActivity::charging) return;
+  a.power.soc_j -= energy_j;
+  if (a.power.soc_j <= 0.0) {
+    a.power.soc_j = 0.0;
+    a.power.flat = true;
   }
 }
 
@@ -133,17 +143,17 @@ RunResult SimulationEngine::run() {
   const auto wall_start = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
     AgvRuntime& a = agvs_[i];
-    a.node = homes_[i];
-    a.soc_j = config_.battery.initial_soc * config_.battery.capacity_j;
-    a.state = AgvState::parked;
+    a.motion.node = homes_[i];
+    a.power.soc_j = config_.battery.initial_soc * config_.battery.capacity_j;
+    a.status.state = AgvState::parked;
     result_.agvs[i].home_node = homes_[i];
-    const auto arcs = layout_->arcs_from(a.node);
+    const auto arcs = layout_->arcs_from(a.motion.node);
     // Park spots are spurs: start facing the way out, so leaving needs no turn.
-    if (!arcs.empty()) a.heading_rad = heading_rad_of(*layout_, a.node, arcs.front().to);
-    const bool placed = safety_.place(i, a.node);
+    if (!arcs.empty()) a.motion.heading_rad = heading_rad_of(*layout_, a.motion.node, arcs.front().to);
+    const bool placed = safety_.place(i, a.motion.node);
     assert(placed && "home nodes are distinct");
     static_cast<void>(placed);
-    emit(TraceKind::place, i, a.node);
+    emit(TraceKind::place, i, a.motion.node);
     if (no_more_work(i) && !config_.charge_parked_after_last_task) result_.agvs[i].finished_s = 0.0;
     if (config_.breakdowns.mtbf_s > 0.0) {
       schedule(failure_streams_[i].next_gap_s(config_.breakdowns.mtbf_s), EventKind::failure, i);
@@ -195,7 +205,7 @@ RunResult SimulationEngine::run() {
   result_.end_s = now_s();
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
     // Close open stationary spells so their energy counts.
-    if (agvs_[i].activity != AgvActivity::moving) end_stationary(i);
+    if (agvs_[i].status.activity != AgvActivity::moving) end_stationary(i);
     close_state(i);
     finish_pending(i);
     result_.total_energy_j += result_.agvs[i].energy_j;
@@ -215,7 +225,7 @@ RunResult SimulationEngine::run() {
 bool SimulationEngine::all_done() const {
   if (orders_finished_ != tasks_.size()) return false;
   for (const AgvRuntime& a : agvs_) {
-    if (a.activity != AgvActivity::idle || a.goal != kNoNode) return false;
+    if (a.status.activity != AgvActivity::idle || a.work.goal != kNoNode) return false;
   }
   return true;
 }
@@ -226,18 +236,18 @@ bool SimulationEngine::no_more_work(std::size_t agv) const {
 
 void SimulationEngine::end_stationary(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  const double dt = now_s() - a.since_s;
-  a.since_s = now_s();
+  const double dt = now_s() - a.status.since_s;
+  a.status.since_s = now_s();
   if (dt <= 0.0) return;
   AgvRecord& r = result_.agvs[agv];
-  TaskRecord* order = a.task ? &result_.tasks[*a.task] : nullptr;
-  switch (a.activity) {
+  TaskRecord* order = a.work.task ? &result_.tasks[*a.work.task] : nullptr;
+  switch (a.status.activity) {
     case AgvActivity::waiting:
       r.wait_s += dt;
       if (order) {
         order->wait_s += dt;
-        const bool at_door = a.waiting_to == a.goal && a.goal != kNoNode &&
-                             layout_->node(a.goal).kind == NodeKind::door;
+        const bool at_door = a.wait.waiting_to == a.work.goal && a.work.goal != kNoNode &&
+                             layout_->node(a.work.goal).kind == NodeKind::door;
         if (at_door) order->door_wait_s += dt;
       }
       break;
@@ -264,27 +274,28 @@ void SimulationEngine::end_stationary(std::size_t agv) {
 void SimulationEngine::set_activity(std::size_t agv, AgvActivity activity) {
   close_state(agv);
   AgvRuntime& a = agvs_[agv];
-  a.activity = activity;
+  a.status.activity = activity;
   switch (activity) {
     case AgvActivity::moving:
-      a.state = a.phase == TaskPhase::loaded ? AgvState::loaded : AgvState::moving;
+      a.status.state = a.work.phase == TaskPhase::loaded ? AgvState::loaded : AgvState::moving;
       break;
-    case AgvActivity::waiting: a.state = AgvState::blocked; break;
-    case AgvActivity::halted: a.state = AgvState::halted; break;
-    case AgvActivity::servicing: a.state = AgvState::servicing; break;
-    case AgvActivity::charging: a.state = AgvState::charging; break;
-    case AgvActivity::broken: a.state = AgvState::broken; break;
-    case AgvActivity::flat: a.state = AgvState::flat; break;
+    case AgvActivity::waiting: a.status.state = AgvState::blocked; break;
+    case AgvActivity::halted: a.status.state = AgvState::halted; break;
+    case AgvActivity::servicing: a.status.state = AgvState::servicing; break;
+    case AgvActivity::charging: a.status.state = AgvState::charging; break;
+    case AgvActivity::broken: a.status.state = AgvState::broken; break;
+    case AgvActivity::flat: a.status.state = AgvState::flat; break;
     case AgvActivity::idle:
-      a.state = layout_->node(a.node).kind == NodeKind::park ? AgvState::parked : AgvState::idle;
+      a.status.state =
+          layout_->node(a.motion.node).kind == NodeKind::park ? AgvState::parked : AgvState::idle;
       break;
   }
 }
 
 void SimulationEngine::close_state(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  result_.agvs[agv].state_s[static_cast<std::size_t>(a.state)] += now_s() - a.state_since_s;
-  a.state_since_s = now_s();
+  result_.agvs[agv].state_s[static_cast<std::size_t>(a.status.state)] += now_s() - a.status.state_since_s;
+  a.status.state_since_s = now_s();
 }
 
 }  // namespace agvsim

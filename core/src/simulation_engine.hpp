@@ -1,23 +1,26 @@
 // Private to core: the state and event handlers behind Simulation.
 //
-// simulation_engine.cpp: set-up, the event loop, arrival at a goal, accounting.
-// simulation_moves.cpp:  decisions, moves, waits and deadlocks.
-// simulation_orders.cpp: order release, stock check, assignment, loading and unloading.
-// simulation_dispatch.cpp: dispatching, idle AGVs and parking.
-// simulation_battery.cpp: batteries, chargers, the fleet sample.
-// simulation_breakdowns.cpp: failures and repairs.
+// Each AGV's state is in parts (agv_runtime.hpp); the parks, chargers and
+// repair bays are three SpotPools. The files and the state they write:
+//
+// simulation_engine.cpp:     set-up, the event loop, accounting      status, power.soc_j/flat
+// simulation_moves.cpp:      decisions, moves, waits and deadlocks   motion, wait, pending
+// simulation_orders.cpp:     orders: release, stock, (un)loading     work
+// simulation_dispatch.cpp:   dispatching, idle AGVs and parking      work, parks_
+// simulation_battery.cpp:    batteries, chargers, the fleet sample   power, chargers_
+// simulation_breakdowns.cpp: failures and repairs                    faults, repairs_
+// (Sending an AGV to a charger or a bay sets its errand and goal in work.)
 #pragma once
 
+#include "agv_runtime.hpp"
 #include "distance_cache.hpp"
+#include "spot_pool.hpp"
 
 #include "agvsim/core/event_queue.hpp"
 #include "agvsim/core/safety_layer.hpp"
 #include "agvsim/core/simulation.hpp"
 
-#include <algorithm>
-#include <cassert>
 #include <chrono>
-#include <deque>
 #include <optional>
 
 namespace agvsim {
@@ -46,57 +49,7 @@ struct SimEvent {
   std::uint32_t value;  // node for clear_origin, task for release
 };
 
-// Position of a node in one of the engine's node lists (chargers, repair bays).
-inline std::size_t index_of(const std::vector<NodeIndex>& nodes, NodeIndex node) {
-  const auto it = std::find(nodes.begin(), nodes.end(), node);
-  assert(it != nodes.end());
-  return static_cast<std::size_t>(it - nodes.begin());
-}
-
-// What the AGV's current goal is for.
-enum class Errand : std::uint8_t { none, order, park, charge, repair };
-
 enum class OrderState : std::uint8_t { unreleased, waiting, assigned, done, refused };
-
-struct AgvRuntime {
-  NodeIndex node = kNoNode;
-  double heading_rad = 0.0;
-  AgvActivity activity = AgvActivity::idle;
-  TaskPhase phase = TaskPhase::idle;
-  Errand errand = Errand::none;
-  std::optional<std::size_t> task;
-  NodeIndex goal = kNoNode;
-  double payload_kg = 0.0;
-  double since_s = 0.0;  // start of the current stationary spell (energy)
-  AgvState state = AgvState::parked;
-  double state_since_s = 0.0;
-  // The move in progress.
-  std::optional<Maneuver> move;
-  NodeIndex move_from = kNoNode;
-  double move_speed_mps = 0.0;
-  std::deque<NodeIndex> refuge_path;  // backing off a deadlock: nodes still to drive
-  std::optional<std::size_t> deadlock;  // record to close when the back-off ends
-  // Waiting for the safety layer.
-  std::optional<std::size_t> waiting_for;  // blocker AGV
-  NodeIndex waiting_to = kNoNode;          // the node it wants to enter
-  std::optional<std::size_t> open_conflict;
-  bool decide_scheduled = false;
-  std::optional<std::size_t> last_conflict;  // refused in this decision round
-  double paused_for_dispatch_s = -1.0;  // last instant it stopped to let the dispatcher act
-  // The transition the policy will observe at the next decision point.
-  std::optional<Transition> pending;
-  double pending_energy_start_j = 0.0;
-  double pending_start_s = 0.0;
-  // Battery, chargers, parking, breakdowns.
-  double soc_j = 0.0;
-  bool flat = false;  // ran empty: stops at the next node for good
-  NodeIndex park_claim = kNoNode;
-  NodeIndex charger = kNoNode;  // claimed charger
-  std::optional<std::size_t> charge;  // open ChargeRecord
-  bool queued_for_charger = false;
-  bool failure_pending = false;  // failed while moving or loading: stops at the next chance
-  std::optional<std::size_t> breakdown;  // open BreakdownRecord
-};
 
 class SimulationEngine final : public WorldView {
  public:
@@ -118,6 +71,7 @@ class SimulationEngine final : public WorldView {
   std::optional<std::size_t> node_holder(NodeIndex node) const override;
   bool can_move(std::size_t agv, NodeIndex to) const override;
   double state_of_charge(std::size_t agv) const override { return current_soc(agv); }
+  bool lane_open(std::size_t agv, NodeIndex to) const override;
 
  private:
   friend class EngineDispatchCosts;
@@ -157,26 +111,14 @@ class SimulationEngine final : public WorldView {
   void claim_park(std::size_t agv, NodeIndex park);  // kNoNode: give the claim up
   void nudge_if_idle(std::size_t agv);
   double current_soc(std::size_t agv) const;
-  // Parks, chargers and repair bays: the one nearest to `agv` by route among
-  // the candidates `is_free(k)` accepts (each kind has its own rule of who
-  // holds a spot); kNoNode when none is free or reachable.
-  template <class IsFree>
-  NodeIndex nearest_by_route(std::size_t agv, const std::vector<NodeIndex>& candidates, IsFree is_free) const {
-    NodeIndex best = kNoNode;
-    double best_d = kUnreachable;
-    for (std::size_t k = 0; k < candidates.size(); ++k) {
-      if (!is_free(k)) continue;
-      const double d = distances_.distance_m(agvs_[agv].node, candidates[k]);
-      if (d < best_d) {
-        best = candidates[k];
-        best_d = d;
-      }
-    }
-    return best;
-  }
-  // A park spot or charger no other AGV stands on or has claimed.
+  // The park spot or charger nearest to `agv` by route that no other AGV
+  // stands on or holds; kNoNode when none is free or reachable.
   NodeIndex nearest_free_park(std::size_t agv) const;
   NodeIndex nearest_free_charger(std::size_t agv) const;
+  // Route length from where `agv` stands to `node`.
+  double route_m(std::size_t agv, NodeIndex node) const {
+    return distances_.distance_m(agvs_[agv].motion.node, node);
+  }
 
   void decide(std::size_t agv, NodeIndex refused_to);
   void begin_maneuver(std::size_t agv, const Maneuver& m);
@@ -189,9 +131,23 @@ class SimulationEngine final : public WorldView {
   void close_state(std::size_t agv);
   void wake(std::size_t agv);
   void wake_all(const std::vector<std::size_t>& agvs);
+  // Deadlocks and the watchdog (simulation_deadlocks.cpp).
   void detect_deadlock(std::size_t agv);
-  // Drives the next node of a back-off; false when there is none or it is blocked.
+  void rotate(const Resolution& r);
+  // Sends agv along `path` to a refuge (claimed for it); `record` is the
+  // deadlock to close when it gets there; at the refuge it waits for the
+  // `yield_to` AGVs to drive past.
+  void start_back_off(std::size_t agv, const std::vector<NodeIndex>& path,
+                      std::optional<std::size_t> record, const std::vector<std::size_t>& yield_to);
+  // Drives (or waits for) the next node of a back-off; false when the
+  // back-off is over and the AGV decides for itself.
   bool continue_back_off(std::size_t agv);
+  void end_back_off(std::size_t agv);  // closes the record, gives the claims up
+  bool yielding(std::size_t agv);      // at a refuge, still making way
+  void note_progress();                // an errand's goal reached, a service finished
+  bool work_pending() const;
+  void check_progress();               // the watchdog, at every sample
+  void record_gridlock();
   void finish_pending(std::size_t agv);
   void begin_pending(std::size_t agv, Action action);
   NodeIndex choose_endpoint(std::size_t agv, const std::vector<NodeIndex>& candidates) const;
@@ -217,10 +173,14 @@ class SimulationEngine final : public WorldView {
   mutable DistanceCache distances_;
   EventQueue<SimEvent> queue_;
   std::vector<NodeIndex> homes_;
-  std::vector<NodeIndex> parks_;
-  std::vector<std::optional<std::size_t>> park_claimer_;  // per node
-  std::vector<NodeIndex> chargers_;
-  std::vector<NodeIndex> repairs_;
+  // Each spot is held by one AGV at a time. A park spot by the AGV heading
+  // there or resting there (with IdleRule::home, each AGV holds its home from
+  // the start); a charger from the claim until the charge ends; a repair bay
+  // from the claim until the repair ends. Chargers and repair bays queue the
+  // AGVs that found none free; broken AGVs wait at a park spot meanwhile.
+  SpotPool parks_;
+  SpotPool chargers_;
+  SpotPool repairs_;
   std::vector<std::size_t> fixed_agv_;   // per order: the paper's AGV
   std::vector<std::size_t> tasks_left_;  // per AGV (fixed dispatch): orders not yet finished
   std::vector<OrderState> order_state_;
@@ -228,15 +188,12 @@ class SimulationEngine final : public WorldView {
   std::size_t outstanding_ = 0;          // orders not yet dispatched or refused
   std::size_t orders_finished_ = 0;      // completed or refused
   bool dispatch_scheduled_ = false;
-  std::vector<std::optional<std::size_t>> charger_holder_;  // per chargers_ index
-  std::deque<std::size_t> charger_queue_;
-  std::vector<std::optional<std::size_t>> repair_holder_;  // per repairs_ index
-  std::deque<std::size_t> repair_queue_;  // broken AGVs waiting at a park spot for a bay
   std::vector<BreakdownStream> failure_streams_;
   std::vector<AgvRuntime> agvs_;
   std::vector<SimulationObserver*> observers_;
   RunResult result_;
   std::optional<RunStatus> stop_;
+  double last_progress_s_ = 0.0;
 };
 
 }  // namespace agvsim

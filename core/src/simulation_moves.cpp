@@ -17,27 +17,27 @@ void SimulationEngine::begin_pending(std::size_t agv, Action action) {
   AgvRuntime& a = agvs_[agv];
   Transition t;
   t.agv = agv;
-  t.from = a.node;
-  t.goal = a.goal;
-  t.phase = a.phase;
+  t.from = a.motion.node;
+  t.goal = a.work.goal;
+  t.phase = a.work.phase;
   t.action = action;
-  a.pending = t;
-  a.pending_energy_start_j = result_.agvs[agv].energy_j;
-  a.pending_start_s = now_s();
+  a.pending.transition = t;
+  a.pending.energy_start_j = result_.agvs[agv].energy_j;
+  a.pending.start_s = now_s();
 }
 
 void SimulationEngine::finish_pending(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  if (!a.pending) return;
-  Transition t = *a.pending;
-  a.pending.reset();
-  t.to = a.node;
-  t.duration_s = now_s() - a.pending_start_s;
-  t.energy_j = result_.agvs[agv].energy_j - a.pending_energy_start_j;
-  t.reached_goal = a.node == t.goal;
+  if (!a.pending.transition) return;
+  Transition t = *a.pending.transition;
+  a.pending.transition.reset();
+  t.to = a.motion.node;
+  t.duration_s = now_s() - a.pending.start_s;
+  t.energy_j = result_.agvs[agv].energy_j - a.pending.energy_start_j;
+  t.reached_goal = a.motion.node == t.goal;
   // Arriving home after the last task reports the step before the AGV turns idle.
-  const bool home_for_good = a.phase == TaskPhase::returning && a.node == a.goal;
-  const bool work_done = no_more_work(agv) && (a.phase == TaskPhase::idle || home_for_good);
+  const bool home_for_good = a.work.phase == TaskPhase::returning && a.motion.node == a.work.goal;
+  const bool work_done = no_more_work(agv) && (a.work.phase == TaskPhase::idle || home_for_good);
   t.episode_done = stop_.has_value() || work_done;
   t.truncated = t.episode_done && !work_done;
   policy_->observe(t);
@@ -45,20 +45,21 @@ void SimulationEngine::finish_pending(std::size_t agv) {
 
 void SimulationEngine::on_decide(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  a.decide_scheduled = false;
-  if (a.activity == AgvActivity::waiting) end_wait(agv);
-  if (a.activity != AgvActivity::waiting && a.activity != AgvActivity::halted) return;
+  a.wait.decide_scheduled = false;
+  if (a.status.activity == AgvActivity::waiting) end_wait(agv);
+  if (a.status.activity != AgvActivity::waiting && a.status.activity != AgvActivity::halted) return;
+  if (a.motion.backing_off() && !a.power.flat && !a.faults.failure_pending && continue_back_off(agv)) return;
   at_node(agv);
 }
 
 void SimulationEngine::end_wait(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  a.waiting_for.reset();
-  if (a.open_conflict) {
-    result_.conflicts[*a.open_conflict].duration_s = now_s() - a.since_s;
-    a.open_conflict.reset();
+  a.wait.waiting_for.reset();
+  if (a.wait.open_conflict) {
+    result_.conflicts[*a.wait.open_conflict].duration_s = now_s() - a.status.since_s;
+    a.wait.open_conflict.reset();
   }
-  emit(TraceKind::wait_end, agv, a.node);
+  emit(TraceKind::wait_end, agv, a.motion.node);
 }
 
 void SimulationEngine::decide(std::size_t agv, NodeIndex refused_to) {
@@ -66,11 +67,11 @@ void SimulationEngine::decide(std::size_t agv, NodeIndex refused_to) {
   finish_pending(agv);
   DecisionContext ctx;
   ctx.agv = agv;
-  ctx.node = a.node;
-  ctx.heading_rad = a.heading_rad;
-  ctx.phase = a.phase;
-  ctx.goal = a.goal;
-  ctx.payload_kg = a.payload_kg;
+  ctx.node = a.motion.node;
+  ctx.heading_rad = a.motion.heading_rad;
+  ctx.phase = a.work.phase;
+  ctx.goal = a.work.goal;
+  ctx.payload_kg = a.work.payload_kg;
   ctx.refused_to = refused_to;
   ctx.world = this;
   const Decision d = policy_->decide(ctx);
@@ -84,23 +85,23 @@ void SimulationEngine::decide(std::size_t agv, NodeIndex refused_to) {
     halt(agv, until);
     return;
   }
-  const auto m = d.next != kNoNode ? maneuver_to(*layout_, a.node, a.heading_rad, d.next)
-                                   : resolve_action(*layout_, a.node, a.heading_rad, d.action);
+  const auto m = d.next != kNoNode ? maneuver_to(*layout_, a.motion.node, a.motion.heading_rad, d.next)
+                                   : resolve_action(*layout_, a.motion.node, a.motion.heading_rad, d.action);
   const Action action = m ? (m->reverse ? Action::backward
                                         : action_for_relative_angle(m->turn_rad))
                           : d.action;
   begin_pending(agv, action);
   if (!m) {  // no edge that way: the AGV would hit an obstacle, so it stays
     ++result_.agvs[agv].invalid_moves;
-    a.pending->invalid = true;
+    a.pending.transition->invalid = true;
     halt(agv, now_s() + config_.motion.halt_duration_s);
     return;
   }
-  if (const auto refusal = safety_.check(agv, a.node, m->arc)) {
+  if (const auto refusal = safety_.check(agv, a.motion.node, m->arc)) {
     ++result_.agvs[agv].refused_moves;
-    a.pending->refused = true;
+    a.pending.transition->refused = true;
     // A retry refused at the same place continues the first conflict.
-    const bool same_place = refused_to == m->arc.to && a.last_conflict;
+    const bool same_place = refused_to == m->arc.to && a.wait.last_conflict;
     if (!same_place) {
       ConflictRecord c;
       c.time_s = now_s();
@@ -111,17 +112,17 @@ void SimulationEngine::decide(std::size_t agv, NodeIndex refused_to) {
       c.aisle = m->arc.aisle;
       result_.conflicts.push_back(c);
       for (auto* o : observers_) o->on_conflict(c);
-      a.last_conflict = result_.conflicts.size() - 1;
+      a.wait.last_conflict = result_.conflicts.size() - 1;
     }
     if (refused_to == kNoNode) {  // one more chance to choose another way
       decide(agv, m->arc.to);
       return;
     }
-    a.open_conflict = a.last_conflict;
+    a.wait.open_conflict = a.wait.last_conflict;
     start_wait(agv, m->arc, *refusal);
     return;
   }
-  a.last_conflict.reset();
+  a.wait.last_conflict.reset();
   begin_maneuver(agv, *m);
 }
 
@@ -129,17 +130,17 @@ ConflictKind SimulationEngine::classify(std::size_t agv, const Arc& arc,
                                         const Refusal& refusal) const {
   if (refusal.aisle != kNoAisle) return ConflictKind::head_on;
   const AgvRuntime& b = agvs_[refusal.blocker];
-  const NodeIndex from = agvs_[agv].node;
-  if (b.move) {
+  const NodeIndex from = agvs_[agv].motion.node;
+  if (b.motion.move) {
     // Leaving the node we want along our way, or driving to it along our aisle: we follow.
-    if (b.move_from == arc.to || b.move->arc.aisle == arc.aisle) return ConflictKind::following;
+    if (b.motion.move_from == arc.to || b.motion.move->arc.aisle == arc.aisle) return ConflictKind::following;
     return ConflictKind::vertex;
   }
   // Standing there and wanting our node (or waiting for it): a swap.
-  if (b.waiting_for == agv || b.goal == from) return ConflictKind::head_on;
+  if (b.wait.waiting_for == agv || b.work.goal == from) return ConflictKind::head_on;
   // Standing there facing our way: we caught up with it from behind.
   const double travel = heading_rad_of(*layout_, from, arc.to);
-  if (std::abs(turn_angle_rad(b.heading_rad, travel)) < kSameWay_rad) return ConflictKind::following;
+  if (std::abs(turn_angle_rad(b.motion.heading_rad, travel)) < kSameWay_rad) return ConflictKind::following;
   return ConflictKind::vertex;
 }
 
@@ -147,8 +148,8 @@ void SimulationEngine::halt(std::size_t agv, double until_s) {
   AgvRuntime& a = agvs_[agv];
   end_stationary(agv);
   set_activity(agv, AgvActivity::halted);
-  emit(TraceKind::halt, agv, a.node, kNoNode, kNoAisle, until_s - now_s());
-  a.decide_scheduled = true;
+  emit(TraceKind::halt, agv, a.motion.node, kNoNode, kNoAisle, until_s - now_s());
+  a.wait.decide_scheduled = true;
   schedule(until_s, EventKind::decide, agv);
 }
 
@@ -156,19 +157,19 @@ void SimulationEngine::start_wait(std::size_t agv, const Arc& arc, const Refusal
   AgvRuntime& a = agvs_[agv];
   end_stationary(agv);
   set_activity(agv, AgvActivity::waiting);
-  a.waiting_for = refusal.blocker;
-  a.waiting_to = arc.to;
+  a.wait.waiting_for = refusal.blocker;
+  a.wait.waiting_to = arc.to;
   if (refusal.aisle != kNoAisle) safety_.wait_for_aisle(agv, refusal.aisle);
   else safety_.wait_for_node(agv, refusal.node);
-  emit(TraceKind::wait_begin, agv, a.node, arc.to, arc.aisle);
+  emit(TraceKind::wait_begin, agv, a.motion.node, arc.to, arc.aisle);
   nudge_if_idle(refusal.blocker);
   detect_deadlock(agv);
 }
 
 void SimulationEngine::wake(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  if (a.activity != AgvActivity::waiting || a.decide_scheduled) return;
-  a.decide_scheduled = true;
+  if (a.status.activity != AgvActivity::waiting || a.wait.decide_scheduled) return;
+  a.wait.decide_scheduled = true;
   schedule(now_s(), EventKind::decide, agv);
 }
 
@@ -179,16 +180,17 @@ void SimulationEngine::wake_all(const std::vector<std::size_t>& agvs) {
 void SimulationEngine::begin_maneuver(std::size_t agv, const Maneuver& m) {
   AgvRuntime& a = agvs_[agv];
   end_stationary(agv);
-  safety_.begin_move(agv, a.node, m.arc);
-  a.move = m;
-  a.move_from = a.node;
+  safety_.begin_move(agv, a.motion.node, m.arc);
+  a.motion.move = m;
+  a.motion.move_from = a.motion.node;
   set_activity(agv, AgvActivity::moving);
-  if (a.pending) {
-    a.pending->turn_rad = m.turn_rad;
-    a.pending->speed_mps = (m.reverse ? -1.0 : 1.0) * cruise_speed_mps(config_.motion, m.arc, m.reverse);
+  if (a.pending.transition) {
+    a.pending.transition->turn_rad = m.turn_rad;
+    a.pending.transition->speed_mps =
+        (m.reverse ? -1.0 : 1.0) * cruise_speed_mps(config_.motion, m.arc, m.reverse);
   }
   if (std::abs(m.turn_rad) > 0.0) {
-    emit(TraceKind::turn, agv, a.node, m.arc.to, m.arc.aisle, m.turn_rad);
+    emit(TraceKind::turn, agv, a.motion.node, m.arc.to, m.arc.aisle, m.turn_rad);
     schedule(now_s() + turn_duration_s(config_.motion, m.turn_rad), EventKind::turn_done, agv);
   } else {
     depart(agv);
@@ -197,138 +199,70 @@ void SimulationEngine::begin_maneuver(std::size_t agv, const Maneuver& m) {
 
 void SimulationEngine::on_turn_done(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  const Maneuver& m = *a.move;
+  const Maneuver& m = *a.motion.move;
   const double dt = turn_duration_s(config_.motion, m.turn_rad);
   result_.agvs[agv].moving_s += dt;
   add_travel_time(agv, dt);
-  add_energy(agv, energy_.turn_j(m.turn_rad, config_.motion.max_turn_rate_radps, a.payload_kg));
-  a.heading_rad = m.new_heading_rad;
+  add_energy(agv, energy_.turn_j(m.turn_rad, config_.motion.max_turn_rate_radps, a.work.payload_kg));
+  a.motion.heading_rad = m.new_heading_rad;
   depart(agv);
 }
 
 void SimulationEngine::depart(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  const Maneuver& m = *a.move;
-  a.heading_rad = m.new_heading_rad;
+  const Maneuver& m = *a.motion.move;
+  a.motion.heading_rad = m.new_heading_rad;
   const double speed = cruise_speed_mps(config_.motion, m.arc, m.reverse);
-  a.move_speed_mps = speed;
+  a.motion.move_speed_mps = speed;
   const double duration = drive_duration_s(config_.motion, m.arc.length_m, speed);
   // The origin stays held until the AGV is a following gap away from it.
   const double gap_m = std::min(config_.motion.following_gap_m, m.arc.length_m);
   const double clear = drive_duration_s(config_.motion, gap_m, speed);
-  emit(TraceKind::depart, agv, a.move_from, m.arc.to, m.arc.aisle);
-  schedule(now_s() + std::min(clear, duration), EventKind::clear_origin, agv, a.move_from);
+  emit(TraceKind::depart, agv, a.motion.move_from, m.arc.to, m.arc.aisle);
+  schedule(now_s() + std::min(clear, duration), EventKind::clear_origin, agv, a.motion.move_from);
   schedule(now_s() + duration, EventKind::arrive, agv);
 }
 
 void SimulationEngine::on_clear_origin(std::size_t agv, NodeIndex node) {
-  safety_.release_node(agv, node);
+  // In a rotation the node was handed over to the AGV behind at the start.
+  if (safety_.holder(node) == agv) safety_.release_node(agv, node);
   wake_all(safety_.take_node_waiters(node));
 }
 
 void SimulationEngine::on_arrive(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  const Maneuver m = *a.move;
-  safety_.end_move(agv, a.move_from, m.arc);
+  const Maneuver m = *a.motion.move;
+  safety_.end_move(agv, a.motion.move_from, m.arc);
   wake_all(safety_.take_aisle_waiters(m.arc.aisle));
-  const double duration = drive_duration_s(config_.motion, m.arc.length_m, a.move_speed_mps);
+  const double duration = drive_duration_s(config_.motion, m.arc.length_m, a.motion.move_speed_mps);
   AgvRecord& r = result_.agvs[agv];
   r.moving_s += duration;
   add_travel_time(agv, duration);
   r.distance_m += m.arc.length_m;
-  if (a.task) result_.tasks[*a.task].distance_m += m.arc.length_m;
-  add_energy(agv, energy_.drive_j(m.arc.length_m, a.move_speed_mps, a.payload_kg,
+  if (a.work.task) result_.tasks[*a.work.task].distance_m += m.arc.length_m;
+  add_energy(agv, energy_.drive_j(m.arc.length_m, a.motion.move_speed_mps, a.work.payload_kg,
                                   config_.motion.acceleration_mps2 > 0.0));
-  if (a.pending) a.pending->distance_m += m.arc.length_m;
-  a.node = m.arc.to;
-  a.move.reset();
+  if (a.pending.transition) a.pending.transition->distance_m += m.arc.length_m;
+  a.motion.node = m.arc.to;
+  a.motion.move.reset();
+  ++a.motion.nodes_driven;
   set_activity(agv, AgvActivity::halted);
-  a.since_s = now_s();
-  emit(TraceKind::arrive, agv, a.node, kNoNode, m.arc.aisle);
-  if (!a.refuge_path.empty() && a.refuge_path.front() == a.node) {
-    a.refuge_path.pop_front();
-    if (!a.flat && !a.failure_pending && continue_back_off(agv)) return;
+  a.status.since_s = now_s();
+  emit(TraceKind::arrive, agv, a.motion.node, kNoNode, m.arc.aisle);
+  if (!a.motion.refuge_path.empty() && a.motion.refuge_path.front() == a.motion.node) {
+    a.motion.refuge_path.pop_front();
+    if (!a.power.flat && !a.faults.failure_pending && continue_back_off(agv)) return;
   }
   at_node(agv);
 }
 
 void SimulationEngine::add_travel_time(std::size_t agv, double dt) {
   const AgvRuntime& a = agvs_[agv];
-  if (!a.task) return;
-  TaskRecord& order = result_.tasks[*a.task];
-  if (a.errand == Errand::repair || a.breakdown) order.other_s += dt;
-  else if (a.phase == TaskPhase::to_load) order.travel_empty_s += dt;
+  if (!a.work.task) return;
+  TaskRecord& order = result_.tasks[*a.work.task];
+  if (a.work.errand == Errand::repair || a.faults.breakdown) order.other_s += dt;
+  else if (a.work.phase == TaskPhase::to_load) order.travel_empty_s += dt;
   else order.travel_loaded_s += dt;
-}
-
-void SimulationEngine::detect_deadlock(std::size_t agv) {
-  // Follow the wait-for chain from the new waiter; each AGV waits for at most one.
-  std::vector<std::size_t> chain{agv};
-  std::size_t x = agv;
-  while (true) {
-    const auto& next = agvs_[x].waiting_for;
-    if (!next) return;
-    if (*next == agv) break;
-    if (std::find(chain.begin(), chain.end(), *next) != chain.end()) return;
-    chain.push_back(*next);
-    x = *next;
-  }
-  DeadlockRecord rec;
-  rec.time_s = now_s();
-  rec.agvs = chain;
-  rec.node = agvs_[agv].node;
-  const auto backoff = resolver_->resolve(chain, *this);
-  if (!backoff) {
-    const auto retry = config_.unresolvable_deadlock_retry_s;
-    rec.resolution = retry ? "none: the cycle decides again later" : "none";
-    result_.deadlocks.push_back(rec);
-    for (auto* o : observers_) o->on_deadlock(rec);
-    if (!retry) {
-      stop_ = RunStatus::unresolvable_deadlock;
-      return;
-    }
-    for (std::size_t member : chain) {
-      if (!agvs_[member].decide_scheduled) {
-        agvs_[member].decide_scheduled = true;
-        schedule(now_s() + *retry, EventKind::decide, member);
-      }
-    }
-    return;
-  }
-  rec.mover = backoff->agv;
-  rec.resolution = backoff->why;
-  result_.deadlocks.push_back(rec);
-  for (auto* o : observers_) o->on_deadlock(rec);
-  AgvRuntime& mover = agvs_[backoff->agv];
-  assert(!backoff->path.empty());
-  // End the mover's wait without a decision: the resolver moves it.
-  end_wait(backoff->agv);
-  finish_pending(backoff->agv);
-  mover.refuge_path.assign(backoff->path.begin(), backoff->path.end());
-  mover.deadlock = result_.deadlocks.size() - 1;
-  const bool moving = continue_back_off(backoff->agv);
-  assert(moving && "the resolver offers only a move the safety layer grants");
-  static_cast<void>(moving);
-}
-
-bool SimulationEngine::continue_back_off(std::size_t agv) {
-  AgvRuntime& a = agvs_[agv];
-  const auto close = [&] {
-    if (a.deadlock) result_.deadlocks[*a.deadlock].resolved_s = now_s();
-    a.deadlock.reset();
-    a.refuge_path.clear();
-  };
-  if (a.refuge_path.empty()) {
-    close();
-    return false;
-  }
-  const auto m = maneuver_to(*layout_, a.node, a.heading_rad, a.refuge_path.front());
-  if (!m || safety_.check(agv, a.node, m->arc)) {  // the way on closed: decide from here
-    close();
-    return false;
-  }
-  begin_maneuver(agv, *m);
-  return true;
 }
 
 }  // namespace agvsim

@@ -40,37 +40,37 @@ void SimulationEngine::on_release(std::size_t task) {
 
 void SimulationEngine::assign_order(std::size_t agv, std::size_t t) {
   AgvRuntime& a = agvs_[agv];
-  assert(order_state_[t] == OrderState::waiting && !a.task);
+  assert(order_state_[t] == OrderState::waiting && !a.work.task);
   // Close the spell before the order: the time until now was not the order's.
-  if (a.activity != AgvActivity::moving) end_stationary(agv);
+  if (a.status.activity != AgvActivity::moving) end_stationary(agv);
   order_state_[t] = OrderState::assigned;
   waiting_.erase(std::find(waiting_.begin(), waiting_.end(), t));
   --outstanding_;
   claim_park(agv, kNoNode);
-  a.task = t;
-  a.phase = TaskPhase::to_load;
-  a.errand = Errand::order;
-  a.goal = choose_endpoint(agv, tasks_[t].load_nodes);
+  a.work.task = t;
+  a.work.phase = TaskPhase::to_load;
+  a.work.errand = Errand::order;
+  a.work.goal = choose_endpoint(agv, tasks_[t].load_nodes);
   TaskRecord& rec = result_.tasks[t];
   rec.agv = agv;
   rec.start_s = now_s();
-  rec.load_node = a.goal;
+  rec.load_node = a.work.goal;
   rec.dispatch_wait_s = now_s() - rec.release_s;
-  emit(TraceKind::dispatch, agv, a.node, a.goal, kNoAisle, static_cast<double>(t));
+  emit(TraceKind::dispatch, agv, a.motion.node, a.work.goal, kNoAisle, static_cast<double>(t));
   start_errand(agv);
 }
 
 NodeIndex SimulationEngine::choose_endpoint(std::size_t agv,
                                             const std::vector<NodeIndex>& candidates) const {
   // Fewest AGVs already heading there, then the nearest in a straight line.
-  const Point here = layout_->node(agvs_[agv].node).position;
+  const Point here = layout_->node(agvs_[agv].motion.node).position;
   NodeIndex best = candidates.front();
   std::size_t best_claims = 0;
   double best_d = 0.0;
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const NodeIndex c = candidates[k];
     const auto claims = static_cast<std::size_t>(std::count_if(
-        agvs_.begin(), agvs_.end(), [c](const AgvRuntime& o) { return o.goal == c; }));
+        agvs_.begin(), agvs_.end(), [c](const AgvRuntime& o) { return o.work.goal == c; }));
     const double d = distance_m(here, layout_->node(c).position);
     if (k == 0 || claims < best_claims || (claims == best_claims && d < best_d)) {
       best = c;
@@ -83,26 +83,30 @@ NodeIndex SimulationEngine::choose_endpoint(std::size_t agv,
 
 void SimulationEngine::at_node(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  if (a.flat) {
+  if (a.power.flat) {
     go_flat(agv);
     return;
   }
-  if (a.failure_pending) {
+  if (a.faults.failure_pending) {
     break_down(agv);
     return;
   }
-  if (a.goal == kNoNode) {
+  if (a.work.goal == kNoNode) {
     become_idle(agv);
     return;
   }
-  if (a.node != a.goal) {
+  if (a.motion.node != a.work.goal) {
     // On its way to rest it can take an order: let the dispatcher act first.
-    if (a.errand == Errand::park && !waiting_.empty() && a.paused_for_dispatch_s != now_s() &&
+    if (a.work.errand == Errand::park && !waiting_.empty() && a.work.paused_for_dispatch_s != now_s() &&
         available(agv)) {
-      a.paused_for_dispatch_s = now_s();
+      a.work.paused_for_dispatch_s = now_s();
       request_dispatch();
-      a.decide_scheduled = true;
+      a.wait.decide_scheduled = true;
       schedule(now_s(), EventKind::decide, agv);
+      return;
+    }
+    if (yielding(agv)) {  // at a refuge, making way for the AGVs of a deadlock
+      halt(agv, now_s() + config_.motion.halt_duration_s);
       return;
     }
     decide(agv, kNoNode);
@@ -111,20 +115,21 @@ void SimulationEngine::at_node(std::size_t agv) {
   finish_pending(agv);
   end_stationary(agv);
   arrived_at_goal(agv);
-  a.since_s = now_s();
+  a.status.since_s = now_s();
 }
 
 void SimulationEngine::arrived_at_goal(std::size_t agv) {
+  note_progress();
   AgvRuntime& a = agvs_[agv];
   const MotionConfig& m = config_.motion;
-  switch (a.errand) {
+  switch (a.work.errand) {
     case Errand::order:
       set_activity(agv, AgvActivity::servicing);
-      if (a.phase == TaskPhase::to_load) {
-        emit(TraceKind::load_begin, agv, a.node);
+      if (a.work.phase == TaskPhase::to_load) {
+        emit(TraceKind::load_begin, agv, a.motion.node);
         schedule(now_s() + m.load_duration_s, EventKind::service_done, agv);
       } else {
-        emit(TraceKind::unload_begin, agv, a.node);
+        emit(TraceKind::unload_begin, agv, a.motion.node);
         schedule(now_s() + m.unload_duration_s, EventKind::service_done, agv);
       }
       break;
@@ -134,9 +139,9 @@ void SimulationEngine::arrived_at_goal(std::size_t agv) {
       schedule(now_s() + config_.breakdowns.repair_s, EventKind::repair_done, agv);
       break;
     case Errand::park:
-      if (a.breakdown) {  // waits here, still broken, for a free repair bay
-        a.errand = Errand::none;
-        a.goal = kNoNode;
+      if (a.faults.breakdown) {  // waits here, still broken, for a free repair bay
+        a.work.errand = Errand::none;
+        a.work.goal = kNoNode;
         set_activity(agv, AgvActivity::broken);
         break;
       }
@@ -147,27 +152,29 @@ void SimulationEngine::arrived_at_goal(std::size_t agv) {
 }
 
 void SimulationEngine::on_service_done(std::size_t agv) {
+  note_progress();
   AgvRuntime& a = agvs_[agv];
   end_stationary(agv);
-  const std::size_t t = *a.task;
+  const std::size_t t = *a.work.task;
   TaskRecord& rec = result_.tasks[t];
-  if (a.phase == TaskPhase::to_load) {
-    emit(TraceKind::load_end, agv, a.node);
-    stock_.pick(a.node);
-    if (stock_.tracks(a.node)) result_.rack_fill.push_back({now_s(), a.node, stock_.fill(a.node)});
+  const NodeIndex here = a.motion.node;
+  if (a.work.phase == TaskPhase::to_load) {
+    emit(TraceKind::load_end, agv, here);
+    stock_.pick(here);
+    if (stock_.tracks(here)) result_.rack_fill.push_back({now_s(), here, stock_.fill(here)});
     rec.pickup_s = now_s();
-    a.phase = TaskPhase::loaded;
-    a.payload_kg = tasks_[t].payload_kg.value_or(config_.energy.default_payload_kg);
-    a.goal = choose_endpoint(agv, tasks_[t].unload_nodes);
-    rec.unload_node = a.goal;
+    a.work.phase = TaskPhase::loaded;
+    a.work.payload_kg = tasks_[t].payload_kg.value_or(config_.energy.default_payload_kg);
+    a.work.goal = choose_endpoint(agv, tasks_[t].unload_nodes);
+    rec.unload_node = a.work.goal;
     set_activity(agv, AgvActivity::halted);
-    a.since_s = now_s();
+    a.status.since_s = now_s();
     at_node(agv);
     return;
   }
-  emit(TraceKind::unload_end, agv, a.node);
-  stock_.drop(a.node);
-  if (stock_.tracks(a.node)) result_.rack_fill.push_back({now_s(), a.node, stock_.fill(a.node)});
+  emit(TraceKind::unload_end, agv, here);
+  stock_.drop(here);
+  if (stock_.tracks(here)) result_.rack_fill.push_back({now_s(), here, stock_.fill(here)});
   rec.complete_s = now_s();
   order_state_[t] = OrderState::done;
   ++result_.tasks_completed;
@@ -175,10 +182,10 @@ void SimulationEngine::on_service_done(std::size_t agv) {
   result_.makespan_s = std::max(result_.makespan_s, now_s());
   ++result_.agvs[agv].tasks_done;
   --tasks_left_[fixed_agv_[t]];
-  a.payload_kg = 0.0;
-  a.task.reset();
+  a.work.payload_kg = 0.0;
+  a.work.task.reset();
   set_activity(agv, AgvActivity::halted);
-  a.since_s = now_s();
+  a.status.since_s = now_s();
   after_order(agv);
 }
 

@@ -22,16 +22,21 @@ Decision DStarLitePolicy::decide(const DecisionContext& ctx) {
   if (!s.search) {
     s.search.emplace(graph_, ctx.node, ctx.goal);
     s.raised.clear();
+    s.detours = 0;
   } else if (s.search->goal() != ctx.goal) {
     // reset() also drops the raised costs: the new leg starts from distances.
     s.search->reset(ctx.node, ctx.goal);
     s.raised.clear();
+    s.detours = 0;
   } else if (ctx.node != s.last_node) {
     restore_costs(s);
     s.search->move_start(ctx.node);
   }
   s.last_node = ctx.node;
-  if (ctx.refused_to != kNoNode) {
+  // Livelock bound: after this many detours on one leg it keeps its way and
+  // queues, so a standoff becomes a wait the deadlock resolver sees.
+  if (ctx.refused_to != kNoNode && s.detours < config_.max_detours_per_leg) {
+    ++s.detours;
     // Behind a flat or broken AGV the wait has no end in sight: only a detour
     // of any length, if one exists, is worth taking over it.
     const auto holder = ctx.world ? ctx.world->node_holder(ctx.refused_to) : std::nullopt;

@@ -218,6 +218,14 @@ Decision ReservePolicy::decide(const DecisionContext& ctx) {
     table_.forget_before(now_s);
     last_forget_s_ = now_s;
   }
+  if (ctx.refused_to != kNoNode) {
+    // A flat or broken AGV stays where it is: plans must go around it.
+    const auto holder = ctx.world->node_holder(ctx.refused_to);
+    const auto activity = holder ? ctx.world->agv(*holder).activity : AgvActivity::idle;
+    if (activity == AgvActivity::flat || activity == AgvActivity::broken) {
+      table_.reserve_standing(*holder, ctx.refused_to, {now_s, kForever_s});
+    }
+  }
   AgvPlan& p = plans_.at(ctx.agv);
   if (past_patience(p, ctx, now_s)) {
     if (!p.unplanned_leg) {

@@ -62,6 +62,17 @@ struct SimulationConfig {
   // 0 turns it off. 600 s: ten minutes is longer than any single leg on the
   // shipped and generated layouts, and short against a shift.
   double watchdog_s = 600.0;
+  // Deadlock resolution (docs/engine.md, "Deadlocks"). A cycle the resolver
+  // cannot break now, though the layout could (an AGV loading or driving in
+  // the way out), decides again after this long.
+  double deadlock_recheck_s = 2.0;
+  // An AGV on a back-off whose next node is still taken waits for it this
+  // long at most (counted from the resolution), then decides for itself.
+  double back_off_patience_s = 30.0;
+  // At its refuge an AGV that backed off stays until the AGVs it made way for
+  // have driven past (as many nodes as its back-off was long, plus one), but
+  // no longer than this.
+  double yield_max_s = 60.0;
 
   // Shifts.
   IdleRule idle = IdleRule::home;

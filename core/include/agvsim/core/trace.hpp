@@ -31,6 +31,7 @@ enum class TraceKind : std::uint8_t {
   breakdown,     // failed at node
   repaired,      // repaired at node
   flat_battery,  // battery empty at node: stopped for good
+  gridlock,      // the progress watchdog fired: this AGV, at node, has work and got nowhere
 };
 std::string_view to_string(TraceKind kind);
 

@@ -25,6 +25,10 @@ struct DStarLitePolicyConfig {
   // The same behind a flat or broken AGV: any detour within a few hundred
   // metres beats waiting for a repair (15 min or more) or for good.
   double immobile_penalty_m = 1000.0;
+  // Livelock bound: refusals that raise a cost, per leg. Two AGVs that keep
+  // detouring around each other never wait, so no deadlock forms and none is
+  // resolved; past this many the AGV keeps its way and queues instead.
+  std::size_t max_detours_per_leg = 8;
 };
 
 class DStarLitePolicy final : public RoutingPolicy {
@@ -42,6 +46,7 @@ class DStarLitePolicy final : public RoutingPolicy {
     std::optional<DStarLite> search;  // empty until the AGV's first leg
     NodeIndex last_node = kNoNode;
     std::vector<std::pair<NodeIndex, NodeIndex>> raised;  // arcs with a blocked penalty
+    std::size_t detours = 0;  // refusals that raised a cost on this leg
   };
   void restore_costs(AgvSearch& s);
 
