@@ -14,6 +14,11 @@ namespace agvsim::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInvalidInput = 1;  // bad files, failed checks, write errors
 inline constexpr int kExitUsage = 2;         // wrong command line
+inline constexpr int kExitRunIncomplete = 3;  // simulate: the run ended without finishing every task
+// simulate: the progress watchdog found the fleet gridlocked and it was never
+// freed (RunStatus::gridlock); apart from 3 so scripts can tell a stuck
+// fleet from a run that merely ran out of time.
+inline constexpr int kExitGridlock = 4;
 
 struct CommandAction {
   const CLI::App* command = nullptr;  // owned by the parent CLI::App
@@ -37,5 +42,7 @@ void add_report_command(CLI::App& app, CommandActions& actions);
 void add_replay_command(CLI::App& app, CommandActions& actions);
 // `agvsim sweep` and `agvsim merge` (sweep_command.cpp).
 void add_sweep_commands(CLI::App& app, CommandActions& actions);
+// `agvsim check-scenarios` (check_scenarios_command.cpp).
+void add_check_scenarios_command(CLI::App& app, CommandActions& actions);
 
 }  // namespace agvsim::cli

@@ -7,6 +7,7 @@
 #include "interrupt_flag.hpp"
 #include "learner_training.hpp"
 
+#include "agvsim/core/lower_bound.hpp"
 #include "agvsim/core/trace_check.hpp"
 #include "agvsim/reports/summary_stats.hpp"
 
@@ -82,6 +83,7 @@ std::vector<PolicyVariant> all_variants() {
 // What one evaluation run gives the table.
 struct Evaluation {
   RunResult result;
+  LowerBoundComparison bound;  // a run cut short against the work it did, never below 1
   std::size_t violations = 0;  // found by the independent trace checker
   std::vector<TraceEvent> events;
 };
@@ -94,6 +96,8 @@ Evaluation evaluate_once(const Scenario& scenario, RoutingPolicy& policy, std::u
   sim.add_observer(trace);
   Evaluation e;
   e.result = sim.run();
+  e.bound = compare_with_lower_bound(scenario.layout, scenario.tasks, e.result, config.motion,
+                                     EnergyModel(config.energy));
   const auto violations = validate(scenario.layout, trace.events);
   for (const auto& v : violations) fmt::print(stderr, "collision ({} seed {}): {}\n", policy.name(), seed, v.what);
   e.violations = violations.size();
@@ -140,9 +144,11 @@ struct PolicyRows {
   std::vector<std::uint64_t> seeds;  // of the runs below, in order
   std::vector<double> energy_kj, energy_per_task_kj, makespan_s, conflicts, tasks, ratio;
   std::size_t completed_runs = 0;
+  std::size_t gridlocked_runs = 0;  // not finished: the fleet stood still and was not freed
   std::size_t violations = 0;
 
-  void add(std::uint64_t seed, const RunResult& r, std::size_t checker_violations) {
+  void add(std::uint64_t seed, const RunResult& r, const LowerBoundComparison& bound,
+           std::size_t checker_violations) {
     seeds.push_back(seed);
     energy_kj.push_back(r.total_energy_j / 1e3);
     // A run without a finished task has no energy per task; it shows in `tasks`.
@@ -152,8 +158,9 @@ struct PolicyRows {
     makespan_s.push_back(r.makespan_s);
     conflicts.push_back(static_cast<double>(r.conflict_count()));
     tasks.push_back(static_cast<double>(r.tasks_completed));
-    if (r.energy_lower_bound_j > 0) ratio.push_back(r.total_energy_j / r.energy_lower_bound_j);
+    if (bound.ratio) ratio.push_back(*bound.ratio);  // runs not comparable stay out of E/LB
     if (r.status == RunStatus::completed) ++completed_runs;
+    if (r.status == RunStatus::gridlock) ++gridlocked_runs;
     violations += checker_violations;
   }
 };
@@ -178,7 +185,9 @@ void print_table(const std::vector<PolicyRows>& rows, std::size_t task_count) {
   for (const PolicyRows& r : rows) {
     if (r.energy_kj.empty()) continue;
     table.push_back({r.label, fmt::format("{}", r.energy_kj.size()),
-                     fmt::format("{}/{}", r.completed_runs, r.energy_kj.size()), cell(r.energy_kj, 1),
+                     fmt::format("{}/{}{}", r.completed_runs, r.energy_kj.size(),
+                                 r.gridlocked_runs > 0 ? fmt::format(" ({} gridlock)", r.gridlocked_runs) : ""),
+                     cell(r.energy_kj, 1),
                      cell(r.energy_per_task_kj, 2), cell(r.makespan_s, 1), cell(r.conflicts, 1),
                      cell(r.tasks, 1), cell(r.ratio, 3), fmt::format("{}", r.violations)});
   }
@@ -187,7 +196,8 @@ void print_table(const std::vector<PolicyRows>& rows, std::size_t task_count) {
     for (std::size_t c = 0; c < line.size(); ++c) widths[c] = std::max(widths[c], line[c].size());
   }
   fmt::print("\nmean +- 95% confidence half-width (Student t) over seeds; tasks out of {}; "
-             "E/LB = energy / lower bound; checker = collisions the trace checker found\n",
+             "E/LB = energy / lower bound (of the work done for a run cut short; runs not comparable left "
+             "out); checker = collisions the trace checker found\n",
              task_count);
   for (std::size_t i = 0; i < table.size(); ++i) {
     std::string text;
@@ -331,6 +341,7 @@ std::optional<Evaluation> run_variant(const ExperimentContext& c, const PolicyVa
   // The first seed's trace is stored too, so that the report can draw each
   // policy's routes (the paper's Figure 6); later seeds would only add rows.
   const bool traced = seed == 1;
+  if (evaluation.bound.basis == BoundBasis::work_done) info.work_done_lower_bound_j = evaluation.bound.bound_j;
   if (c.store != nullptr) {
     c.store->write_run(info, evaluation.result, c.scenario.layout, c.scenario.tasks,
                        traced ? &evaluation.events : nullptr);
@@ -364,14 +375,14 @@ int run_experiment(const ExperimentArguments& args) {
   for (const auto& v : variants) steps_per_seed += v.learner ? episodes_for(args, v) + 1 : 1;
   ProgressLine progress(steps_per_seed * args.seeds);
   std::vector<PolicyRows> rows;
-  for (const auto& v : variants) rows.push_back({v.label, {}, {}, {}, {}, {}, {}, {}, 0, 0});
+  for (const auto& v : variants) rows.push_back({v.label, {}, {}, {}, {}, {}, {}, {}, 0, 0, 0});
 
   const InterruptFlag interrupt;
   const ExperimentContext context{args, scenario, store.get(), interrupt, progress};
   for (std::uint64_t seed = 1; seed <= args.seeds && !interrupt.raised(); ++seed) {
     for (std::size_t i = 0; i < variants.size() && !interrupt.raised(); ++i) {
       if (const auto evaluation = run_variant(context, variants[i], seed)) {
-        rows[i].add(seed, evaluation->result, evaluation->violations);
+        rows[i].add(seed, evaluation->result, evaluation->bound, evaluation->violations);
       }
     }
   }

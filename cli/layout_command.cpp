@@ -1,11 +1,13 @@
-// `agvsim layout validate PATH [--tasks FILE]`,
+// `agvsim layout validate PATH [--tasks FILE] [--agvs N] [--strict]`,
 // `agvsim layout render PATH -o map.svg [--tasks FILE]` and
 // `agvsim layout generate --agvs N -o DIR` (a grid warehouse sized for N AGVs).
 #include "atomic_write.hpp"
 #include "command.hpp"
+#include "layout_findings.hpp"
 
 #include "agvsim/graph/connectivity.hpp"
 #include "agvsim/graph/grid_warehouse.hpp"
+#include "agvsim/io/input_error.hpp"
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/task_io.hpp"
 #include "agvsim/reports/layout_map.hpp"
@@ -27,6 +29,12 @@ struct LayoutArguments {
   std::string tasks_path;  // optional tasks.csv
 };
 
+struct ValidateArguments {
+  LayoutArguments layout;
+  std::size_t agvs = 0;  // 0: as simulate --tasks, one AGV per task
+  bool strict = false;   // warnings make the layout INVALID
+};
+
 struct RenderArguments {
   LayoutArguments layout;
   std::string output_path;
@@ -37,8 +45,11 @@ struct RenderArguments {
 // AGV) would stay within LayoutLimits::max_nodes, but take minutes to simulate.
 constexpr std::size_t kMaxGeneratedFleet = 20'000;
 
-// How many unreachable node ids a failed check names before "...".
+// How many unreachable nodes a failed check names before "...".
 constexpr std::size_t kListedUnreachable = 10;
+// Warnings listed per trap kind; the rest are counted (a MovingAI grid can
+// have thousands of long one-lane corridors).
+constexpr std::size_t kListedWarningsPerKind = 20;
 
 void add_layout_arguments(CLI::App& command, LayoutArguments& arguments) {
   command.add_option("PATH", arguments.path, "Layout folder (nodes.csv, edges.csv, ...) or MovingAI .map")
@@ -86,8 +97,10 @@ void print_summary(const std::string& path, const Layout& layout) {
              obstacle_kinds.empty() ? "" : fmt::format(" ({})", join_counts(obstacle_kinds)));
 }
 
-// Prints the connectivity line; false when some node cannot be reached from the parks.
-bool check_connectivity(const Layout& layout) {
+// Prints the connectivity line; false when some node cannot be reached from the
+// parks, each of the first such nodes then named on stderr (with its line when
+// `source` is given).
+bool check_connectivity(const Layout& layout, const LayoutSourceLines* source = nullptr) {
   const auto strong = strong_component_count(layout);
   const auto weak = weak_component_count(layout);
   const auto parks = layout.nodes_of_kind(NodeKind::park);
@@ -98,9 +111,9 @@ bool check_connectivity(const Layout& layout) {
     return true;
   }
   const auto reached = reachable_from(layout, parks);
-  std::vector<std::string> unreachable;
+  std::vector<NodeIndex> unreachable;
   for (NodeIndex n = 0; n < layout.node_count(); ++n) {
-    if (!reached[n]) unreachable.push_back(layout.node(n).id);
+    if (!reached[n]) unreachable.push_back(n);
   }
   if (unreachable.empty()) {
     fmt::print("{}; all {} nodes reachable from the {} parks\n", line, layout.node_count(),
@@ -110,7 +123,11 @@ bool check_connectivity(const Layout& layout) {
   fmt::print("{}; {} nodes NOT reachable from the parks\n", line, unreachable.size());
   std::string names;
   for (std::size_t i = 0; i < unreachable.size() && i < kListedUnreachable; ++i) {
-    names += (i == 0 ? "" : ", ") + unreachable[i];
+    const std::string& id = layout.node(unreachable[i]).id;
+    names += (i == 0 ? "" : ", ") + id;
+    if (source == nullptr) continue;
+    fmt::print(stderr, "{}\n", format_diagnostic({source->nodes_file, source->node_line.at(unreachable[i]),
+                                                 fmt::format("node '{}' cannot be reached from any park", id)}));
   }
   if (unreachable.size() > kListedUnreachable) names += ", ...";
   fmt::print(stderr, "agvsim: {} nodes cannot be reached from any park: {}\n", unreachable.size(),
@@ -118,20 +135,74 @@ bool check_connectivity(const Layout& layout) {
   return false;
 }
 
-void print_tasks(const std::vector<Task>& tasks) {
+void print_tasks(const std::vector<Task>& tasks, bool parks) {
   std::map<std::string, std::size_t> by_type;
   for (const auto& t : tasks) ++by_type[std::string(to_string(t.type))];
-  fmt::print("tasks: {} checked ({}), every endpoint exists and is reachable from the parks\n",
-             tasks.size(), join_counts(by_type));
+  fmt::print("tasks: {} checked ({}), every endpoint exists and is reachable {}\n", tasks.size(),
+             join_counts(by_type), parks ? "from the parks" : "(unload from load)");
 }
 
-int validate(const LayoutArguments& arguments) {
-  const auto layout = load_layout(arguments.path);
-  print_summary(arguments.path, layout);
-  const bool connected = check_connectivity(layout);
-  if (!arguments.tasks_path.empty()) print_tasks(load_tasks(arguments.tasks_path, layout));
-  fmt::print("{}\n", connected ? "valid" : "INVALID");
-  return connected ? kExitOk : kExitInvalidInput;
+// The tasks as `simulate --tasks FILE [--agvs N]` reads them: a .scen keeps
+// its first N lines.
+TaskSource read_tasks(const std::string& path, const Layout& layout, std::size_t agvs) {
+  TaskSource source{path, {}, {}};
+  source.tasks = path.ends_with(".scen") ? load_movingai_scen(path, layout, agvs, &source.lines)
+                                         : load_tasks(path, layout, {}, &source.lines);
+  return source;
+}
+
+void print_fleet(const TaskPlanCheck& check, std::size_t agvs, const std::vector<Finding>& errors,
+                 bool parks) {
+  const std::string fleet = fmt::format("fleet: {} AGVs ({})", check.fleet,
+                                        agvs ? "--agvs" : "one per task, as simulate --tasks");
+  if (errors.empty()) {
+    fmt::print("{}; every AGV's tasks chain from {} and back\n", fleet,
+               parks ? "its park spot" : "its first load node");
+  } else {
+    fmt::print("{}; {} problem{} simulate would refuse\n", fleet, errors.size(), errors.size() == 1 ? "" : "s");
+  }
+}
+
+int validate(const ValidateArguments& arguments) {
+  const auto& path = arguments.layout.path;
+  LayoutSourceLines source;
+  const auto layout = load_layout(path, {}, &source);
+  print_summary(path, layout);
+  const bool connected = check_connectivity(layout, &source);
+  std::vector<Finding> errors;
+  const bool parks = !layout.nodes_of_kind(NodeKind::park).empty();
+  if (!arguments.layout.tasks_path.empty()) {
+    const auto tasks = read_tasks(arguments.layout.tasks_path, layout, arguments.agvs);
+    print_tasks(tasks.tasks, parks);
+    const auto check = check_task_plan(layout, tasks.tasks, arguments.agvs);
+    errors = task_plan_errors(check, tasks, source);
+    print_fleet(check, arguments.agvs, errors, parks);
+  } else if (arguments.agvs > 0 && parks) {
+    // Without tasks only the park spots can be held against the fleet.
+    const auto check = check_task_plan(layout, {}, arguments.agvs);
+    errors = task_plan_errors(check, TaskSource{}, source);
+  }
+  const auto warnings = trap_warnings(layout, source);
+  print_warnings(warnings, kListedWarningsPerKind);
+  print_errors(errors);
+  if (warnings.empty()) {
+    fmt::print("traps: none found\n");
+  } else {
+    fmt::print("traps: {} warning{} ({})\n", warnings.size(), warnings.size() == 1 ? "" : "s",
+               count_by_kind(warnings));
+  }
+  const bool strict_failure = arguments.strict && !warnings.empty();
+  if (strict_failure) fmt::print(stderr, "agvsim: --strict: {} trap warnings count as errors\n", warnings.size());
+  if (!connected || !errors.empty() || strict_failure) {
+    fmt::print("INVALID\n");
+    return kExitInvalidInput;
+  }
+  if (warnings.empty()) {
+    fmt::print("valid\n");
+  } else {
+    fmt::print("valid with {} warning{}\n", warnings.size(), warnings.size() == 1 ? "" : "s");
+  }
+  return kExitOk;
 }
 
 int render(const RenderArguments& arguments) {
@@ -172,10 +243,17 @@ void add_layout_commands(CLI::App& app, CommandActions& actions) {
 
   // Arguments live on the heap, shared with the actions, because the parser
   // writes into them after this function has returned.
-  auto checked = std::make_shared<LayoutArguments>();
+  auto checked = std::make_shared<ValidateArguments>();
   auto* validate_command = layout->add_subcommand(
-      "validate", "Read a layout (and tasks), print a summary; exit 0 only when it is valid");
-  add_layout_arguments(*validate_command, *checked);
+      "validate", "Read a layout (and tasks), print a summary and the traps found; exit 0 only when it is valid");
+  add_layout_arguments(*validate_command, checked->layout);
+  validate_command
+      ->add_option("--agvs", checked->agvs,
+                   "Fleet size to check the tasks with, as simulate --agvs (default: one AGV per task, or the "
+                   "highest agv column); with a .scen, also how many of its lines are read")
+      ->check(CLI::PositiveNumber);
+  validate_command->add_flag("--strict", checked->strict,
+                             "Trap warnings (dead ends, long one-lane runs, ...) make the layout INVALID");
   actions.push_back({validate_command, [checked] { return validate(*checked); }});
 
   auto drawn = std::make_shared<RenderArguments>();

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   agvsim::cli::add_report_command(app, actions);
   agvsim::cli::add_replay_command(app, actions);
   agvsim::cli::add_sweep_commands(app, actions);
+  agvsim::cli::add_check_scenarios_command(app, actions);
 
   try {
     app.parse(argc, argv);

@@ -4,6 +4,8 @@
 #include "learner_training.hpp"
 #include "shift_options.hpp"
 
+#include "agvsim/core/gridlock_time.hpp"
+#include "agvsim/core/lower_bound.hpp"
 #include "agvsim/core/shift_kpis.hpp"
 #include "agvsim/core/simulation.hpp"
 #include "agvsim/core/trace_check.hpp"
@@ -14,14 +16,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
 
 namespace agvsim::cli {
 namespace {
-
-inline constexpr int kExitRunIncomplete = 3;  // the run ended without finishing every task
 
 struct SimulateArguments {
   std::string layout = std::string(AGVSIM_DEFAULT_DATA_DIR) + "/paper";
@@ -65,18 +66,67 @@ void print_shift_summary(const RunResult& r, const std::vector<Task>& tasks) {
              r.charges.size(), k.max_charger_queue, k.flat_batteries, k.breakdowns);
 }
 
-void print_run_summary(const SimulateArguments& args, const RunResult& r, std::size_t task_count) {
+// The energy against the bound that fits the run: a run cut short is held
+// against the work it did, and never shows a ratio below 1.
+std::string energy_against_bound(const RunResult& r, const LowerBoundComparison& bound) {
+  if (!bound.ratio) {
+    const char* why = bound.basis == BoundBasis::not_comparable ? "the run did not finish"
+                      : bound.bound_j <= 0.0                     ? "no completed work to compare"
+                                                                 : "the energy is below the bound";
+    return fmt::format("not comparable with the lower bound: {}", why);
+  }
+  if (bound.basis == BoundBasis::every_task) {
+    return fmt::format("{:.3f} x the lower bound of {:.1f} kJ", *bound.ratio, bound.bound_j / 1e3);
+  }
+  const auto loaded = std::count_if(r.tasks.begin(), r.tasks.end(),
+                                    [](const TaskRecord& t) { return t.pickup_s && !t.complete_s; });
+  return fmt::format("{:.3f} x the lower bound of the work done, {:.1f} kJ for {} completed and {} loaded tasks; "
+                     "of every task {:.1f} kJ",
+                     *bound.ratio, bound.bound_j / 1e3, r.tasks_completed, loaded, r.energy_lower_bound_j / 1e3);
+}
+
+// AGV numbers and node ids as users read them: "AGV 2 at R12, AGV 5 at B3".
+std::string gridlocked_agvs(const GridlockRecord& g, const Layout& layout) {
+  std::string text;
+  for (std::size_t k = 0; k < g.agvs.size(); ++k) {
+    const NodeIndex node = k < g.nodes.size() ? g.nodes[k] : kNoNode;
+    text += fmt::format("{}AGV {} at {}", text.empty() ? "" : ", ", g.agvs[k] + 1,
+                        node < layout.node_count() ? layout.node(node).id : std::string("?"));
+  }
+  return text.empty() ? std::string("no AGV named") : text;
+}
+
+// One warning per episode on stderr, so a gridlock is never only a status word.
+void warn_gridlocks(const RunResult& r, const Layout& layout) {
+  for (std::size_t i = 0; i < r.gridlocks.size(); ++i) {
+    const GridlockRecord& g = r.gridlocks[i];
+    const std::string end = g.freed_s ? fmt::format("freed at {:.1f} s", *g.freed_s)
+                                      : fmt::format("never freed: the run ended at {:.1f} s", r.end_s);
+    fmt::print(stderr,
+               "agvsim: warning: gridlock {} of {} at {:.1f} s: no task advanced since {:.1f} s; {}; {} orders "
+               "affected; {} ({:.1f} s blocked)\n",
+               i + 1, r.gridlocks.size(), g.time_s, g.since_s, gridlocked_agvs(g, layout), g.orders_affected, end,
+               gridlock_blocked_s(g, r.end_s));
+  }
+}
+
+void print_run_summary(const SimulateArguments& args, const RunResult& r, std::size_t task_count,
+                       const LowerBoundComparison& bound) {
   fmt::print("policy {} | dispatch {} | seed {} | energy model {}\n", args.policy, r.dispatcher, args.seed,
              args.energy);
   fmt::print("status           {}\n", to_string(r.status));
   fmt::print("tasks done       {} / {}\n", r.tasks_completed, task_count);
   fmt::print("makespan         {:.1f} s (last AGV parked at {:.1f} s)\n", r.makespan_s, r.end_s);
-  const double ratio = r.energy_lower_bound_j > 0 ? r.total_energy_j / r.energy_lower_bound_j : 0.0;
-  fmt::print("total energy     {:.1f} kJ ({:.3f} x the lower bound of {:.1f} kJ)\n",
-             r.total_energy_j / 1e3, ratio, r.energy_lower_bound_j / 1e3);
+  fmt::print("total energy     {:.1f} kJ ({})\n", r.total_energy_j / 1e3, energy_against_bound(r, bound));
   fmt::print("conflicts        {} (vertex {}, head-on {}, following {})\n", r.conflict_count(),
              r.conflicts_by_kind[0], r.conflicts_by_kind[1], r.conflicts_by_kind[2]);
   fmt::print("deadlocks        {}\n", r.deadlocks.size());
+  if (!r.gridlocks.empty() || r.status == RunStatus::gridlock) {
+    const auto freed = std::count_if(r.gridlocks.begin(), r.gridlocks.end(),
+                                     [](const GridlockRecord& g) { return g.freed_s.has_value(); });
+    fmt::print("gridlocks        {} episodes ({} freed), {:.1f} s blocked\n", r.gridlocks.size(), freed,
+               gridlock_blocked_s(r));
+  }
   fmt::print("waiting          {:.1f} AGV-seconds\n", r.wait_s);
   fmt::print("events           {} in {:.1f} ms\n", r.events, r.wall_s * 1e3);
 }
@@ -134,7 +184,10 @@ int run_simulate(const SimulateArguments& args) {
   sim.add_observer(progress);
   const RunResult result = sim.run();
   progress.finish();
-  print_run_summary(args, result, tasks.size());
+  const LowerBoundComparison bound =
+      compare_with_lower_bound(layout, tasks, result, config.motion, EnergyModel(config.energy));
+  print_run_summary(args, result, tasks.size(), bound);
+  warn_gridlocks(result, layout);
   if (shift || !result.charges.empty() || result.orders_refused > 0) print_shift_summary(result, tasks);
 
   if (args.check) {
@@ -151,6 +204,7 @@ int run_simulate(const SimulateArguments& args) {
     info.seed = args.seed;
     info.energy_preset = args.energy;
     info.scenario = shift ? "shift" : "single";
+    if (bound.basis == BoundBasis::work_done) info.work_done_lower_bound_j = bound.bound_j;
     if (!args.model.empty()) info.params.emplace_back("model", args.model);
     info.params.insert(info.params.end(), {{"energy", args.energy},
                    {"max_speed_mps", fmt::format("{}", config.motion.max_speed_mps)},
@@ -164,6 +218,7 @@ int run_simulate(const SimulateArguments& args) {
     const auto run_id = store->write_run(info, result, layout, tasks, args.trace ? &trace.events : nullptr);
     fmt::print("stored           run {} in {}\n", run_id, args.db);
   }
+  if (result.status == RunStatus::gridlock) return kExitGridlock;
   const bool finished = result.status == RunStatus::completed || result.status == RunStatus::shift_end;
   return finished ? kExitOk : kExitRunIncomplete;
 }
@@ -194,7 +249,8 @@ void add_simulate_commands(CLI::App& app, CommandActions& actions) {
   sim->add_option("--max-sim-time", args->max_sim_time_s, "Simulated-time limit, s")->capture_default_str();
   sim->add_option("--max-wall-time", args->max_wall_time_s, "Wall-time limit, s")->capture_default_str();
   sim->footer("Exit codes: 0 all tasks done (or the shift ran to its end), 1 bad input or a collision, "
-              "2 usage, 3 run incomplete.");
+              "2 usage, 3 run incomplete, 4 gridlock (the fleet stood still with work pending and was not "
+              "freed; a warning names the AGVs and their nodes).");
   actions.push_back({sim, [args] { return run_simulate(*args); }});
 
   CLI::App* list = app.add_subcommand("policies", "List the routing policies");

@@ -4,6 +4,7 @@
 #include "shift_options.hpp"
 
 #include "agvsim/core/dispatch.hpp"
+#include "agvsim/core/lower_bound.hpp"
 #include "agvsim/core/simulation.hpp"
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/task_io.hpp"
@@ -86,6 +87,10 @@ void run_sweep_job(const SweepJob& job, ResultStore& store) {
   }
   Simulation sim(scenario.layout, scenario.tasks, config, *policy, nullptr, make_dispatcher(dispatch));
   const RunResult result = sim.run();
+  // A run cut short is stored against the work it did (runs.energy_ratio).
+  const LowerBoundComparison bound =
+      compare_with_lower_bound(scenario.layout, scenario.tasks, result, config.motion, EnergyModel(config.energy));
+  if (bound.basis == BoundBasis::work_done) info.work_done_lower_bound_j = bound.bound_j;
   store.write_run(info, result, scenario.layout, scenario.tasks);
 }
 

@@ -19,3 +19,15 @@ foreach(source IN LISTS test_sources)
   add_dependencies(${name} agvsim)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The shipped conflict scenarios (data/scenarios, docs/engine.md "Conflict
+# scenarios"): one ctest entry per scenario folder, running every policy its
+# expect.csv names through `agvsim check-scenarios`.
+file(GLOB scenario_expectations CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/data/scenarios/*/expect.csv")
+foreach(expectation IN LISTS scenario_expectations)
+  get_filename_component(scenario_dir "${expectation}" DIRECTORY)
+  get_filename_component(scenario_name "${scenario_dir}" NAME)
+  add_test(NAME check_scenario.${scenario_name}
+           COMMAND agvsim check-scenarios "${PROJECT_SOURCE_DIR}/data/scenarios" --scenario ${scenario_name})
+  set_tests_properties(check_scenario.${scenario_name} PROPERTIES LABELS scenarios TIMEOUT 600)
+endforeach()

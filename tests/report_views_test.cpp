@@ -117,11 +117,12 @@ TEST_F(ReportViewsTest, PolicyComparisonGivesMeanSampleSdAndStudentTHalfWidth) {
   EXPECT_DOUBLE_EQ(number(r[14]), 2.4);
   EXPECT_EQ(r[15], "fixed");
 
-  // One run: a mean but no spread; no completed task: no energy per task, no lead time.
+  // One run: a mean but no spread; no completed task: no energy per task, no lead time, and
+  // no energy ratio (a run that did none of its tasks is not comparable with their bound).
   EXPECT_EQ(store.query("SELECT runs, energy_mean_j, energy_sd_j, energy_ci95_j, energy_per_task_runs, "
                         "energy_per_task_mean_j, lead_mean_s, energy_ratio_mean FROM policy_comparison "
                         "WHERE policy = 'B'"),
-            (Rows{{"1", "20", "", "", "0", "", "", "2"}}));
+            (Rows{{"1", "20", "", "", "0", "", "", ""}}));
 }
 
 TEST_F(ReportViewsTest, PolicyComparisonKeepsScenariosApart) {

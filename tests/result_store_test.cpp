@@ -149,7 +149,8 @@ std::int64_t count(const ResultStore& store, const std::string& table) {
   return std::stoll(store.query("SELECT count(*) FROM " + table).at(0).at(0));
 }
 
-const std::vector<std::string> kTables = {"runs", "run_params", "tasks", "agvs", "conflicts", "deadlocks", "events"};
+const std::vector<std::string> kTables = {"runs",      "run_params", "tasks",    "agvs",         "conflicts",
+                                          "deadlocks", "events",     "gridlocks", "gridlock_agvs"};
 
 std::vector<std::int64_t> row_counts(const ResultStore& store) {
   std::vector<std::int64_t> counts;

@@ -294,7 +294,7 @@ TEST(TrainingStore, AVersionThreeFileIsMigratedKeepsItsTrainingAndTakesEvaluatio
   const std::string path = scratch.path("results.db");
   write_version_three_file(path);
   ResultStore store(path);
-  EXPECT_EQ(store.schema_version(), 4);
+  EXPECT_EQ(store.schema_version(), ResultStore::kSchemaVersion);  // through version 4 to the latest
   EXPECT_EQ(store.query("SELECT policy, scenario FROM runs"), (Rows{{"qlearning", "old"}}));
   EXPECT_EQ(store.query("SELECT id, policy, model_file, status FROM training_runs"),
             (Rows{{"1", "qlearning", "q.model", "completed"}}));

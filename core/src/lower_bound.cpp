@@ -169,7 +169,7 @@ double energy_lower_bound_done_j(const Layout& layout, const std::vector<Task>& 
 LowerBoundComparison compare_with_lower_bound(const RunResult& result, std::size_t task_count,
                                               std::optional<double> work_done_bound_j) {
   LowerBoundComparison c;
-  const bool finished = result.status == RunStatus::completed && result.tasks_completed == task_count &&
+  const bool finished = result.status == RunStatus::completed && result.tasks_completed >= task_count &&
                         result.orders_refused == 0;
   if (finished) {
     c.basis = BoundBasis::every_task;

@@ -7,6 +7,7 @@
 #include <boost/graph/breadth_first_search.hpp>
 #include <boost/graph/strong_components.hpp>
 #include <boost/graph/connected_components.hpp>
+#include <boost/graph/reverse_graph.hpp>
 
 #include <algorithm>
 #include <cassert>
@@ -18,7 +19,9 @@ namespace {
 class ReachedRecorder : public boost::default_bfs_visitor {
  public:
   explicit ReachedRecorder(std::vector<bool>& reached) : reached_(&reached) {}
-  void discover_vertex(LayoutGraph::vertex_descriptor v, const LayoutGraph&) const {
+  // A template so the same recorder serves the reversed graph (reaching()).
+  template <class Vertex, class Graph>
+  void discover_vertex(Vertex v, const Graph&) const {
     (*reached_)[v] = true;
   }
 
@@ -39,6 +42,22 @@ std::vector<bool> reachable_from(const Layout& layout, std::span<const NodeIndex
   boost::breadth_first_search(
       graph, sources.begin(), sources.end(), queue, ReachedRecorder(reached),
       boost::make_iterator_property_map(colour.begin(), boost::get(boost::vertex_index, graph)));
+  return reached;
+}
+
+std::vector<bool> reaching(const Layout& layout, std::span<const NodeIndex> targets) {
+  std::vector<bool> reached(layout.node_count(), false);
+  if (targets.empty()) return reached;
+  assert(std::all_of(targets.begin(), targets.end(),
+                     [&](NodeIndex t) { return t < layout.node_count(); }));
+  // Driving the reversed arcs from the targets finds every node that drives to one.
+  const auto reversed = boost::make_reverse_graph(layout.graph());
+  std::vector<boost::default_color_type> colour(layout.node_count(), boost::white_color);
+  boost::queue<LayoutGraph::vertex_descriptor> queue;
+  boost::breadth_first_search(
+      reversed, targets.begin(), targets.end(), queue, ReachedRecorder(reached),
+      boost::make_iterator_property_map(colour.begin(),
+                                        boost::get(boost::vertex_index, layout.graph())));
   return reached;
 }
 

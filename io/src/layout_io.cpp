@@ -303,6 +303,10 @@ void check_geometry(const Layout& layout, const LayoutDraft& draft, DiagnosticSi
 }  // namespace
 
 Layout load_layout_folder(const std::string& folder, const LayoutLimits& limits) {
+  return load_layout_folder(folder, limits, nullptr);
+}
+
+Layout load_layout_folder(const std::string& folder, const LayoutLimits& limits, LayoutSourceLines* lines) {
   std::error_code ec;
   if (!std::filesystem::is_directory(folder, ec)) throw InputError(folder, 0, "not a folder");
   LayoutDraft draft;
@@ -325,6 +329,14 @@ Layout load_layout_folder(const std::string& folder, const LayoutLimits& limits)
   if (draft.outline) layout.set_outline(*draft.outline);
   check_geometry(layout, draft, sink);
   sink.throw_if_any();
+  if (lines != nullptr) {
+    lines->nodes_file = draft.nodes_file;
+    lines->edges_file = draft.edges_file;
+    lines->node_line.clear();
+    lines->aisle_line.clear();
+    for (const auto& row : draft.nodes) lines->node_line.push_back(row.line);
+    for (const auto& row : draft.aisles) lines->aisle_line.push_back(row.line);
+  }
   return layout;
 }
 

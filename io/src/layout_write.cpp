@@ -90,9 +90,13 @@ void write_layout_folder(const Layout& layout, const std::string& folder) {
 }
 
 Layout load_layout(const std::string& path, const LayoutLimits& limits) {
+  return load_layout(path, limits, nullptr);
+}
+
+Layout load_layout(const std::string& path, const LayoutLimits& limits, LayoutSourceLines* lines) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return load_layout_folder(path, limits);
-  if (std::filesystem::path(path).extension() == ".map") return load_movingai_map(path, limits);
+  if (std::filesystem::is_directory(path, ec)) return load_layout_folder(path, limits, lines);
+  if (std::filesystem::path(path).extension() == ".map") return load_movingai_map(path, limits, lines);
   const bool exists = std::filesystem::exists(path, ec);
   throw InputError(path, 0,
                    exists ? "not a layout folder or .map file"

@@ -154,6 +154,11 @@ MapHeader read_map_header(const std::string& file, const std::vector<TextLine>& 
 }  // namespace
 
 Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits) {
+  return load_movingai_map(map_file, limits, nullptr);
+}
+
+Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits,
+                         LayoutSourceLines* source_lines) {
   const std::string text = read_text_file(map_file, limits.max_map_bytes);
   const auto lines = split_lines(text);
   const MapHeader header = read_map_header(map_file, lines, limits);
@@ -200,6 +205,8 @@ Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits
   sink.throw_if_any();
 
   Layout layout;
+  LayoutSourceLines source{map_file, map_file, {}, {}};
+  auto row_line = [&](std::size_t row) { return lines[header.first_row + row].number; };
   std::vector<NodeIndex> node_at(height * width, kNoNode);
   for (std::size_t row = 0; row < height; ++row) {
     for (std::size_t col = 0; col < width; ++col) {
@@ -208,9 +215,11 @@ Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits
                            static_cast<double>(height - 1 - row) * kCellSize_m};
       node_at[row * width + col] =
           layout.add_node(Node{cell_id(row, col), NodeKind::waypoint, position, {}});
+      if (source_lines != nullptr) source.node_line.push_back(row_line(row));
     }
   }
   std::size_t aisles = 0;
+  // a is the west or north cell of the pair: the aisle is on its row's line.
   auto join = [&](std::size_t a, std::size_t b) {
     if (node_at[a] == kNoNode || node_at[b] == kNoNode) return;
     if (++aisles > limits.max_aisles) {
@@ -219,6 +228,7 @@ Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits
     }
     layout.add_aisle(Aisle{node_at[a], node_at[b], kCellSize_m, AisleDirection::both,
                            kNoSpeedLimit, 1});
+    if (source_lines != nullptr) source.aisle_line.push_back(row_line(a / width));
   };
   for (std::size_t row = 0; row < height; ++row) {
     for (std::size_t col = 0; col < width; ++col) {
@@ -229,11 +239,18 @@ Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits
   }
   layout.set_outline(Outline{static_cast<double>(width) * kCellSize_m,
                              static_cast<double>(height) * kCellSize_m});
+  if (source_lines != nullptr) *source_lines = std::move(source);
   return layout;
 }
 
 std::vector<Task> load_movingai_scen(const std::string& path, const Layout& layout,
                                      std::size_t max_tasks) {
+  return load_movingai_scen(path, layout, max_tasks, nullptr);
+}
+
+std::vector<Task> load_movingai_scen(const std::string& path, const Layout& layout,
+                                     std::size_t max_tasks, std::vector<std::size_t>* task_lines) {
+  if (task_lines != nullptr) task_lines->clear();
   const std::string text = read_text_file(path, CsvLimits{}.max_bytes);
   const auto lines = split_lines(text);
   DiagnosticSink sink;
@@ -311,6 +328,7 @@ std::vector<Task> load_movingai_scen(const std::string& path, const Layout& layo
     task.load_nodes = {*cells[0]};
     task.unload_nodes = {*cells[1]};
     tasks.push_back(std::move(task));
+    if (task_lines != nullptr) task_lines->push_back(line.number);
   }
   sink.throw_if_any();
   return tasks;

@@ -1,5 +1,7 @@
 #include "agvsim/io/result_store.hpp"
 
+#include "agvsim/core/gridlock_time.hpp"
+#include "agvsim/core/lower_bound.hpp"
 #include "agvsim/core/shift_kpis.hpp"
 
 #include "result_schema.hpp"
@@ -51,7 +53,8 @@ struct ResultStore::Connection {
                     "conflicts_vertex", "conflicts_head_on", "conflicts_following", "deadlocks", "wait_s", "events",
                     "status", "wall_s", "dispatcher", "shift_s", "orders_refused", "orders_per_hour", "lead_p50_s",
                     "lead_p90_s", "lead_p95_s", "lead_max_s", "lead_mean_s", "energy_per_order_j",
-                    "energy_per_hour_j", "late_orders", "max_charger_queue", "flat_batteries", "breakdowns"}};
+                    "energy_per_hour_j", "late_orders", "max_charger_queue", "flat_batteries", "breakdowns",
+                    "gridlocks", "gridlock_s", "work_lower_bound_j", "energy_ratio"}};
   TableInsert run_params{db, "run_params", {"run_id", "key", "value"}};
   TableInsert tasks{db,
                     "tasks",
@@ -111,11 +114,15 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
     due_s.push_back(rec.task < tasks.size() ? tasks[rec.task].due_s : std::nullopt);
   }
   const ShiftKpis kpis = shift_kpis(result, due_s);
+  // A run that did not finish is held against the bound of its work, or
+  // stored as not comparable (NULL): never a ratio below 1.
+  const LowerBoundComparison bound = compare_with_lower_bound(result, tasks.size(), info.work_done_lower_bound_j);
 
   sqlite::ImmediateTransaction transaction(c.db);
 
   const auto& by_kind = result.conflicts_by_kind;
-  RowWriter(c.runs, layout)
+  RowWriter runs_row(c.runs, layout);
+  runs_row
       .text(info.policy).text(info.scenario).count(info.seed).text(info.layout).text(info.tasks_file)
       .text(info.energy_preset).count(result.agvs.size()).count(tasks.size()).count(result.tasks_completed)
       .real(result.makespan_s).real(result.end_s).real(result.total_energy_j).real(result.energy_lower_bound_j)
@@ -128,7 +135,19 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
       .real(kpis.orders_per_hour).real(kpis.lead_p50_s).real(kpis.lead_p90_s).real(kpis.lead_p95_s)
       .real(kpis.lead_max_s).real(kpis.lead_mean_s).real(kpis.energy_per_order_j).real(kpis.energy_per_hour_j)
       .count(kpis.late).count(kpis.max_charger_queue).count(kpis.flat_batteries).count(kpis.breakdowns)
-      .insert();
+      .count(result.gridlocks.size()).real(gridlock_blocked_s(result));
+  // work_lower_bound_j and energy_ratio: NULL when not comparable.
+  if (bound.basis == BoundBasis::not_comparable) {
+    runs_row.null();
+  } else {
+    runs_row.real(bound.bound_j);
+  }
+  if (bound.ratio) {
+    runs_row.real(*bound.ratio);
+  } else {
+    runs_row.null();
+  }
+  runs_row.insert();
   const std::int64_t run_id = sqlite3_last_insert_rowid(c.db.get());
 
   for (const auto& [key, value] : info.params) {

@@ -19,6 +19,10 @@ namespace agvsim {
 
 // eps-maddpg runs of different exploration rates are different configurations
 // (the paper compares them), so the views name them "eps-maddpg eps=0.05".
+// Runs that did not finish (a gridlock, a time limit) still count in the
+// means, but unfinished_runs and gridlocked_runs say how many there were, so
+// a table never mixes them in silently; runs.energy_ratio is NULL for a run
+// that is not comparable with its bound, so avg() leaves such runs out.
 std::string policy_comparison_sql(std::string_view runs_condition) {
   return fmt::format(R"sql(WITH selected AS (
   SELECT policy || coalesce(' eps=' || (SELECT value FROM run_params p WHERE p.run_id = runs.run_id
@@ -26,7 +30,8 @@ std::string policy_comparison_sql(std::string_view runs_condition) {
          scenario, dispatcher, seed, tasks_completed, total_energy_j, makespan_s, lead_mean_s,
          conflicts_vertex, conflicts_head_on, conflicts_following, deadlocks,
          CASE WHEN tasks_completed > 0 THEN total_energy_j / tasks_completed END AS energy_per_task_j,
-         CASE WHEN energy_lower_bound_j > 0 THEN total_energy_j / energy_lower_bound_j END AS energy_ratio
+         energy_ratio, gridlocks, gridlock_s, status = 'gridlock' AS gridlocked,
+         status NOT IN ('completed', 'shift_end') AS unfinished
   FROM runs WHERE {}
 ), centred AS (
   SELECT *, total_energy_j - avg(total_energy_j) OVER g AS energy_dev_j,
@@ -43,7 +48,8 @@ std::string policy_comparison_sql(std::string_view runs_condition) {
          avg(makespan_s) AS makespan_mean_s, avg(lead_mean_s) AS lead_mean_s,
          avg(conflicts_vertex) AS conflicts_vertex_mean, avg(conflicts_head_on) AS conflicts_head_on_mean,
          avg(conflicts_following) AS conflicts_following_mean, avg(deadlocks) AS deadlocks_mean,
-         avg(energy_ratio) AS energy_ratio_mean
+         avg(energy_ratio) AS energy_ratio_mean, sum(unfinished) AS unfinished_runs,
+         sum(gridlocked) AS gridlocked_runs, avg(gridlocks) AS gridlocks_mean, avg(gridlock_s) AS gridlock_s_mean
   FROM centred GROUP BY policy, scenario, dispatcher
 )
 SELECT g.policy, g.scenario, g.dispatcher, g.runs, g.seeds, g.tasks_completed_mean,
@@ -51,7 +57,8 @@ SELECT g.policy, g.scenario, g.dispatcher, g.runs, g.seeds, g.tasks_completed_me
        g.energy_per_task_runs, g.energy_per_task_mean_j, g.energy_per_task_sd_j,
        tt.t975 * g.energy_per_task_sd_j / sqrt(g.energy_per_task_runs) AS energy_per_task_ci95_j,
        g.makespan_mean_s, g.lead_mean_s, g.conflicts_vertex_mean, g.conflicts_head_on_mean,
-       g.conflicts_following_mean, g.deadlocks_mean, g.energy_ratio_mean
+       g.conflicts_following_mean, g.deadlocks_mean, g.energy_ratio_mean, g.unfinished_runs, g.gridlocked_runs,
+       g.gridlocks_mean, g.gridlock_s_mean
 FROM grouped g
 LEFT JOIN student_t te ON te.df = min(g.runs - 1, {max_df})
 LEFT JOIN student_t tt ON tt.df = min(g.energy_per_task_runs - 1, {max_df})
@@ -66,11 +73,12 @@ std::string paired_comparison_sql(std::string_view runs_condition) {
   SELECT policy || coalesce(' eps=' || (SELECT value FROM run_params p WHERE p.run_id = runs.run_id
              AND p.key = 'epsilon' AND runs.policy = 'eps-maddpg'), '') AS policy,
          scenario, dispatcher, seed, avg(total_energy_j) AS energy_j,
-         avg(tasks_completed) AS tasks_completed
+         avg(tasks_completed) AS tasks_completed, max(status NOT IN ('completed', 'shift_end')) AS unfinished
   FROM runs WHERE {} GROUP BY 1, scenario, dispatcher, seed
 ), pairs AS (
   SELECT a.scenario, a.dispatcher, a.policy AS policy_a, b.policy AS policy_b,
-         a.energy_j - b.energy_j AS energy_diff_j, a.tasks_completed - b.tasks_completed AS tasks_diff
+         a.energy_j - b.energy_j AS energy_diff_j, a.tasks_completed - b.tasks_completed AS tasks_diff,
+         max(a.unfinished, b.unfinished) AS unfinished
   FROM per_seed a JOIN per_seed b
     ON b.scenario = a.scenario AND b.dispatcher IS a.dispatcher AND b.seed = a.seed AND b.policy <> a.policy
 ), centred AS (
@@ -81,12 +89,14 @@ std::string paired_comparison_sql(std::string_view runs_condition) {
          avg(energy_diff_j) AS energy_diff_mean_j,
          CASE WHEN count(*) > 1 THEN sqrt(sum(energy_dev_j * energy_dev_j) / (count(*) - 1)) END AS energy_diff_sd_j,
          avg(tasks_diff) AS tasks_diff_mean,
-         CASE WHEN count(*) > 1 THEN sqrt(sum(tasks_dev * tasks_dev) / (count(*) - 1)) END AS tasks_diff_sd
+         CASE WHEN count(*) > 1 THEN sqrt(sum(tasks_dev * tasks_dev) / (count(*) - 1)) END AS tasks_diff_sd,
+         sum(unfinished) AS unfinished_pairs
   FROM centred GROUP BY scenario, dispatcher, policy_a, policy_b
 )
 SELECT g.scenario, g.dispatcher, g.policy_a, g.policy_b, g.pairs,
        g.energy_diff_mean_j, g.energy_diff_sd_j, t.t975 * g.energy_diff_sd_j / sqrt(g.pairs) AS energy_diff_ci95_j,
-       g.tasks_diff_mean, g.tasks_diff_sd, t.t975 * g.tasks_diff_sd / sqrt(g.pairs) AS tasks_diff_ci95
+       g.tasks_diff_mean, g.tasks_diff_sd, t.t975 * g.tasks_diff_sd / sqrt(g.pairs) AS tasks_diff_ci95,
+       g.unfinished_pairs
 FROM grouped g LEFT JOIN student_t t ON t.df = min(g.pairs - 1, {max_df})
 ORDER BY g.scenario, g.dispatcher, g.policy_a, g.policy_b)sql",
                      runs_condition, fmt::arg("max_df", kStudentTMaxDf));

@@ -1,8 +1,11 @@
 #include "shift_rows.hpp"
 
+#include "agvsim/core/gridlock_time.hpp"
+
 #include <fmt/format.h>
 
 #include <cstddef>
+#include <string>
 
 namespace agvsim {
 
@@ -16,7 +19,37 @@ ShiftInserts::ShiftInserts(const sqlite::Database& db)
       flat_batteries(db, "flat_batteries", {"run_id", "agv", "time_s", "node", "task_index", "task_id"}),
       battery_samples(db, "battery_samples", {"run_id", "sample", "time_s", "agv", "soc"}),
       charger_queue(db, "charger_queue", {"run_id", "sample", "time_s", "queue_length", "chargers_busy"}),
-      rack_fill(db, "rack_fill", {"run_id", "change_index", "time_s", "node", "fill"}) {}
+      rack_fill(db, "rack_fill", {"run_id", "change_index", "time_s", "node", "fill"}),
+      gridlocks(db, "gridlocks",
+                {"run_id", "gridlock_index", "time_s", "since_s", "freed_s", "blocked_s", "orders_affected", "agvs"}),
+      gridlock_agvs(db, "gridlock_agvs", {"run_id", "gridlock_index", "agv", "node"}) {}
+
+namespace {
+
+// "2,5": 1-based, as deadlocks.agvs writes a cycle.
+std::string agv_list(const std::vector<std::size_t>& agvs) {
+  std::string text;
+  for (const std::size_t agv : agvs) text += fmt::format("{}{}", text.empty() ? "" : ",", agv + 1);
+  return text;
+}
+
+void write_gridlock_rows(ShiftInserts& inserts, std::int64_t run_id, const RunResult& result, const Layout& layout) {
+  for (std::size_t i = 0; i < result.gridlocks.size(); ++i) {
+    const GridlockRecord& g = result.gridlocks[i];
+    RowWriter row(inserts.gridlocks, layout);
+    row.integer(run_id).count(i).real(g.time_s).real(g.since_s).real(g.freed_s)
+        .real(gridlock_blocked_s(g, result.end_s)).count(g.orders_affected);
+    if (g.nodes.size() != g.agvs.size()) {
+      row.fail(fmt::format("gridlock {} names {} AGVs but {} nodes", i, g.agvs.size(), g.nodes.size()));
+    }
+    row.text(agv_list(g.agvs)).insert();
+    for (std::size_t k = 0; k < g.agvs.size(); ++k) {
+      RowWriter(inserts.gridlock_agvs, layout).integer(run_id).count(i).agv(g.agvs[k]).node(g.nodes[k]).insert();
+    }
+  }
+}
+
+}  // namespace
 
 void write_shift_rows(ShiftInserts& inserts, std::int64_t run_id, const RunResult& result, const Layout& layout,
                       const std::vector<Task>& tasks) {
@@ -90,6 +123,8 @@ void write_shift_rows(ShiftInserts& inserts, std::int64_t run_id, const RunResul
         .integer(run_id).count(i).real(rec.time_s).node(rec.node).integer(rec.fill)
         .insert();
   }
+
+  write_gridlock_rows(inserts, run_id, result, layout);
 }
 
 }  // namespace agvsim

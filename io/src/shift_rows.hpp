@@ -1,6 +1,6 @@
 // The rows a shift adds to a run: time per AGV state, charger visits,
-// breakdowns, flat batteries, fleet samples and rack fill (schema version 3).
-// Private to the io library.
+// breakdowns, flat batteries, fleet samples and rack fill (schema version 3),
+// and the progress watchdog's gridlocks (version 5). Private to the io library.
 #pragma once
 
 #include "agvsim/core/records.hpp"
@@ -23,6 +23,8 @@ struct ShiftInserts {
   TableInsert battery_samples;
   TableInsert charger_queue;
   TableInsert rack_fill;
+  TableInsert gridlocks;
+  TableInsert gridlock_agvs;
 };
 
 // Writes the rows of run `run_id` inside the caller's transaction; throws

@@ -54,6 +54,8 @@ constexpr TableIds kTables[] = {
     {"battery_samples", "run_id", IdKind::run},
     {"charger_queue", "run_id", IdKind::run},
     {"rack_fill", "run_id", IdKind::run},
+    {"gridlocks", "run_id", IdKind::run},
+    {"gridlock_agvs", "run_id", IdKind::run},  // after gridlocks: its episode is a foreign key
     {"training_runs", "id", IdKind::training_run},
     {"training_episodes", "run", IdKind::training_run},
     {"training_evaluations", "run", IdKind::training_run},

@@ -65,6 +65,12 @@ void check_reachability(const Layout& layout, const std::vector<bool>& from_park
 
 std::vector<Task> load_tasks(const std::string& path, const Layout& layout,
                              const CsvLimits& limits) {
+  return load_tasks(path, layout, limits, nullptr);
+}
+
+std::vector<Task> load_tasks(const std::string& path, const Layout& layout, const CsvLimits& limits,
+                             std::vector<std::size_t>* task_lines) {
+  if (task_lines != nullptr) task_lines->clear();
   DiagnosticSink sink;
   auto table = read_csv_table(path, task_schema(), sink, limits);
   if (!table || !table->header_ok()) {
@@ -134,7 +140,9 @@ std::vector<Task> load_tasks(const std::string& path, const Layout& layout,
     if (!task.load_nodes.empty() && !task.unload_nodes.empty()) {
       check_reachability(layout, from_parks, reachability, task, record);
     }
-    if (record.ok()) tasks.push_back(std::move(task));
+    if (!record.ok()) continue;
+    tasks.push_back(std::move(task));
+    if (task_lines != nullptr) task_lines->push_back(record.line());
   }
   sink.throw_if_any();
   return tasks;

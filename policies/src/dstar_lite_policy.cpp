@@ -33,19 +33,23 @@ Decision DStarLitePolicy::decide(const DecisionContext& ctx) {
     s.search->move_start(ctx.node);
   }
   s.last_node = ctx.node;
-  // Livelock bound: after this many detours on one leg it keeps its way and
-  // queues, so a standoff becomes a wait the deadlock resolver sees.
-  if (ctx.refused_to != kNoNode && s.detours < config_.max_detours_per_leg) {
-    ++s.detours;
+  if (ctx.refused_to != kNoNode) {
     // Behind a flat or broken AGV the wait has no end in sight: only a detour
-    // of any length, if one exists, is worth taking over it.
+    // of any length, if one exists, is worth taking, and the raised cost
+    // stays for the rest of the leg (it does not fall back as the AGV moves).
     const auto holder = ctx.world ? ctx.world->node_holder(ctx.refused_to) : std::nullopt;
     const auto activity = holder ? ctx.world->agv(*holder).activity : AgvActivity::idle;
     const bool for_good = activity == AgvActivity::flat || activity == AgvActivity::broken;
     const double base = s.search->arc_cost(ctx.node, ctx.refused_to);
-    s.search->set_arc_cost(ctx.node, ctx.refused_to,
-                           base + (for_good ? config_.immobile_penalty_m : config_.blocked_penalty_m));
-    s.raised.emplace_back(ctx.node, ctx.refused_to);
+    if (for_good) {
+      s.search->set_arc_cost(ctx.node, ctx.refused_to, base + config_.immobile_penalty_m);
+    } else if (s.detours < config_.max_detours_per_leg) {
+      // Livelock bound: after this many detours on one leg it keeps its way
+      // and queues, so a standoff becomes a wait the deadlock resolver sees.
+      ++s.detours;
+      s.search->set_arc_cost(ctx.node, ctx.refused_to, base + config_.blocked_penalty_m);
+      s.raised.emplace_back(ctx.node, ctx.refused_to);
+    }
   }
   const NodeIndex next = s.search->next_hop();
   if (next == kNoNode) return Decision::act(Action::halt);

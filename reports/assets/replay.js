@@ -40,11 +40,21 @@
   }
 
   // What each event does to its AGV's state; kinds not listed leave it alone.
+  // "waiting" is the safety layer's refusal (wait_begin), "halted" its
+  // policy's halt: both are an AGV with work standing still, drawn in their
+  // own colours and counted in "Waiting", never as idle. A halt lasts until
+  // the AGV's next event, not for the halt's own duration: when it ends the
+  // engine decides again at once, and an AGV stuck in a gridlock halts again
+  // and again (ending each halt as "idle" drew stuck AGVs grey).
+  // After a wait or a loading the AGV still has work: it is halted until it
+  // moves. Only arriving, unloading, charging and a repair can leave it idle
+  // (the engine emits nothing when an AGV with no errand turns idle).
   const STATE_AFTER = {
     wait_begin: "waiting",
-    wait_end: "idle",
+    wait_end: "halted",
+    halt: "halted",
     load_begin: "service",
-    load_end: "idle",
+    load_end: "halted",
     unload_begin: "service",
     unload_end: "idle",
     park: "parked",
@@ -64,7 +74,7 @@
     for (const e of data.events) count = Math.max(count, e[2]);
     const lines = [];
     for (let i = 0; i < count; ++i) lines.push({ start: -1, moves: [], states: [], loads: [] });
-    for (const [t, k, agv, node, toNode, value] of data.events) {
+    for (const [t, k, agv, node, toNode] of data.events) {
       const kind = data.kinds[k];
       const line = lines[agv - 1];
       if (!line) continue;
@@ -76,16 +86,12 @@
       } else if (kind === "arrive") {
         const move = line.moves[line.moves.length - 1];
         if (move && move.t1 === Infinity) move.t1 = t;
-      } else if (kind === "halt") {
-        line.states.push([t, "halted"], [t + value, "idle"]);
       }
       if (STATE_AFTER[kind]) line.states.push([t, STATE_AFTER[kind]]);
       if (kind === "load_end") line.loads.push([t, true]);
       if (kind === "unload_end") line.loads.push([t, false]);
     }
     for (const line of lines) {
-      // A halt's end is known when it begins; sort it into place (stable).
-      line.states.sort((a, b) => a[0] - b[0]);
       if (line.start < 0 && line.moves.length) line.start = line.moves[0].from;
     }
     return lines;
@@ -162,6 +168,8 @@
     const flashLayer = document.getElementById("replay-conflicts");
     const markers = makeMarkers(agvLayer, lines.length, radius);
     const completions = data.tasks.map((task) => task.complete_s).filter((t) => t !== null).sort((a, b) => a - b);
+    // Pages written before gridlocks were stored have none.
+    const gridlocks = (data.gridlocks || []).slice().sort((a, b) => a.since_s - b.since_s);
     const conflicts = data.conflicts.slice().sort((a, b) => a.time_s - b.time_s);
     const initial = lines.map((line) => agvAt(data, line, 0, endS));
     const movedAgvs = new Set();
@@ -176,8 +184,11 @@
       conflicts: document.getElementById("total-conflicts"),
       moving: document.getElementById("total-moving"),
       waiting: document.getElementById("total-waiting"),
+      gridlock: document.getElementById("replay-gridlock"),
+      gridlockTrack: document.getElementById("replay-gridlock-track"),
     };
     ui.slider.max = String(endS);
+    drawGridlockTrack();
 
     const player = { timeS: 0, playing: false, speed: 10, frames: 0, lastWallMs: 0, timer: 0, snapshot: null };
 
@@ -188,6 +199,37 @@
         else if (t > from) joules += (j * (t - from)) / (to - from);
       }
       return joules;
+    }
+
+    // An episode holds the fleet from its last progress until it was freed,
+    // or to the end of the run when it never was.
+    function gridlockEnd(g) {
+      return g.freed_s === null ? endS : g.freed_s;
+    }
+
+    function gridlocksAt(t) {
+      return gridlocks.filter((g) => t >= g.since_s && t <= gridlockEnd(g));
+    }
+
+    function describeGridlock(g) {
+      const stuck = g.agvs.map((agv, k) => "AGV " + agv + (g.nodes[k] >= 0 ? " at " + data.nodes[g.nodes[k]].id : ""));
+      return "Gridlock: no task advanced since " + g.since_s.toFixed(1) + " s (watchdog at " + g.time_s.toFixed(1) +
+        " s); " + (stuck.length ? stuck.join(", ") : "no AGV named") + "; " + g.orders_affected +
+        " orders affected; " + (g.freed_s === null ? "never freed" : "freed at " + g.freed_s.toFixed(1) + " s");
+    }
+
+    // The episodes as bars under the slider, so they can be found without playing.
+    function drawGridlockTrack() {
+      if (!ui.gridlockTrack || !gridlocks.length || !(endS > 0)) return;
+      ui.gridlockTrack.hidden = false;
+      for (const g of gridlocks) {
+        const bar = document.createElement("span");
+        bar.className = "gridlock-bar";
+        bar.style.left = ((100 * g.since_s) / endS).toFixed(3) + "%";
+        bar.style.width = Math.max(0.3, (100 * (gridlockEnd(g) - g.since_s)) / endS).toFixed(3) + "%";
+        bar.title = describeGridlock(g);
+        ui.gridlockTrack.appendChild(bar);
+      }
     }
 
     function drawFlashes(t) {
@@ -216,15 +258,20 @@
       const agvs = [];
       let moving = 0;
       let waiting = 0;
+      const active = gridlocksAt(t);
+      const stuck = new Set();
+      for (const g of active) for (const agv of g.agvs) stuck.add(agv);
       lines.forEach((line, i) => {
         const a = agvAt(data, line, t, endS);
-        agvs.push({ agv: i + 1, x_px: a.x_px, y_px: a.y_px, state: a.state, loaded: a.loaded });
+        const gridlocked = stuck.has(i + 1);
+        agvs.push({ agv: i + 1, x_px: a.x_px, y_px: a.y_px, state: a.state, loaded: a.loaded, gridlocked: gridlocked });
         if (a.state === "transit") ++moving;
-        if (a.state === "waiting") ++waiting;
+        // Blocked by another AGV or halted by its policy: an AGV with work that stands.
+        if (a.state === "waiting" || a.state === "halted") ++waiting;
         if (a.x_px !== initial[i].x_px || a.y_px !== initial[i].y_px) movedAgvs.add(i);
         const marker = markers[i];
         marker.g.setAttribute("transform", "translate(" + a.x_px.toFixed(2) + "," + a.y_px.toFixed(2) + ")");
-        const key = a.state + (a.loaded ? " loaded" : "");
+        const key = a.state + (a.loaded ? " loaded" : "") + (gridlocked ? " gridlocked" : "");
         if (key !== marker.key) {
           marker.g.setAttribute("class", "agv state-" + key);
           marker.key = key;
@@ -240,9 +287,16 @@
       ui.conflicts.textContent = String(conflictsSoFar);
       ui.moving.textContent = String(moving);
       ui.waiting.textContent = String(waiting);
+      if (ui.gridlock) {
+        ui.gridlock.hidden = active.length === 0;
+        ui.gridlock.textContent = active.map(describeGridlock).join(" | ");
+      }
       ui.slider.value = String(t);
       player.snapshot = { timeS: t, endS: endS, tasksDone: done, energyJ: energyJ, conflicts: conflictsSoFar,
-        inTransit: moving, waiting: waiting, agvs: agvs };
+        inTransit: moving, waiting: waiting, gridlocks: active.length, agvs: agvs };
+      body.dataset.replayWaiting = String(waiting);
+      body.dataset.replayGridlock = String(active.length);
+      body.dataset.replayGridlockedAgvs = String(stuck.size);
       body.dataset.replayTimeS = t.toFixed(3);
       body.dataset.replayFrames = String(player.frames);
       body.dataset.replayMovedAgvs = String(movedAgvs.size);

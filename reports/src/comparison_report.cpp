@@ -74,14 +74,19 @@ Table policy_comparison_table(const ResultStore& store, const ReportFilter& filt
   Table table{"Policies compared (mean, sample sd, 95% CI half-width over runs)",
               {"policy", "scenario", "dispatcher", "runs", "seeds", "tasks", "energy_kj", "energy_sd_kj",
                "energy_ci95_kj", "kj_per_task", "kj_per_task_sd", "kj_per_task_ci95", "makespan_s", "lead_s",
-               "vertex", "head_on", "following", "deadlocks", "energy_per_lb"},
+               "vertex", "head_on", "following", "deadlocks", "energy_per_lb", "unfinished", "gridlocked",
+               "gridlocks", "blocked_s"},
               {}};
   for (const auto& r : store.query(policy_comparison_sql(c.text), c.params)) {
-    // Columns as policy_comparison_sql() selects them.
+    // Columns as policy_comparison_sql() selects them. The means take in
+    // runs cut short (a gridlock, a time limit): the last four columns say
+    // how many, so they are never averaged in unseen. energy_per_lb is over
+    // the comparable runs only (docs/sql.md).
     table.rows.push_back({r[0], r[1], r[2], r[3], r[4], fixed(r[5], 1), fixed(r[6], 2, kPerKilo),
                           fixed(r[7], 2, kPerKilo), fixed(r[8], 2, kPerKilo), fixed(r[10], 3, kPerKilo),
                           fixed(r[11], 3, kPerKilo), fixed(r[12], 3, kPerKilo), fixed(r[13], 1), fixed(r[14], 1),
-                          fixed(r[15], 1), fixed(r[16], 1), fixed(r[17], 1), fixed(r[18], 1), fixed(r[19], 3)});
+                          fixed(r[15], 1), fixed(r[16], 1), fixed(r[17], 1), fixed(r[18], 1), fixed(r[19], 3),
+                          r[20], r[21], fixed(r[22], 1), fixed(r[23], 1)});
   }
   return table;
 }
@@ -90,12 +95,12 @@ Table paired_comparison_table(const ResultStore& store, const ReportFilter& filt
   const SqlCondition c = run_condition(filter, "");
   Table table{"Paired differences a - b on equal seeds (mean, sd, 95% CI half-width)",
               {"scenario", "dispatcher", "policy_a", "policy_b", "pairs", "energy_diff_kj", "energy_diff_sd_kj",
-               "energy_diff_ci95_kj", "tasks_diff", "tasks_diff_sd", "tasks_diff_ci95"},
+               "energy_diff_ci95_kj", "tasks_diff", "tasks_diff_sd", "tasks_diff_ci95", "unfinished_pairs"},
               {}};
   const std::string sql = fmt::format("SELECT * FROM ({}) WHERE policy_a < policy_b", paired_comparison_sql(c.text));
   for (const auto& r : store.query(sql, c.params)) {
     table.rows.push_back({r[0], r[1], r[2], r[3], r[4], fixed(r[5], 2, kPerKilo), fixed(r[6], 2, kPerKilo),
-                          fixed(r[7], 2, kPerKilo), fixed(r[8], 2), fixed(r[9], 2), fixed(r[10], 2)});
+                          fixed(r[7], 2, kPerKilo), fixed(r[8], 2), fixed(r[9], 2), fixed(r[10], 2), r[11]});
   }
   return table;
 }

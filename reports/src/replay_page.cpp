@@ -137,6 +137,25 @@ void append_conflicts(std::string& json, const ReplayRun& run, const NodeLookup&
   json += "]";
 }
 
+// Gridlock episodes with their AGVs and node indexes, for the page's banner
+// and the rings it puts on the stuck AGVs.
+void append_gridlocks(std::string& json, const ReplayRun& run, const NodeLookup& node_index) {
+  json += ",\"gridlocks\":[";
+  for (std::size_t i = 0; i < run.gridlocks.size(); ++i) {
+    const ReplayGridlock& g = run.gridlocks[i];
+    std::string agvs, nodes;
+    for (std::size_t k = 0; k < g.agvs.size(); ++k) {
+      agvs += fmt::format("{}{}", k ? "," : "", g.agvs[k]);
+      nodes += (k ? "," : "") + node_index(k < g.nodes.size() ? g.nodes[k] : std::string());
+    }
+    json += fmt::format("{}{{\"time_s\":{},\"since_s\":{},\"freed_s\":{},\"orders_affected\":{},\"agvs\":[{}],"
+                        "\"nodes\":[{}]}}",
+                        i ? "," : "", json_number(g.time_s), json_number(g.since_s), json_number(g.freed_s),
+                        g.orders_affected, agvs, nodes);
+  }
+  json += "]";
+}
+
 std::string replay_json(const ReplayRun& run, const Layout& layout, const ReplayMap& map) {
   const NodeLookup node_index(layout);
   std::string json = "{\"format\":1,";
@@ -150,6 +169,7 @@ std::string replay_json(const ReplayRun& run, const Layout& layout, const Replay
   append_events(json, run, node_index);
   append_totals(json, run);
   append_conflicts(json, run, node_index);
+  append_gridlocks(json, run, node_index);
   return json + "}";
 }
 

@@ -70,6 +70,20 @@ ReplayRun read_replay_run(const ResultStore& store, std::int64_t run_id) {
     run.conflicts.push_back(
         {as_double(row[0]), row[1], as_count(row[2]), as_count(row[3]), row[4], as_double(row[5])});
   }
+  for (const auto& row : store.query("SELECT time_s, since_s, freed_s, orders_affected FROM gridlocks "
+                                     "WHERE run_id = ?1 ORDER BY gridlock_index",
+                                     id)) {
+    run.gridlocks.push_back({as_double(row[0]), as_double(row[1]), as_optional_double(row[2]), as_count(row[3]),
+                             {}, {}});
+  }
+  for (const auto& row : store.query("SELECT gridlock_index, agv, node FROM gridlock_agvs WHERE run_id = ?1 "
+                                     "ORDER BY gridlock_index, agv",
+                                     id)) {
+    const std::size_t episode = as_count(row[0]);
+    if (episode >= run.gridlocks.size()) continue;  // the foreign key keeps this from happening
+    run.gridlocks[episode].agvs.push_back(as_count(row[1]));
+    run.gridlocks[episode].nodes.push_back(row[2]);
+  }
   return run;
 }
 

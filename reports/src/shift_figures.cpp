@@ -42,12 +42,14 @@ struct ShiftRun {
   std::string label;  // "run 4 (dstar-lite, fifo-nearest)"
   double hours = 1.0;  // whole hours the charts span
   double total_energy_j = 0.0;
+  std::string gridlock_note;  // "; 2 gridlock episodes, 1300 s blocked (gridlocks)" or ""
 };
 
 std::vector<ShiftRun> shift_runs(const ResultStore& store, const ReportFilter& filter, const FigureLimits& limits) {
   SqlQuery query{fmt::format("SELECT r.run_id, r.policy, COALESCE(r.dispatcher, ''), COALESCE(r.shift_s, r.end_s), "
                              "r.end_s, r.total_energy_j, "
-                             "(SELECT max(t.complete_s) FROM tasks t WHERE t.run_id = r.run_id) FROM runs r WHERE {}",
+                             "(SELECT max(t.complete_s) FROM tasks t WHERE t.run_id = r.run_id), r.gridlocks, "
+                             "r.gridlock_s FROM runs r WHERE {}",
                              kIsShiftRun),
                  {}};
   append_run_filter(query, filter, "r");
@@ -69,6 +71,12 @@ std::vector<ShiftRun> shift_runs(const ResultStore& store, const ReportFilter& f
     if (const double complete_s = to_number(row[6]); std::isfinite(complete_s)) last_s = std::max(last_s, complete_s);
     run.hours = std::max(1.0, std::ceil(last_s / kSecondsPerHour));
     run.total_energy_j = to_number(row[5]);
+    // Blocked and halted time in the utilisation bars may be one stuck
+    // fleet: say so, with the episodes' time.
+    if (const auto episodes = to_integer(row[7]); episodes > 0) {
+      run.gridlock_note = fmt::format("; {} gridlock episode{}, {:.0f} s blocked (table gridlocks)", episodes,
+                                      episodes == 1 ? "" : "s", to_number(row[8]));
+    }
     runs.push_back(std::move(run));
   }
   return runs;
@@ -193,7 +201,7 @@ std::optional<Figure> utilisation(const ResultStore& store, const ShiftRun& run,
   }
   BarChart chart;
   chart.title = fmt::format("Where the AGVs' time went, {}", run.label);
-  chart.subtitle = "agv_states: share of each AGV's time per state";
+  chart.subtitle = "agv_states: share of each AGV's time per state" + run.gridlock_note;
   chart.category_name = "AGV";
   chart.y = {"share of time", "%", true};
   chart.stacked = true;

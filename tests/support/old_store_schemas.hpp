@@ -1,4 +1,4 @@
-// The results store's schema as versions 1, 2 and 3 of agvsim wrote it,
+// The results store's schema as versions 1, 2, 3 and 4 of agvsim wrote it,
 // frozen here so that migration tests start from a real old file rather than
 // from a new one with parts dropped.
 #pragma once
@@ -247,6 +247,28 @@ SELECT run_id, policy, dispatcher, tasks AS orders, tasks_completed AS completed
        orders_per_hour, lead_p50_s, lead_p90_s, lead_p95_s, lead_max_s, lead_mean_s,
        energy_per_order_j, energy_per_hour_j
 FROM runs;
+)sql";
+
+// What version 4 added on top of version 3: the greedy evaluations during
+// training and the training runs' kept evaluation, action space and reward.
+inline constexpr const char* kStoreSchemaV4Additions = R"sql(
+ALTER TABLE training_runs ADD COLUMN best_after_episodes INTEGER;
+ALTER TABLE training_runs ADD COLUMN actions TEXT;
+ALTER TABLE training_runs ADD COLUMN reward_kind TEXT;
+CREATE TABLE training_evaluations (
+  run INTEGER NOT NULL REFERENCES training_runs(id) ON DELETE CASCADE,
+  after_episodes INTEGER NOT NULL,
+  tasks_completed INTEGER,
+  energy_j REAL,
+  makespan_s REAL,
+  conflicts INTEGER,
+  collisions INTEGER,
+  reward REAL,
+  status TEXT,
+  wall_s REAL,
+  best INTEGER NOT NULL CHECK (best IN (0, 1)),
+  PRIMARY KEY (run, after_episodes)
+) STRICT;
 )sql";
 
 }  // namespace agvsim::test

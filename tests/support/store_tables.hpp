@@ -16,7 +16,7 @@ inline constexpr const char* kResultTables[] = {
     "runs",          "run_params",     "tasks",     "agvs",           "conflicts",     "deadlocks",
     "events",        "agv_states",     "charges",   "battery_samples", "charger_queue", "rack_fill",
     "breakdowns",    "flat_batteries", "training_runs", "training_episodes", "training_evaluations",
-    "sweep_jobs"};
+    "sweep_jobs",    "gridlocks",      "gridlock_agvs"};
 
 // Every row of `table` without its wall-clock columns (created_at, wall_s,
 // worker: the only ones allowed to differ), in a fixed order.

@@ -14,6 +14,9 @@ namespace agvsim {
 // reachable[n] is true when n can be reached from any source by driving arcs
 // in their direction; sources count as reached.
 std::vector<bool> reachable_from(const Layout& layout, std::span<const NodeIndex> sources);
+// The reverse: reaching[n] is true when some target can be reached from n
+// (breadth-first search against the arcs); targets count as reaching.
+std::vector<bool> reaching(const Layout& layout, std::span<const NodeIndex> targets);
 
 // Component number of each node; two nodes share one exactly when each can
 // reach the other.

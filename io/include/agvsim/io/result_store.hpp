@@ -1,7 +1,7 @@
 // The results store: every run's summary, tasks, AGVs, conflicts, deadlocks,
-// shift records (KPIs, charges, breakdowns, fleet samples, rack fill) and (on
-// request) its trace in one SQLite file, so sweeps can be compared with
-// plain SQL. docs/sql.md lists every table and column with its unit.
+// gridlocks, shift records (KPIs, charges, breakdowns, fleet samples, rack
+// fill) and (on request) its trace in one SQLite file, so sweeps can be
+// compared with plain SQL. docs/sql.md lists every table and column with its unit.
 #pragma once
 
 #include "agvsim/core/records.hpp"
@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -27,6 +28,10 @@ struct RunInfo {
   std::string energy_preset;  // "paper" | "physical"
   std::vector<std::pair<std::string, std::string>> params;  // every parameter, key=value; keys unique
   std::string scenario;       // free label, e.g. "paper"
+  // The lower bound of the work done (energy_lower_bound_done_j) of a run
+  // that did not finish every task, for runs.energy_ratio; without it such a
+  // run is stored as not comparable (NULL). A finished run needs none.
+  std::optional<double> work_done_lower_bound_j;
 };
 
 // A training run: one learner trained for a number of episodes (training_runs).
@@ -87,7 +92,7 @@ class ResultStore {
  public:
   // PRAGMA user_version of the schema this build writes; older files are
   // migrated on open, newer ones refused.
-  static constexpr std::int64_t kSchemaVersion = 4;
+  static constexpr std::int64_t kSchemaVersion = 5;
   static constexpr int kBusyTimeoutMs = 10'000;
 
   // Opens or creates the file: WAL journal, foreign keys on, schema created
@@ -99,13 +104,14 @@ class ResultStore {
   ResultStore& operator=(ResultStore&&) noexcept;
 
   // Writes the run in one transaction and returns its run_id, with the
-  // runs row's ShiftKpis computed from `result` and the tasks' due times.
+  // runs row's ShiftKpis computed from `result` and the tasks' due times, and
+  // its energy ratio by compare_with_lower_bound (core/lower_bound.hpp).
   // Node indexes are written as the layout's node ids, AGVs 1-based. A NaN
   // or infinite value, a node index outside the layout, a duplicate
   // parameter key, task records that do not match `tasks`, a fleet sample
-  // without one state of charge per AGV or a flat battery's order outside
-  // `tasks` throw StoreError (naming table and column) and leave nothing of
-  // the run behind. Trace events are
+  // without one state of charge per AGV, a flat battery's order outside
+  // `tasks` or a gridlock without one node per AGV throw StoreError (naming
+  // table and column) and leave nothing of the run behind. Trace events are
   // written only when `events` is given.
   std::int64_t write_run(const RunInfo& info, const RunResult& result, const Layout& layout,
                          const std::vector<Task>& tasks, const std::vector<TraceEvent>* events = nullptr);

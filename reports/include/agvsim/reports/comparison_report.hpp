@@ -12,7 +12,9 @@ namespace agvsim {
 
 // One row per scenario, dispatcher and policy (view policy_comparison over
 // the selected runs): means, sample standard deviations and 95% CI
-// half-widths over the runs.
+// half-widths over the runs. Runs that did not finish are counted in the
+// means and in the columns unfinished, gridlocked, gridlocks (mean episodes
+// per run) and blocked_s (mean time gridlocked per run).
 Table policy_comparison_table(const ResultStore& store, const ReportFilter& filter);
 
 // One row per pair of policies a < b (by name) in a scenario and dispatcher

@@ -1,5 +1,5 @@
 // What the replay page shows of one stored run, read from the results store:
-// the trace, the tasks and AGVs' totals, the conflicts. Plain data, so the
+// the trace, the tasks and AGVs' totals, the conflicts, the gridlocks. Plain data, so the
 // page can be built (and tested) without a database.
 #pragma once
 
@@ -47,6 +47,17 @@ struct ReplayConflict {
   double duration_s = 0.0;
 };
 
+// A gridlock episode (the store's gridlocks and gridlock_agvs): the page
+// marks its time range and its AGVs.
+struct ReplayGridlock {
+  double time_s = 0.0;   // when the watchdog fired
+  double since_s = 0.0;  // the last progress: the fleet stood still from here
+  std::optional<double> freed_s;  // none: never freed, the run ended gridlocked
+  std::size_t orders_affected = 0;
+  std::vector<std::size_t> agvs;   // 1-based
+  std::vector<std::string> nodes;  // node ids, parallel to agvs
+};
+
 struct ReplayRun {
   std::int64_t run_id = 0;
   std::string policy;
@@ -59,6 +70,7 @@ struct ReplayRun {
   std::vector<ReplayTask> tasks;
   std::vector<ReplayEvent> events;  // in seq order
   std::vector<ReplayConflict> conflicts;
+  std::vector<ReplayGridlock> gridlocks;  // in time order
 };
 
 // Reads run `run_id`. Throws std::runtime_error when the store has no such
