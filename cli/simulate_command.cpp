@@ -87,11 +87,17 @@ std::string energy_against_bound(const RunResult& r, const LowerBoundComparison&
 
 // AGV numbers and node ids as users read them: "AGV 2 at R12, AGV 5 at B3".
 std::string gridlocked_agvs(const GridlockRecord& g, const Layout& layout) {
+  // A fleet-wide jam names hundreds of AGVs: the first few say where, the
+  // store (gridlock_agvs) has them all.
+  constexpr std::size_t kNamed = 12;
   std::string text;
-  for (std::size_t k = 0; k < g.agvs.size(); ++k) {
+  for (std::size_t k = 0; k < g.agvs.size() && k < kNamed; ++k) {
     const NodeIndex node = k < g.nodes.size() ? g.nodes[k] : kNoNode;
     text += fmt::format("{}AGV {} at {}", text.empty() ? "" : ", ", g.agvs[k] + 1,
                         node < layout.node_count() ? layout.node(node).id : std::string("?"));
+  }
+  if (g.agvs.size() > kNamed) {
+    text += fmt::format(" and {} more AGVs (all in the gridlock_agvs table with --db)", g.agvs.size() - kNamed);
   }
   return text.empty() ? std::string("no AGV named") : text;
 }
