@@ -21,8 +21,7 @@ void SimulationEngine::detect_deadlock(std::size_t agv) {
     chain.push_back(*next);
     x = *next;
   }
-  // An AGV waiting on a back-off waits for an AGV that is making way: not a
-  // deadlock of its own unless the resolver is asked again at its patience.
+  // Only AGVs standing still form a deadlock; one already driving will move on.
   for (std::size_t member : chain) {
     if (agvs_[member].status.activity != AgvActivity::waiting) return;
   }

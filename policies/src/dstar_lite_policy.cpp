@@ -37,9 +37,7 @@ Decision DStarLitePolicy::decide(const DecisionContext& ctx) {
     // Behind a flat or broken AGV the wait has no end in sight: only a detour
     // of any length, if one exists, is worth taking, and the raised cost
     // stays for the rest of the leg (it does not fall back as the AGV moves).
-    const auto holder = ctx.world ? ctx.world->node_holder(ctx.refused_to) : std::nullopt;
-    const auto activity = holder ? ctx.world->agv(*holder).activity : AgvActivity::idle;
-    const bool for_good = activity == AgvActivity::flat || activity == AgvActivity::broken;
+    const bool for_good = ctx.world && immobile_holder(*ctx.world, ctx.refused_to);
     const double base = s.search->arc_cost(ctx.node, ctx.refused_to);
     if (for_good) {
       s.search->set_arc_cost(ctx.node, ctx.refused_to, base + config_.immobile_penalty_m);

@@ -220,9 +220,7 @@ Decision ReservePolicy::decide(const DecisionContext& ctx) {
   }
   if (ctx.refused_to != kNoNode) {
     // A flat or broken AGV stays where it is: plans must go around it.
-    const auto holder = ctx.world->node_holder(ctx.refused_to);
-    const auto activity = holder ? ctx.world->agv(*holder).activity : AgvActivity::idle;
-    if (activity == AgvActivity::flat || activity == AgvActivity::broken) {
+    if (const auto holder = immobile_holder(*ctx.world, ctx.refused_to)) {
       table_.reserve_standing(*holder, ctx.refused_to, {now_s, kForever_s});
     }
   }

@@ -5,22 +5,11 @@
 namespace agvsim {
 namespace {
 
-// An AGV that will not move for long: a flat battery, or a breakdown. Waiting
-// behind it is waiting for good, so routes go around it.
-bool immobile(AgvActivity activity) {
-  return activity == AgvActivity::flat || activity == AgvActivity::broken;
-}
-
-bool held_by_immobile(const WorldView& world, NodeIndex node) {
-  const auto h = world.node_holder(node);
-  return h && immobile(world.agv(*h).activity);
-}
-
 std::vector<NodeIndex> immobile_nodes(const WorldView& world, std::size_t self) {
   std::vector<NodeIndex> nodes;
   for (std::size_t i = 0; i < world.agv_count(); ++i) {
     const AgvSnapshot a = world.agv(i);
-    if (i != self && immobile(a.activity)) nodes.push_back(a.node);
+    if (i != self && is_immobile(a.activity)) nodes.push_back(a.node);
   }
   return nodes;
 }
@@ -42,7 +31,7 @@ Decision ShortestPolicy::decide(const DecisionContext& ctx) {
                         plan.nodes[plan.at + 1] == ctx.node;
   if (advanced) ++plan.at;
   const bool blocked_for_good = (on_plan || advanced) && plan.at + 1 < plan.nodes.size() &&
-                                ctx.world && held_by_immobile(*ctx.world, plan.nodes[plan.at + 1]);
+                                ctx.world && immobile_holder(*ctx.world, plan.nodes[plan.at + 1]);
   if ((!on_plan && !advanced) || blocked_for_good) {
     TurnPenalty penalty;
     penalty.per_rad = config_.turn_penalty_m_per_rad;

@@ -48,6 +48,18 @@ class WorldView {
   virtual double state_of_charge(std::size_t /*agv*/) const { return 1.0; }
 };
 
+// An AGV that will not move for long (a flat battery, a breakdown): waiting
+// behind it is waiting for good, so planners route around it.
+inline bool is_immobile(AgvActivity activity) {
+  return activity == AgvActivity::flat || activity == AgvActivity::broken;
+}
+// The immobile AGV holding `node`, if any.
+inline std::optional<std::size_t> immobile_holder(const WorldView& world, NodeIndex node) {
+  const auto h = world.node_holder(node);
+  if (h && is_immobile(world.agv(*h).activity)) return h;
+  return std::nullopt;
+}
+
 struct DecisionContext {
   std::size_t agv = 0;
   NodeIndex node = kNoNode;
