@@ -66,6 +66,14 @@ void add_shift_options(CLI::App& c, ShiftOptions& o) {
                "long, s (0: the run ends there)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  c.add_option("--bay-admission", o.bay_admission_nodes,
+               "An AGV bound for a cul-de-sac of at most this many nodes (a door or park bay) waits short "
+               "of its mouth while another AGV is in it (0: off; docs/engine.md, \"Bays\")")
+      ->capture_default_str();
+  c.add_option("--max-agvs-per-bay", o.max_agvs_per_bay,
+               "Dynamic dispatch offers an order only while a bay it needs has fewer AGVs bound for it "
+               "(0: no limit; docs/shifts.md, \"Capacity\")")
+      ->capture_default_str();
   c.add_option("--sample-interval", o.sample_interval_s, "Battery and charger-queue sampling, s")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -76,6 +84,8 @@ void apply_shift_options(const ShiftOptions& o, bool orders, const std::string& 
   config.battery = o.battery;
   config.idle = *parse_idle_rule(o.idle);
   config.sample_interval_s = o.sample_interval_s;
+  config.cul_de_sac_admission_max_nodes = o.bay_admission_nodes;
+  config.max_agvs_per_bay = o.max_agvs_per_bay;
   config.breakdowns.mtbf_s = o.mtbf_h * kSecondsPerHour;
   config.breakdowns.response_s = o.response_min * kSecondsPerMinute;
   config.breakdowns.repair_s = o.repair_min * kSecondsPerMinute;
@@ -118,6 +128,8 @@ std::vector<std::pair<std::string, std::string>> shift_params(const SimulationCo
       {"stock_default_fill", fmt::format("{}", c.stock.default_fill)},
       {"sample_interval_s", fmt::format("{}", c.sample_interval_s)},
       {"agv_count", fmt::format("{}", c.agv_count)},
+      {"bay_admission_nodes", fmt::format("{}", c.cul_de_sac_admission_max_nodes)},
+      {"max_agvs_per_bay", fmt::format("{}", c.max_agvs_per_bay)},
   };
   if (c.shift_s) p.emplace_back("shift_s", fmt::format("{}", *c.shift_s));
   if (c.unresolvable_deadlock_retry_s) {

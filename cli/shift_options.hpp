@@ -31,6 +31,8 @@ struct ShiftOptions {
   // A shift should not end at the first gridlock no AGV can back out of:
   // the cycle's AGVs decide again after this long (0: end the run there).
   double deadlock_retry_s = 5.0;
+  std::size_t bay_admission_nodes = SimulationConfig{}.cul_de_sac_admission_max_nodes;
+  std::size_t max_agvs_per_bay = SimulationConfig{}.max_agvs_per_bay;
 };
 
 inline constexpr std::size_t kDefaultShiftFleet = 30;  // the paper's fleet

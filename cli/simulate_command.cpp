@@ -64,6 +64,18 @@ void print_shift_summary(const RunResult& r, const std::vector<Task>& tasks) {
   fmt::print("AGV time         {}\n", use);
   fmt::print("charging         {} charges, longest charger queue {}; {} flat batteries; {} breakdowns\n",
              r.charges.size(), k.max_charger_queue, k.flat_batteries, k.breakdowns);
+  // A fleet that mostly stands in queues still makes progress, so the
+  // watchdog stays quiet; the figures above would be read as the layout's
+  // capacity, which they are not (it serves more with fewer AGVs or orders).
+  constexpr double kCongestedBlockedShare = 0.5;
+  const double blocked = k.utilisation[static_cast<std::size_t>(AgvState::blocked)];
+  if (blocked > kCongestedBlockedShare) {
+    fmt::print(stderr,
+               "agvsim: warning: congested: the AGVs stood blocked {:.1f}% of the shift and served {} of {} "
+               "orders; the layout carries more with fewer AGVs or a lower order rate (docs/shifts.md, "
+               "\"Capacity\")\n",
+               100.0 * blocked, k.completed, k.orders);
+  }
 }
 
 // The energy against the bound that fits the run: a run cut short is held

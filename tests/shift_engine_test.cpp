@@ -341,3 +341,37 @@ TEST(ShiftEngine, PaperShiftIsDeterministicFromItsSeed) {
 
 }  // namespace
 }  // namespace agvsim
+
+namespace agvsim {
+namespace {
+
+// Dispatches before the first AGV has finished loading at the door.
+std::size_t dispatched_before_first_load(const std::vector<TraceEvent>& trace) {
+  const auto first_load = std::find_if(trace.begin(), trace.end(),
+                                       [](const TraceEvent& e) { return e.kind == TraceKind::load_end; });
+  return static_cast<std::size_t>(std::count_if(trace.begin(), first_load,
+                                                 [](const TraceEvent& e) { return e.kind == TraceKind::dispatch; }));
+}
+
+TEST(ShiftEngine, OrdersForAFullBayWaitInTheQueueNotInTheAisles) {
+  const auto s = ring();
+  const std::vector<Task> orders{order(s, "D1", "R4", 0.0, TaskType::transported),
+                                 order(s, "D1", "R5", 0.0, TaskType::transported),
+                                 order(s, "D1", "R6", 0.0, TaskType::transported),
+                                 order(s, "D1", "R4", 0.0, TaskType::transported)};
+  SimulationConfig c = shift_config(4);
+  c.max_agvs_per_bay = 2;
+  const auto capped = run_shift(s, orders, c);
+  ASSERT_EQ(capped.result.status, RunStatus::completed);
+  EXPECT_EQ(capped.result.tasks_completed, 4u);
+  EXPECT_EQ(dispatched_before_first_load(capped.trace), 2u) << "two AGVs bound for D1 at a time";
+  EXPECT_GT(capped.result.tasks[2].dispatch_wait_s, 0.0) << "the third order waited for the bay";
+
+  c.max_agvs_per_bay = 0;
+  const auto unlimited = run_shift(s, orders, c);
+  ASSERT_EQ(unlimited.result.status, RunStatus::completed);
+  EXPECT_EQ(dispatched_before_first_load(unlimited.trace), 4u);
+}
+
+}  // namespace
+}  // namespace agvsim

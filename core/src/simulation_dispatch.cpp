@@ -81,14 +81,53 @@ void SimulationEngine::on_dispatch() {
   if (idle.empty()) return;
   std::vector<DispatchOrder> orders;
   orders.reserve(waiting_.size());
-  for (std::size_t t : waiting_) {
+  for (std::size_t t : admissible_orders()) {
     orders.push_back({t, tasks_[t].release_s, tasks_[t].priority, fixed_agv_[t]});
   }
+  if (orders.empty()) return;
   const EngineDispatchCosts costs(*this);
   for (const Assignment& as : dispatcher_->assign(now_s(), orders, idle, costs)) {
     assert(available(as.agv) && order_state_[as.order] == OrderState::waiting);
     assign_order(as.agv, as.order);
   }
+}
+
+bool SimulationEngine::is_bay(NodeIndex n) const {
+  const CulDeSac* sac = cul_de_sacs_.containing(n);
+  return sac && sac->nodes.size() == 1;
+}
+
+std::vector<std::size_t> SimulationEngine::admissible_orders() {
+  const std::size_t cap = config_.max_agvs_per_bay;
+  if (cap == 0 || dispatcher_->uses_fixed_agv()) return waiting_;
+  bay_demand_.assign(layout_->node_count(), 0);
+  for (const AgvRuntime& a : agvs_) {
+    if (a.work.goal != kNoNode && is_bay(a.work.goal)) ++bay_demand_[a.work.goal];
+    if (a.work.task && a.work.phase == TaskPhase::to_load) {
+      const auto& unloads = tasks_[*a.work.task].unload_nodes;
+      if (unloads.size() == 1 && is_bay(unloads.front())) ++bay_demand_[unloads.front()];
+    }
+  }
+  // The least loaded endpoint of a set, or kNoNode when every one is a full bay.
+  const auto open_endpoint = [&](const std::vector<NodeIndex>& candidates) {
+    NodeIndex best = kNoNode;
+    for (NodeIndex c : candidates) {
+      if (!is_bay(c)) return c;
+      if (bay_demand_[c] < cap && (best == kNoNode || bay_demand_[c] < bay_demand_[best])) best = c;
+    }
+    return best;
+  };
+  std::vector<std::size_t> admissible;
+  for (std::size_t t : waiting_) {
+    const NodeIndex load = open_endpoint(tasks_[t].load_nodes);
+    const NodeIndex unload = load == kNoNode ? kNoNode : open_endpoint(tasks_[t].unload_nodes);
+    if (unload == kNoNode) continue;
+    // Counted as if dispatched now, so one round does not overfill a bay.
+    if (is_bay(load)) ++bay_demand_[load];
+    if (is_bay(unload)) ++bay_demand_[unload];
+    admissible.push_back(t);
+  }
+  return admissible;
 }
 
 void SimulationEngine::after_order(std::size_t agv) {

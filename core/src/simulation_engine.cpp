@@ -31,6 +31,7 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
       dispatcher_(dispatcher ? std::move(dispatcher) : make_dispatcher("fixed")),
       energy_(config_.energy),
       safety_(layout),
+      cul_de_sacs_(find_cul_de_sacs(layout)),
       stock_(layout, config_.stock),
       distances_(layout) {
   const std::size_t fleet = config_.agv_count ? config_.agv_count : fleet_size_for(tasks_);
@@ -105,7 +106,7 @@ bool SimulationEngine::lane_open(std::size_t agv, NodeIndex to) const {
 
 bool SimulationEngine::can_move(std::size_t agv, NodeIndex to) const {
   const auto arc = layout_->arc_between(agvs_.at(agv).motion.node, to);
-  return arc && !safety_.check(agv, agvs_[agv].motion.node, *arc);
+  return arc && !entry_refusal(agv, agvs_[agv].motion.node, *arc);
 }
 
 void SimulationEngine::schedule(double time_s, EventKind kind, std::size_t agv,

@@ -18,6 +18,7 @@
 
 #include "agvsim/core/event_queue.hpp"
 #include "agvsim/core/safety_layer.hpp"
+#include "agvsim/graph/cul_de_sacs.hpp"
 #include "agvsim/core/simulation.hpp"
 
 #include <chrono>
@@ -151,6 +152,11 @@ class SimulationEngine final : public WorldView {
   void finish_pending(std::size_t agv);
   void begin_pending(std::size_t agv, Action action);
   NodeIndex choose_endpoint(std::size_t agv, const std::vector<NodeIndex>& candidates) const;
+  // The waiting orders a dispatcher may be offered (max_agvs_per_bay).
+  std::vector<std::size_t> admissible_orders();
+  bool is_bay(NodeIndex n) const;
+  // The safety layer's answer, and the cul-de-sac admission rule on top.
+  std::optional<Refusal> entry_refusal(std::size_t agv, NodeIndex from, const Arc& arc) const;
   ConflictKind classify(std::size_t agv, const Arc& arc, const struct Refusal& refusal) const;
   void add_travel_time(std::size_t agv, double dt);
 
@@ -169,6 +175,8 @@ class SimulationEngine final : public WorldView {
   std::unique_ptr<Dispatcher> dispatcher_;
   EnergyModel energy_;
   SafetyLayer safety_;
+  CulDeSacs cul_de_sacs_;
+  std::vector<std::uint32_t> bay_demand_;  // scratch of admissible_orders: AGVs bound per bay
   RackStock stock_;
   mutable DistanceCache distances_;
   EventQueue<SimEvent> queue_;

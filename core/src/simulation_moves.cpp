@@ -97,7 +97,7 @@ void SimulationEngine::decide(std::size_t agv, NodeIndex refused_to) {
     halt(agv, now_s() + config_.motion.halt_duration_s);
     return;
   }
-  if (const auto refusal = safety_.check(agv, a.motion.node, m->arc)) {
+  if (const auto refusal = entry_refusal(agv, a.motion.node, m->arc)) {
     ++result_.agvs[agv].refused_moves;
     a.pending.transition->refused = true;
     // A retry refused at the same place continues the first conflict.
@@ -124,6 +124,23 @@ void SimulationEngine::decide(std::size_t agv, NodeIndex refused_to) {
   }
   a.wait.last_conflict.reset();
   begin_maneuver(agv, *m);
+}
+
+std::optional<Refusal> SimulationEngine::entry_refusal(std::size_t agv, NodeIndex from,
+                                                      const Arc& arc) const {
+  if (auto refusal = safety_.check(agv, from, arc)) return refusal;
+  const CulDeSac* sac = cul_de_sacs_.containing(agvs_[agv].work.goal);
+  if (!sac || sac->nodes.size() > config_.cul_de_sac_admission_max_nodes || sac->mouth != arc.to ||
+      cul_de_sacs_.containing(from) == sac) {
+    return std::nullopt;
+  }
+  for (NodeIndex n : sac->nodes) {
+    const auto holder = safety_.holder(n);
+    const auto claimer = safety_.claimer(n);
+    if (holder && *holder != agv) return Refusal{*holder, n, kNoAisle};
+    if (claimer && *claimer != agv) return Refusal{*claimer, n, kNoAisle};
+  }
+  return std::nullopt;
 }
 
 ConflictKind SimulationEngine::classify(std::size_t agv, const Arc& arc,

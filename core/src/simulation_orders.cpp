@@ -154,6 +154,8 @@ void SimulationEngine::arrived_at_goal(std::size_t agv) {
 void SimulationEngine::on_service_done(std::size_t agv) {
   note_progress();
   AgvRuntime& a = agvs_[agv];
+  // A bay's work in progress drops: orders held back for it may go now.
+  if (!waiting_.empty() && config_.max_agvs_per_bay > 0 && is_bay(a.motion.node)) request_dispatch();
   end_stationary(agv);
   const std::size_t t = *a.work.task;
   TaskRecord& rec = result_.tasks[t];

@@ -73,6 +73,25 @@ struct SimulationConfig {
   // have driven past (as many nodes as its back-off was long, plus one), but
   // no longer than this.
   double yield_max_s = 60.0;
+  // An AGV bound for a bay (a cul-de-sac of at most this many nodes, e.g. a
+  // door, halt or park bay: graph/cul_de_sacs.hpp) may drive onto its mouth
+  // only while nobody else is in it or driving in: it waits one node short
+  // instead of closing the bay's only exit (the two-AGV swap at a door bay on
+  // a one-way main aisle that gridlocked whole fleets of hundreds). Longer
+  // cul-de-sacs are left to the resolver, which backs the one driving in out
+  // along the cul-de-sac itself; admitting one AGV at a time there would
+  // serialise AGVs that drive in one behind the other. 0: the safety
+  // layer's rules alone.
+  std::size_t cul_de_sac_admission_max_nodes = 1;
+  // Work in progress per bay: a dynamic dispatcher is offered an order only
+  // while some bay it could load or unload at (a one-node cul-de-sac: a door,
+  // a dead-end rack slot) has fewer than this many AGVs bound for it; the
+  // rest wait in the order queue, not in the aisles. 2: one in the bay, one
+  // on the way. Without it an order rate beyond the doors' capacity sends
+  // the whole fleet into queues on the aisles past the doors, and throughput
+  // collapses (docs/shifts.md, "Capacity"). Fixed dispatch (the paper: every
+  // task given to its AGV up front) ignores it. 0: no limit.
+  std::size_t max_agvs_per_bay = 4;
 
   // Shifts.
   IdleRule idle = IdleRule::home;

@@ -22,8 +22,9 @@
 //   in it shuts it for everyone, and two AGVs meeting in it cannot pass: the
 //   one driving in must back out all the way. A single bay off a junction (a
 //   cul-de-sac of one node, the paper's halt pockets, doors and park spots) is
-//   not a trap: an AGV waiting for it waits at the junction, off nobody's
-//   way in. Reported at the dead end. A cul-de-sac of waypoints only is not
+//   not a trap: the engine admits an AGV onto the junction only while the
+//   bay is empty, so one waiting for it waits a node short of the junction,
+//   off the way out (docs/engine.md, "Bays"). Reported at the dead end. A cul-de-sac of waypoints only is not
 //   reported: nothing sends an AGV there.
 // - narrow_run (aisle): a run of one-lane two-way aisles through nodes with
 //   exactly two aisles (both of them such), joining two junctions, longer
