@@ -295,7 +295,8 @@ std::optional<Evaluation> run_variant(const ExperimentContext& c, const PolicyVa
   info.tasks_file = args.scenario.tasks_file();
   info.seed = seed;
   info.energy_preset = args.scenario.energy;
-  info.scenario = "experiment";
+  info.scenario = default_scenario_name(args.scenario.layout, args.scenario.tasks_file());
+  info.scenario_settings = describe_scenario_settings(c.scenario.simulation, c.scenario.agents);
   info.params = {{"role", "evaluation"}, {"seed", fmt::format("{}", seed)}};
   Evaluation evaluation;
   if (v.learner) {

@@ -56,6 +56,9 @@ std::string selection_text(const ReportFilter& filter) {
   std::string text;
   if (!filter.policies.empty()) text += fmt::format("policies {}", fmt::join(filter.policies, ", "));
   if (!filter.runs.empty()) text += fmt::format("{}runs {}", text.empty() ? "" : "; ", fmt::join(filter.runs, ", "));
+  if (!filter.scenarios.empty()) {
+    text += fmt::format("{}scenarios {}", text.empty() ? "" : "; ", fmt::join(filter.scenarios, ", "));
+  }
   return text.empty() ? "every run" : text;
 }
 
@@ -125,6 +128,9 @@ void add_report_command(CLI::App& app, CommandActions& actions) {
   cmd->add_option("--db", args->db, "SQLite results store (written by simulate, train or experiment)")->required();
   cmd->add_option("--policy", args->filter.policies, "Only runs of this policy (repeat for several)");
   cmd->add_option("--run", args->filter.runs, "Only this run_id (repeat for several)");
+  cmd->add_option("--scenario", args->filter.scenarios,
+                  "Only runs of this scenario: its name (runs.scenario) or fingerprint (the 8 digits the "
+                  "report shows after the name); repeat for several");
   cmd->add_option("--format", args->format, "Output format")
       ->check(CLI::IsMember({"table", "markdown", "csv"}))
       ->capture_default_str();

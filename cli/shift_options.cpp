@@ -111,31 +111,9 @@ void apply_shift_options(const ShiftOptions& o, bool orders, const std::string& 
   }
 }
 
-std::vector<std::pair<std::string, std::string>> shift_params(const SimulationConfig& c) {
-  std::vector<std::pair<std::string, std::string>> p{
-      {"idle", std::string(to_string(c.idle))},
-      {"battery_capacity_j", fmt::format("{}", c.battery.capacity_j)},
-      {"initial_soc", fmt::format("{}", c.battery.initial_soc)},
-      {"low_soc", fmt::format("{}", c.battery.low_soc)},
-      {"target_soc", fmt::format("{}", c.battery.target_soc)},
-      {"cc_until_soc", fmt::format("{}", c.battery.cc_until_soc)},
-      {"charge_power_w", fmt::format("{}", c.battery.charge_power_w)},
-      {"mtbf_s", fmt::format("{}", c.breakdowns.mtbf_s)},
-      {"response_s", fmt::format("{}", c.breakdowns.response_s)},
-      {"repair_s", fmt::format("{}", c.breakdowns.repair_s)},
-      {"stock", c.stock.enabled ? "on" : "off"},
-      {"stock_default_capacity", fmt::format("{}", c.stock.default_capacity)},
-      {"stock_default_fill", fmt::format("{}", c.stock.default_fill)},
-      {"sample_interval_s", fmt::format("{}", c.sample_interval_s)},
-      {"agv_count", fmt::format("{}", c.agv_count)},
-      {"bay_admission_nodes", fmt::format("{}", c.cul_de_sac_admission_max_nodes)},
-      {"max_agvs_per_bay", fmt::format("{}", c.max_agvs_per_bay)},
-  };
-  if (c.shift_s) p.emplace_back("shift_s", fmt::format("{}", *c.shift_s));
-  if (c.unresolvable_deadlock_retry_s) {
-    p.emplace_back("deadlock_retry_s", fmt::format("{}", *c.unresolvable_deadlock_retry_s));
-  }
-  return p;
+std::vector<std::pair<std::string, std::string>> run_limit_params(const SimulationConfig& c) {
+  return {{"sample_interval_s", fmt::format("{}", c.sample_interval_s)},
+          {"max_sim_time_s", fmt::format("{}", c.max_sim_time_s)}};
 }
 
 void ProgressPrinter::on_progress(const RunProgress& p) {

@@ -44,8 +44,9 @@ void add_shift_options(CLI::App& command, ShiftOptions& options);
 void apply_shift_options(const ShiftOptions& options, bool orders, const std::string& layout_path,
                          const Layout& layout, const std::vector<Task>& tasks, SimulationConfig& config);
 
-// Every parameter of the shift part, for RunInfo::params.
-std::vector<std::pair<std::string, std::string>> shift_params(const SimulationConfig& config);
+// The run's limits and sampling, for RunInfo::params; the scenario's own
+// settings are RunInfo::scenario_settings (describe_scenario_settings).
+std::vector<std::pair<std::string, std::string>> run_limit_params(const SimulationConfig& config);
 
 // Prints the simulated clock, orders done and an estimate of the wall time
 // left to stderr, at most once a second, so a long shift shows it is alive.

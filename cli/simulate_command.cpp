@@ -32,6 +32,7 @@ struct SimulateArguments {
   std::string policy = "dstar-lite";
   std::uint64_t seed = 1;
   std::string db;
+  std::string scenario;  // name in the store; empty: default_scenario_name
   std::string model;  // trained parameters of a learning policy, evaluated greedily
   std::string energy = "paper";
   bool trace = false;
@@ -221,17 +222,12 @@ int run_simulate(const SimulateArguments& args) {
     info.tasks_file = tasks_file;
     info.seed = args.seed;
     info.energy_preset = args.energy;
-    info.scenario = shift ? "shift" : "single";
+    info.scenario = args.scenario.empty() ? default_scenario_name(args.layout, tasks_file) : args.scenario;
+    info.scenario_settings = describe_scenario_settings(config, result.agvs.size());
     if (bound.basis == BoundBasis::work_done) info.work_done_lower_bound_j = bound.bound_j;
     if (!args.model.empty()) info.params.emplace_back("model", args.model);
-    info.params.insert(info.params.end(), {{"energy", args.energy},
-                   {"max_speed_mps", fmt::format("{}", config.motion.max_speed_mps)},
-                   {"max_turn_rate_radps", fmt::format("{}", config.motion.max_turn_rate_radps)},
-                   {"load_duration_s", fmt::format("{}", config.motion.load_duration_s)},
-                   {"unload_duration_s", fmt::format("{}", config.motion.unload_duration_s)},
-                   {"following_gap_m", fmt::format("{}", config.motion.following_gap_m)},
-                   {"dispatch", dispatch}});
-    const auto more = shift_params(config);
+    info.params.insert(info.params.end(), {{"energy", args.energy}, {"dispatch", dispatch}});
+    const auto more = run_limit_params(config);
     info.params.insert(info.params.end(), more.begin(), more.end());
     const auto run_id = store->write_run(info, result, layout, tasks, args.trace ? &trace.events : nullptr);
     fmt::print("stored           run {} in {}\n", run_id, args.db);
@@ -258,6 +254,9 @@ void add_simulate_commands(CLI::App& app, CommandActions& actions) {
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}))  // SQLite integers are signed
       ->capture_default_str();
   sim->add_option("--db", args->db, "SQLite file to append the run to");
+  sim->add_option("--scenario", args->scenario,
+                  "Name of the scenario in the store (default: the layout's and the task file's names, "
+                  "e.g. paper/tasks); reports group runs by the scenario's fingerprint, whatever the name");
   sim->add_option("--model", args->model, "Model file from `agvsim train`: evaluate the learner greedily");
   sim->add_option("--energy", args->energy, "Energy model")
       ->check(CLI::IsMember({"paper", "physical"}))

@@ -56,9 +56,10 @@ void run_sweep_job(const SweepJob& job, ResultStore& store) {
   info.tasks_file = tasks_file;
   info.seed = job.seed;
   info.energy_preset = energy;
-  info.scenario = "sweep";
+  info.scenario = default_scenario_name(job.layout, tasks_file);
+  info.scenario_settings = describe_scenario_settings(config, scenario.agents);
   info.params = {{"sweep_job", job.id}, {"dispatch", dispatch}};
-  const auto more = shift_params(config);
+  const auto more = run_limit_params(config);
   info.params.insert(info.params.end(), more.begin(), more.end());
 
   std::unique_ptr<RoutingPolicy> policy;

@@ -85,6 +85,12 @@ TEST_F(CliReportTest, PolicyFilterKeepsOnlyThatPolicy) {
   EXPECT_EQ(run.out.find("Paired differences"), std::string::npos);  // one policy: no pair
 }
 
+// The hand runs' scenario as reports name it: "paper" and its fingerprint's first digits.
+std::string scenario_label(const std::string& db) {
+  const auto key = ResultStore(db).query("SELECT substr(scenario_key, 1, 8) FROM runs LIMIT 1");
+  return "paper [" + key.at(0).at(0) + "]";
+}
+
 TEST_F(CliReportTest, MarkdownReportGoesToReportMd) {
   const std::string db = small_store();
   const std::string out = path("report");
@@ -94,7 +100,7 @@ TEST_F(CliReportTest, MarkdownReportGoesToReportMd) {
   EXPECT_NE(md.find("# agvsim report"), std::string::npos);
   EXPECT_NE(md.find("## " + std::string(kPolicyTitle)), std::string::npos);
   EXPECT_NE(md.find("| policy | scenario | dispatcher | runs |"), std::string::npos);
-  EXPECT_NE(md.find("| A | paper | fixed | 2 | 2 | 2.0 | 12.00 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| A | " + scenario_label(db) + " | fixed | 2 | 2 | 2.0 | 12.00 |"), std::string::npos) << md;
   EXPECT_NE(run.out.find("wrote " + (std::filesystem::path(out) / "report.md").string()), std::string::npos);
   EXPECT_EQ(run.out.find("report.md"), run.out.rfind("report.md"));  // listed once
 }
@@ -113,7 +119,8 @@ TEST_F(CliReportTest, CsvWritesOneQuotedFilePerTable) {
   ASSERT_EQ(lines.size(), 3U);
   EXPECT_EQ(lines[0].rfind("policy,scenario,dispatcher,runs,seeds,tasks,energy_kj,", 0), 0U);
   EXPECT_EQ(lines[0].back(), '\r');  // RFC 4180 line ends
-  EXPECT_EQ(lines[2].rfind("\"say \"\"hi\"\", ok\",paper,fixed,2,2,2.0,10.00,", 0), 0U) << lines[2];
+  EXPECT_EQ(lines[2].rfind("\"say \"\"hi\"\", ok\"," + scenario_label(db) + ",fixed,2,2,2.0,10.00,", 0), 0U)
+      << lines[2];
 }
 
 TEST_F(CliReportTest, TableFormatWritesReportTxt) {

@@ -52,7 +52,7 @@ RunResult gridlocked_shift() {
 TEST(GridlockStore, WritesEachEpisodeWithItsAgvsAndNodes) {
   ScratchFolder scratch;
   ResultStore store(scratch.path("results.db"));
-  EXPECT_EQ(store.schema_version(), 5);
+  EXPECT_EQ(store.schema_version(), ResultStore::kSchemaVersion);
   const std::int64_t run = test::write_shift(store, gridlocked_shift());
   const std::vector<std::string> id{std::to_string(run)};
   // blocked_s: 900 -> 1600 freed; 2400 -> the run's end at 3700, never freed.

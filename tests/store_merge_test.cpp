@@ -62,7 +62,8 @@ TEST(StoreMerge, OverlappingIdsAreRemappedAndEveryChildRowFollowsItsRun) {
                   {"b1", "b1", "2", "1"},
                   {"b2", "b2", "2", "1"},
                   {"b3", "b3", "2", "1"}}));
-  EXPECT_EQ(merged.query("SELECT count(*) FROM run_params"), (Rows{{"10"}}));
+  // Per run: its tag and training run, and the hand run's scenario setting.
+  EXPECT_EQ(merged.query("SELECT count(*) FROM run_params"), (Rows{{"15"}}));
   EXPECT_EQ(merged.query("SELECT count(*) FROM tasks"), (Rows{{"5"}}));
   EXPECT_EQ(merged.query("SELECT count(*) FROM deadlocks"), (Rows{{"8"}}));
   // Training runs are remapped too, with their episodes and the evaluation

@@ -319,7 +319,7 @@ CREATE TABLE training_evaluations (
 
 // kMigrations[v] brings a file at schema version v to v + 1 (version 0 = empty file).
 constexpr std::array<std::string_view, ResultStore::kSchemaVersion> kMigrations{kSchemaV1, kSchemaV2, kSchemaV3,
-                                                                                kSchemaV4, kSchemaV5};
+                                                                                kSchemaV4, kSchemaV5, kSchemaV6};
 
 std::int64_t count_schema_objects(const sqlite::Database& db) {
   sqlite::Statement statement(db, "SELECT count(*) FROM sqlite_schema");

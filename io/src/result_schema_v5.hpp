@@ -1,5 +1,6 @@
-// Schema version 5 of the results store (docs/sql.md): gridlocks, and an
-// energy ratio that is never below 1. Private to the io library; kept apart
+// Schema versions 5 and 6 of the results store (docs/sql.md): gridlocks, an
+// energy ratio that is never below 1, and the scenario fingerprint. Private
+// to the io library; kept apart
 // from result_schema.cpp only so that file stays readable.
 #pragma once
 
@@ -45,6 +46,15 @@ UPDATE runs SET work_lower_bound_j = energy_lower_bound_j
 WHERE status = 'completed' AND tasks_completed >= tasks AND orders_refused = 0;
 UPDATE runs SET energy_ratio = total_energy_j / work_lower_bound_j
 WHERE work_lower_bound_j > 0 AND total_energy_j >= work_lower_bound_j;
+)sql";
+
+// Version 6 adds the scenario's identity (io/scenario_identity.hpp): the
+// fingerprint of layout, tasks, fleet and settings, by which every view
+// groups and pairs runs; runs.scenario becomes its readable name. Runs of
+// version 5 have none (NULL) and are grouped by their label as before.
+inline constexpr std::string_view kSchemaV6 = R"sql(
+ALTER TABLE runs ADD COLUMN scenario_key TEXT;
+CREATE INDEX runs_scenario_key ON runs(scenario_key);
 )sql";
 
 }  // namespace agvsim

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <array>
 #include <cassert>
 #include <optional>
@@ -54,7 +55,7 @@ struct ResultStore::Connection {
                     "status", "wall_s", "dispatcher", "shift_s", "orders_refused", "orders_per_hour", "lead_p50_s",
                     "lead_p90_s", "lead_p95_s", "lead_max_s", "lead_mean_s", "energy_per_order_j",
                     "energy_per_hour_j", "late_orders", "max_charger_queue", "flat_batteries", "breakdowns",
-                    "gridlocks", "gridlock_s", "work_lower_bound_j", "energy_ratio"}};
+                    "gridlocks", "gridlock_s", "work_lower_bound_j", "energy_ratio", "scenario_key"}};
   TableInsert run_params{db, "run_params", {"run_id", "key", "value"}};
   TableInsert tasks{db,
                     "tasks",
@@ -147,11 +148,16 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
   } else {
     runs_row.null();
   }
+  runs_row.text(scenario_fingerprint(layout, tasks, info.energy_preset, info.scenario_settings));
   runs_row.insert();
   const std::int64_t run_id = sqlite3_last_insert_rowid(c.db.get());
 
   for (const auto& [key, value] : info.params) {
     RowWriter(c.run_params, layout).integer(run_id).text(key).text(value).insert();
+  }
+  for (const auto& [key, value] : info.scenario_settings) {
+    const bool given = std::any_of(info.params.begin(), info.params.end(), [&](const auto& p) { return p.first == key; });
+    if (!given) RowWriter(c.run_params, layout).integer(run_id).text(key).text(value).insert();
   }
 
   for (const TaskRecord& rec : result.tasks) {

@@ -50,6 +50,11 @@ SqlCondition run_condition(const ReportFilter& filter, std::string_view prefix) 
   if (!filter.runs.empty()) {
     c.add(fmt::format("{}run_id IN {}", prefix, placeholders(filter.runs.size())), run_ids(filter));
   }
+  if (!filter.scenarios.empty()) {
+    std::vector<std::string> values;
+    for (int k = 0; k < 3; ++k) values.insert(values.end(), filter.scenarios.begin(), filter.scenarios.end());
+    c.add(scenario_condition(filter.scenarios.size(), std::string(prefix)), values);
+  }
   return c;
 }
 
@@ -67,7 +72,21 @@ std::string fixed(const std::string& value, int decimals, double scale = 1.0) {
 
 constexpr double kPerKilo = 1e-3;
 
+// A scenario as the reports name it: its name and the first digits of its
+// fingerprint, so two scenarios of one name read apart (runs of stores
+// before schema version 6 have no fingerprint: the name alone).
+std::string scenario_label(const std::string& name, const std::string& key) {
+  constexpr std::size_t kShownDigits = 8;
+  return key.empty() ? name : fmt::format("{} [{}]", name, key.substr(0, kShownDigits));
+}
+
 }  // namespace
+
+std::string scenario_condition(std::size_t count, const std::string& prefix) {
+  const std::string list = placeholders(count);
+  return fmt::format("({0}scenario IN {1} OR substr({0}scenario_key, 1, 8) IN {1} OR {0}scenario_key IN {1})", prefix,
+                     list);
+}
 
 Table policy_comparison_table(const ResultStore& store, const ReportFilter& filter) {
   const SqlCondition c = run_condition(filter, "");
@@ -82,7 +101,7 @@ Table policy_comparison_table(const ResultStore& store, const ReportFilter& filt
     // runs cut short (a gridlock, a time limit): the last four columns say
     // how many, so they are never averaged in unseen. energy_per_lb is over
     // the comparable runs only (docs/sql.md).
-    table.rows.push_back({r[0], r[1], r[2], r[3], r[4], fixed(r[5], 1), fixed(r[6], 2, kPerKilo),
+    table.rows.push_back({r[0], scenario_label(r[1], r[24]), r[2], r[3], r[4], fixed(r[5], 1), fixed(r[6], 2, kPerKilo),
                           fixed(r[7], 2, kPerKilo), fixed(r[8], 2, kPerKilo), fixed(r[10], 3, kPerKilo),
                           fixed(r[11], 3, kPerKilo), fixed(r[12], 3, kPerKilo), fixed(r[13], 1), fixed(r[14], 1),
                           fixed(r[15], 1), fixed(r[16], 1), fixed(r[17], 1), fixed(r[18], 1), fixed(r[19], 3),
@@ -99,8 +118,9 @@ Table paired_comparison_table(const ResultStore& store, const ReportFilter& filt
               {}};
   const std::string sql = fmt::format("SELECT * FROM ({}) WHERE policy_a < policy_b", paired_comparison_sql(c.text));
   for (const auto& r : store.query(sql, c.params)) {
-    table.rows.push_back({r[0], r[1], r[2], r[3], r[4], fixed(r[5], 2, kPerKilo), fixed(r[6], 2, kPerKilo),
-                          fixed(r[7], 2, kPerKilo), fixed(r[8], 2), fixed(r[9], 2), fixed(r[10], 2), r[11]});
+    table.rows.push_back({scenario_label(r[0], r[12]), r[1], r[2], r[3], r[4], fixed(r[5], 2, kPerKilo),
+                          fixed(r[6], 2, kPerKilo), fixed(r[7], 2, kPerKilo), fixed(r[8], 2), fixed(r[9], 2),
+                          fixed(r[10], 2), r[11]});
   }
   return table;
 }

@@ -36,6 +36,10 @@ void append_run_filter(SqlQuery& query, const ReportFilter& filter, const std::s
   if (!filter.policies.empty()) append_in_list(query, runs_alias + ".policy", filter.policies);
   // Bound as text, the ids are compared as integers: run_id is INTEGER.
   if (!filter.runs.empty()) append_in_list(query, "CAST(" + runs_alias + ".run_id AS TEXT)", run_ids_as_text(filter));
+  if (!filter.scenarios.empty()) {
+    query.sql += " AND " + scenario_condition(filter.scenarios.size(), runs_alias + ".");
+    for (int k = 0; k < 3; ++k) query.params.insert(query.params.end(), filter.scenarios.begin(), filter.scenarios.end());
+  }
 }
 
 void append_training_filter(SqlQuery& query, const ReportFilter& filter, const std::string& training_alias) {

@@ -74,6 +74,9 @@ inline std::int64_t write_hand_run(ResultStore& store, const HandRun& run) {
   info.tasks_file = "hand.csv";
   info.energy_preset = "paper";
   info.scenario = run.scenario;
+  // Hand runs share one layout and task: the label stands for whatever else
+  // makes their scenarios differ, so runs of two labels are two scenarios.
+  info.scenario_settings = {{"hand_scenario", run.scenario}};
   info.params = run.params;
   RunResult r;
   r.makespan_s = run.makespan_s;

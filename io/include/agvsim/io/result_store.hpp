@@ -4,6 +4,8 @@
 // compared with plain SQL. docs/sql.md lists every table and column with its unit.
 #pragma once
 
+#include "agvsim/io/scenario_identity.hpp"
+
 #include "agvsim/core/records.hpp"
 #include "agvsim/core/task.hpp"
 #include "agvsim/core/trace.hpp"
@@ -27,7 +29,11 @@ struct RunInfo {
   std::uint64_t seed = 0;     // stored as SQLite INTEGER: at most 2^63 - 1
   std::string energy_preset;  // "paper" | "physical"
   std::vector<std::pair<std::string, std::string>> params;  // every parameter, key=value; keys unique
-  std::string scenario;       // free label, e.g. "paper"
+  std::string scenario;       // readable name, e.g. "paper/tasks" (default_scenario_name)
+  // The scenario's settings (describe_scenario_settings): stored in
+  // run_params (keys not in params) and, with the layout, tasks and energy
+  // preset, fingerprinted into runs.scenario_key.
+  KeyValues scenario_settings;
   // The lower bound of the work done (energy_lower_bound_done_j) of a run
   // that did not finish every task, for runs.energy_ratio; without it such a
   // run is stored as not comparable (NULL). A finished run needs none.
@@ -92,7 +98,7 @@ class ResultStore {
  public:
   // PRAGMA user_version of the schema this build writes; older files are
   // migrated on open, newer ones refused.
-  static constexpr std::int64_t kSchemaVersion = 5;
+  static constexpr std::int64_t kSchemaVersion = 6;
   static constexpr int kBusyTimeoutMs = 10'000;
 
   // Opens or creates the file: WAL journal, foreign keys on, schema created

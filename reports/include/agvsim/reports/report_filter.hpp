@@ -2,6 +2,7 @@
 // filter goes into SQL as a bound parameter, never pasted into query text.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -11,6 +12,13 @@ namespace agvsim {
 struct ReportFilter {
   std::vector<std::string> policies;  // empty: every policy
   std::vector<std::int64_t> runs;     // empty: every run
+  // Scenario names (runs.scenario) or fingerprints, whole or their first 8
+  // digits as the report shows them; empty: every scenario.
+  std::vector<std::string> scenarios;
 };
+
+// The SQL condition of `scenarios` on `runs` columns qualified by `prefix`
+// ("" or "r."), with a `?` per value; values 3 times over, in order.
+std::string scenario_condition(std::size_t count, const std::string& prefix);
 
 }  // namespace agvsim
