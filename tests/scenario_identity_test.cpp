@@ -80,10 +80,11 @@ class ScenarioStore : public ::testing::Test {
   void TearDown() override {
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path_ + suffix);
   }
-  std::int64_t write(ResultStore& store, const Layout& layout, const std::string& policy, double energy_j) {
+  std::int64_t write(ResultStore& store, const Layout& layout, const std::string& policy, double energy_j,
+                     std::uint64_t seed = 1) {
     RunInfo info;
     info.policy = policy;
-    info.seed = 1;
+    info.seed = seed;
     info.layout = "l";
     info.tasks_file = "t";
     info.energy_preset = "paper";
@@ -150,6 +151,21 @@ TEST_F(ScenarioStore, ReportFiltersByScenarioNameOrFingerprintPrefix) {
   ReportFilter none;
   none.scenarios = {"other"};
   EXPECT_TRUE(policy_comparison_table(store, none).rows.empty());
+}
+
+TEST_F(ScenarioStore, SeedsThatChangedNothingReadAsOneOutcomeNotAZeroInterval) {
+  ResultStore store(path_);
+  for (const std::uint64_t seed : {1, 2, 3}) write(store, two_node_layout(), "shortest", 1000.0, seed);
+  write(store, two_node_layout(), "reserve", 1000.0, 1);
+  write(store, two_node_layout(), "reserve", 1200.0, 2);
+  const Table t = policy_comparison_table(store, ReportFilter{});
+  ASSERT_EQ(t.rows.size(), 2u);
+  const auto& reserve = t.rows[0][0] == "reserve" ? t.rows[0] : t.rows[1];
+  const auto& shortest = t.rows[0][0] == "shortest" ? t.rows[0] : t.rows[1];
+  EXPECT_EQ(shortest[8], "1 outcome");
+  EXPECT_EQ(shortest.back(), "1");
+  EXPECT_NE(reserve[8], "1 outcome");
+  EXPECT_EQ(reserve.back(), "2");
 }
 
 }  // namespace

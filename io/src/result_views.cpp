@@ -51,7 +51,8 @@ std::string policy_comparison_sql(std::string_view runs_condition) {
          avg(conflicts_vertex) AS conflicts_vertex_mean, avg(conflicts_head_on) AS conflicts_head_on_mean,
          avg(conflicts_following) AS conflicts_following_mean, avg(deadlocks) AS deadlocks_mean,
          avg(energy_ratio) AS energy_ratio_mean, sum(unfinished) AS unfinished_runs,
-         sum(gridlocked) AS gridlocked_runs, avg(gridlocks) AS gridlocks_mean, avg(gridlock_s) AS gridlock_s_mean
+         sum(gridlocked) AS gridlocked_runs, avg(gridlocks) AS gridlocks_mean, avg(gridlock_s) AS gridlock_s_mean,
+         count(DISTINCT round(total_energy_j, 6)) AS energy_outcomes
   FROM centred GROUP BY policy, scenario_id, dispatcher
 )
 SELECT g.policy, g.scenario, g.dispatcher, g.runs, g.seeds, g.tasks_completed_mean,
@@ -60,7 +61,7 @@ SELECT g.policy, g.scenario, g.dispatcher, g.runs, g.seeds, g.tasks_completed_me
        tt.t975 * g.energy_per_task_sd_j / sqrt(g.energy_per_task_runs) AS energy_per_task_ci95_j,
        g.makespan_mean_s, g.lead_mean_s, g.conflicts_vertex_mean, g.conflicts_head_on_mean,
        g.conflicts_following_mean, g.deadlocks_mean, g.energy_ratio_mean, g.unfinished_runs, g.gridlocked_runs,
-       g.gridlocks_mean, g.gridlock_s_mean, g.scenario_key
+       g.gridlocks_mean, g.gridlock_s_mean, g.scenario_key, g.energy_outcomes
 FROM grouped g
 LEFT JOIN student_t te ON te.df = min(g.runs - 1, {max_df})
 LEFT JOIN student_t tt ON tt.df = min(g.energy_per_task_runs - 1, {max_df})
@@ -94,13 +95,13 @@ std::string paired_comparison_sql(std::string_view runs_condition) {
          CASE WHEN count(*) > 1 THEN sqrt(sum(energy_dev_j * energy_dev_j) / (count(*) - 1)) END AS energy_diff_sd_j,
          avg(tasks_diff) AS tasks_diff_mean,
          CASE WHEN count(*) > 1 THEN sqrt(sum(tasks_dev * tasks_dev) / (count(*) - 1)) END AS tasks_diff_sd,
-         sum(unfinished) AS unfinished_pairs
+         sum(unfinished) AS unfinished_pairs, count(DISTINCT round(energy_diff_j, 6)) AS energy_diff_outcomes
   FROM centred GROUP BY scenario_id, dispatcher, policy_a, policy_b
 )
 SELECT g.scenario, g.dispatcher, g.policy_a, g.policy_b, g.pairs,
        g.energy_diff_mean_j, g.energy_diff_sd_j, t.t975 * g.energy_diff_sd_j / sqrt(g.pairs) AS energy_diff_ci95_j,
        g.tasks_diff_mean, g.tasks_diff_sd, t.t975 * g.tasks_diff_sd / sqrt(g.pairs) AS tasks_diff_ci95,
-       g.unfinished_pairs, g.scenario_key
+       g.unfinished_pairs, g.scenario_key, g.energy_diff_outcomes
 FROM grouped g LEFT JOIN student_t t ON t.df = min(g.pairs - 1, {max_df})
 ORDER BY g.scenario, g.dispatcher, g.policy_a, g.policy_b)sql",
                      runs_condition, fmt::arg("max_df", kStudentTMaxDf));

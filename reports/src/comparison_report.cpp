@@ -75,6 +75,14 @@ constexpr double kPerKilo = 1e-3;
 // A scenario as the reports name it: its name and the first digits of its
 // fingerprint, so two scenarios of one name read apart (runs of stores
 // before schema version 6 have no fingerprint: the name alone).
+// An interval over runs that all came out the same says nothing about the
+// seeds (a deterministic policy on fixed tasks): the cell says so instead.
+std::string interval(const std::string& half_width, const std::string& outcomes, const std::string& runs,
+                     int decimals, double scale) {
+  if (outcomes == "1" && runs != "1") return "1 outcome";
+  return fixed(half_width, decimals, scale);
+}
+
 std::string scenario_label(const std::string& name, const std::string& key) {
   constexpr std::size_t kShownDigits = 8;
   return key.empty() ? name : fmt::format("{} [{}]", name, key.substr(0, kShownDigits));
@@ -94,18 +102,21 @@ Table policy_comparison_table(const ResultStore& store, const ReportFilter& filt
               {"policy", "scenario", "dispatcher", "runs", "seeds", "tasks", "energy_kj", "energy_sd_kj",
                "energy_ci95_kj", "kj_per_task", "kj_per_task_sd", "kj_per_task_ci95", "makespan_s", "lead_s",
                "vertex", "head_on", "following", "deadlocks", "energy_per_lb", "unfinished", "gridlocked",
-               "gridlocks", "blocked_s"},
+               "gridlocks", "blocked_s", "energy_outcomes"},
               {}};
   for (const auto& r : store.query(policy_comparison_sql(c.text), c.params)) {
     // Columns as policy_comparison_sql() selects them. The means take in
     // runs cut short (a gridlock, a time limit): the last four columns say
     // how many, so they are never averaged in unseen. energy_per_lb is over
     // the comparable runs only (docs/sql.md).
+    // energy_outcomes (r[25]): distinct energies among the runs; with one,
+    // the intervals read "1 outcome" (the per-task one too: same runs).
     table.rows.push_back({r[0], scenario_label(r[1], r[24]), r[2], r[3], r[4], fixed(r[5], 1), fixed(r[6], 2, kPerKilo),
-                          fixed(r[7], 2, kPerKilo), fixed(r[8], 2, kPerKilo), fixed(r[10], 3, kPerKilo),
-                          fixed(r[11], 3, kPerKilo), fixed(r[12], 3, kPerKilo), fixed(r[13], 1), fixed(r[14], 1),
+                          fixed(r[7], 2, kPerKilo), interval(r[8], r[25], r[3], 2, kPerKilo),
+                          fixed(r[10], 3, kPerKilo), fixed(r[11], 3, kPerKilo),
+                          interval(r[12], r[25], r[9], 3, kPerKilo), fixed(r[13], 1), fixed(r[14], 1),
                           fixed(r[15], 1), fixed(r[16], 1), fixed(r[17], 1), fixed(r[18], 1), fixed(r[19], 3),
-                          r[20], r[21], fixed(r[22], 1), fixed(r[23], 1)});
+                          r[20], r[21], fixed(r[22], 1), fixed(r[23], 1), r[25]});
   }
   return table;
 }
@@ -114,13 +125,14 @@ Table paired_comparison_table(const ResultStore& store, const ReportFilter& filt
   const SqlCondition c = run_condition(filter, "");
   Table table{"Paired differences a - b on equal seeds (mean, sd, 95% CI half-width)",
               {"scenario", "dispatcher", "policy_a", "policy_b", "pairs", "energy_diff_kj", "energy_diff_sd_kj",
-               "energy_diff_ci95_kj", "tasks_diff", "tasks_diff_sd", "tasks_diff_ci95", "unfinished_pairs"},
+               "energy_diff_ci95_kj", "tasks_diff", "tasks_diff_sd", "tasks_diff_ci95", "unfinished_pairs",
+               "energy_diff_outcomes"},
               {}};
   const std::string sql = fmt::format("SELECT * FROM ({}) WHERE policy_a < policy_b", paired_comparison_sql(c.text));
   for (const auto& r : store.query(sql, c.params)) {
     table.rows.push_back({scenario_label(r[0], r[12]), r[1], r[2], r[3], r[4], fixed(r[5], 2, kPerKilo),
-                          fixed(r[6], 2, kPerKilo), fixed(r[7], 2, kPerKilo), fixed(r[8], 2), fixed(r[9], 2),
-                          fixed(r[10], 2), r[11]});
+                          fixed(r[6], 2, kPerKilo), interval(r[7], r[13], r[4], 2, kPerKilo), fixed(r[8], 2),
+                          fixed(r[9], 2), fixed(r[10], 2), r[11], r[13]});
   }
   return table;
 }
