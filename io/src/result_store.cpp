@@ -155,9 +155,10 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
   for (const auto& [key, value] : info.params) {
     RowWriter(c.run_params, layout).integer(run_id).text(key).text(value).insert();
   }
-  for (const auto& [key, value] : info.scenario_settings) {
-    const bool given = std::any_of(info.params.begin(), info.params.end(), [&](const auto& p) { return p.first == key; });
-    if (!given) RowWriter(c.run_params, layout).integer(run_id).text(key).text(value).insert();
+  for (const auto& setting : info.scenario_settings) {
+    const bool given = std::any_of(info.params.begin(), info.params.end(),
+                                   [&setting](const auto& p) { return p.first == setting.first; });
+    if (!given) RowWriter(c.run_params, layout).integer(run_id).text(setting.first).text(setting.second).insert();
   }
 
   for (const TaskRecord& rec : result.tasks) {
