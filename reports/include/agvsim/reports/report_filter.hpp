@@ -1,10 +1,12 @@
-// Which runs a report covers: the user's --policy and --run choices. Every
-// filter goes into SQL as a bound parameter, never pasted into query text.
+// Which runs a report covers: the user's --policy, --run and --scenario
+// choices. Every filter goes into SQL as a bound parameter, never pasted
+// into query text.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace agvsim {
@@ -20,5 +22,14 @@ struct ReportFilter {
 // The SQL condition of `scenarios` on `runs` columns qualified by `prefix`
 // ("" or "r."), with a `?` per value; values 3 times over, in order.
 std::string scenario_condition(std::size_t count, const std::string& prefix);
+
+// The whole filter as one SQL condition on `runs` columns qualified by
+// `prefix` ("" or "r."): "1" for no filter, else its parts joined by AND,
+// one `?` per value, and the values of those `?` in order.
+struct RunCondition {
+  std::string sql = "1";
+  std::vector<std::string> params;
+};
+RunCondition run_condition(const ReportFilter& filter, std::string_view prefix);
 
 }  // namespace agvsim
