@@ -43,6 +43,8 @@ struct AgvMotion {
   std::optional<Maneuver> move;
   NodeIndex move_from = kNoNode;
   double move_speed_mps = 0.0;
+  double move_since_s = 0.0;         // the move began (its turn, if any, first)
+  std::optional<double> departed_s;  // it left the node (after the turn); unset while turning
   // Backing off a deadlock: the nodes still to drive and the record to close
   // when the back-off ends.
   std::deque<NodeIndex> refuge_path;
@@ -62,6 +64,9 @@ struct AgvMotion {
 struct AgvWait {
   std::optional<std::size_t> waiting_for;  // blocker AGV
   NodeIndex waiting_to = kNoNode;          // the node it wants to enter
+  // The conflict the current wait belongs to: every waiting spell has one,
+  // and its duration_s grows with the AGV's wait_s (end_stationary), so
+  // that the conflicts' durations add up to the fleet's waiting time.
   std::optional<std::size_t> open_conflict;
   std::optional<std::size_t> last_conflict;  // refused in this decision round
   bool decide_scheduled = false;

@@ -56,6 +56,14 @@ void SimulationEngine::on_technician_done(std::size_t agv) {
     const TaskPhase phase = a.work.phase;  // an order it carries stays its order
     go_rest(agv, IdleRule::nearest_park);
     if (a.work.task) a.work.phase = phase;
+    if (a.work.goal == kNoNode || a.work.goal == a.motion.node) {
+      // No free park spot (or it stands on one): it stays broken where it is
+      // until a bay is free (on_repair_done sends it), neither idle nor parked.
+      a.work.errand = Errand::none;
+      a.work.goal = kNoNode;
+      if (!a.work.task) a.work.phase = TaskPhase::idle;
+      return;
+    }
   } else {
     repairs_.claim(best, agv);
     a.work.errand = Errand::repair;

@@ -108,7 +108,8 @@ void SimulationEngine::start_back_off(std::size_t agv, const std::vector<NodeInd
     set_activity(agv, AgvActivity::halted);
   }
   if (a.status.activity == AgvActivity::halted || a.status.activity == AgvActivity::waiting) {
-    continue_back_off(agv);
+    // No back-off after all: a waiting AGV (its wait closed above) decides anew.
+    if (!continue_back_off(agv)) wake(agv);
   }
   // Moving (it was only just granted a move): it goes on at its next node.
 }
@@ -131,7 +132,11 @@ bool SimulationEngine::continue_back_off(std::size_t agv) {
       end_back_off(agv);
       return false;
     }
+    // A refused move like any other: its wait is a conflict of its own.
+    ++result_.agvs[agv].refused_moves;
+    a.wait.last_conflict = record_conflict(agv, m->arc, *refusal);
     end_stationary(agv);
+    a.wait.open_conflict = a.wait.last_conflict;
     set_activity(agv, AgvActivity::waiting);
     a.wait.waiting_for = refusal->blocker;
     a.wait.waiting_to = m->arc.to;

@@ -174,6 +174,7 @@ void SimulationEngine::start_errand(std::size_t agv) {
 
 void SimulationEngine::become_idle(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
+  end_stationary(agv);  // the spell so far belongs to the errand that ends here
   const bool parked = a.work.errand == Errand::park;
   a.work.errand = Errand::none;
   a.work.phase = TaskPhase::idle;

@@ -124,6 +124,9 @@ void SimulationEngine::emit(TraceKind kind, std::size_t agv, NodeIndex node, Nod
 void SimulationEngine::add_energy(std::size_t agv, double energy_j) {
   AgvRuntime& a = agvs_[agv];
   AgvRecord& r = result_.agvs[agv];
+  // A task's energy is the energy of its phases: while the AGV holds an
+  // order it is on the way to load or loaded, never idle or returning.
+  assert(!a.work.task || a.work.phase == TaskPhase::to_load || a.work.phase == TaskPhase::loaded);
   r.energy_j += energy_j;
   r.energy_by_phase_j[static_cast<std::size_t>(a.work.phase)] += energy_j;
   if (a.work.task) result_.tasks[*a.work.task].energy_j += energy_j;
@@ -205,12 +208,21 @@ RunResult SimulationEngine::run() {
   result_.status = stop_ ? *stop_ : (all_done() ? RunStatus::completed : RunStatus::stalled);
   result_.end_s = now_s();
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
-    // Close open stationary spells so their energy counts.
-    if (agvs_[i].status.activity != AgvActivity::moving) end_stationary(i);
+    // Everything up to end_s is booked, as agv_states count it: a move cut
+    // off by the end up to where it got, open stationary spells (an open
+    // wait with its conflict) up to end_s.
+    if (agvs_[i].status.activity == AgvActivity::moving) book_partial_move(i);
+    else end_stationary(i);
     close_state(i);
     finish_pending(i);
     result_.total_energy_j += result_.agvs[i].energy_j;
     result_.agvs[i].final_soc = current_soc(i);
+  }
+  for (std::size_t t = 0; t < tasks_.size(); ++t) {
+    // Released and never given to an AGV: it has waited for one until the end.
+    if (order_state_[t] == OrderState::waiting) {
+      result_.tasks[t].dispatch_wait_s = result_.end_s - result_.tasks[t].release_s;
+    }
   }
   for (const auto& c : result_.conflicts) {
     ++result_.conflicts_by_kind[static_cast<std::size_t>(c.kind)];
@@ -242,9 +254,13 @@ void SimulationEngine::end_stationary(std::size_t agv) {
   if (dt <= 0.0) return;
   AgvRecord& r = result_.agvs[agv];
   TaskRecord* order = a.work.task ? &result_.tasks[*a.work.task] : nullptr;
+  // Each activity's seconds go to exactly one AgvRecord field (and one part
+  // of the order's lead time), as set_activity maps it to one AgvState.
   switch (a.status.activity) {
-    case AgvActivity::waiting:
+    case AgvActivity::waiting: {
+      assert(a.wait.open_conflict && "every wait belongs to a conflict");
       r.wait_s += dt;
+      if (a.wait.open_conflict) result_.conflicts[*a.wait.open_conflict].duration_s += dt;
       if (order) {
         order->wait_s += dt;
         const bool at_door = a.wait.waiting_to == a.work.goal && a.work.goal != kNoNode &&
@@ -252,9 +268,13 @@ void SimulationEngine::end_stationary(std::size_t agv) {
         if (at_door) order->door_wait_s += dt;
       }
       break;
+    }
     case AgvActivity::halted:
-    case AgvActivity::broken:
       r.halt_s += dt;
+      if (order) order->other_s += dt;
+      break;
+    case AgvActivity::broken:
+      r.broken_s += dt;
       if (order) order->other_s += dt;
       break;
     case AgvActivity::servicing:
@@ -262,19 +282,27 @@ void SimulationEngine::end_stationary(std::size_t agv) {
       if (order) order->service_s += dt;
       break;
     case AgvActivity::idle:
+      assert(!order && "an AGV with an order is never idle");
       r.idle_s += dt;
       if (r.finished_s) return;  // switched off at its park spot
       break;
-    case AgvActivity::charging: break;
-    case AgvActivity::flat: return;  // nothing left to draw from
+    case AgvActivity::charging: assert(!order); break;
+    case AgvActivity::flat:
+      if (order) order->other_s += dt;  // the order stands still with it
+      return;                           // nothing left to draw from
     case AgvActivity::moving: return;
   }
   add_energy(agv, energy_.stationary_j(dt));
 }
 
 void SimulationEngine::set_activity(std::size_t agv, AgvActivity activity) {
+  // The spell ends with the state, so the seconds end_stationary books and
+  // those close_state books are the same seconds.
+  end_stationary(agv);
   close_state(agv);
   AgvRuntime& a = agvs_[agv];
+  assert((activity == AgvActivity::waiting || a.status.activity != AgvActivity::waiting ||
+          !a.wait.open_conflict) && "a wait ends through end_wait");
   a.status.activity = activity;
   switch (activity) {
     case AgvActivity::moving:

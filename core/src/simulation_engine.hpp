@@ -126,7 +126,13 @@ class SimulationEngine final : public WorldView {
   void depart(std::size_t agv);
   void halt(std::size_t agv, double until_s);
   void start_wait(std::size_t agv, const Arc& arc, const struct Refusal& refusal);
+  // A refused move: a new ConflictRecord (index returned), told to the observers.
+  std::size_t record_conflict(std::size_t agv, const Arc& arc, const struct Refusal& refusal);
+  // Closes the wait's spell (its seconds go to the AGV's wait_s and the
+  // open conflict's duration_s) and the conflict with it.
   void end_wait(std::size_t agv);
+  // The run ended during a move: books the part driven or turned so far.
+  void book_partial_move(std::size_t agv);
   void end_stationary(std::size_t agv);
   void set_activity(std::size_t agv, AgvActivity activity);
   void close_state(std::size_t agv);

@@ -54,12 +54,53 @@ void SimulationEngine::on_decide(std::size_t agv) {
 
 void SimulationEngine::end_wait(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
+  // The conflict's duration is the wait's seconds as end_stationary books
+  // them, so a spell split by a dispatch meanwhile still counts whole.
+  end_stationary(agv);
   a.wait.waiting_for.reset();
-  if (a.wait.open_conflict) {
-    result_.conflicts[*a.wait.open_conflict].duration_s = now_s() - a.status.since_s;
-    a.wait.open_conflict.reset();
-  }
+  a.wait.open_conflict.reset();
   emit(TraceKind::wait_end, agv, a.motion.node);
+}
+
+std::size_t SimulationEngine::record_conflict(std::size_t agv, const Arc& arc, const Refusal& refusal) {
+  ConflictRecord c;
+  c.time_s = now_s();
+  c.kind = classify(agv, arc, refusal);
+  c.agv = agv;
+  c.blocker = refusal.blocker;
+  c.node = arc.to;
+  c.aisle = arc.aisle;
+  result_.conflicts.push_back(c);
+  for (auto* o : observers_) o->on_conflict(c);
+  return result_.conflicts.size() - 1;
+}
+
+void SimulationEngine::book_partial_move(std::size_t agv) {
+  AgvRuntime& a = agvs_[agv];
+  assert(a.motion.move);
+  const Maneuver& m = *a.motion.move;
+  AgvRecord& r = result_.agvs[agv];
+  if (!a.motion.departed_s) {  // still turning on the spot
+    const double full_s = turn_duration_s(config_.motion, m.turn_rad);
+    const double dt = now_s() - a.motion.move_since_s;
+    if (dt <= 0.0 || full_s <= 0.0) return;
+    r.moving_s += dt;
+    add_travel_time(agv, dt);
+    add_energy(agv, energy_.turn_j(m.turn_rad, config_.motion.max_turn_rate_radps, a.work.payload_kg) * dt / full_s);
+    return;
+  }
+  // On the aisle: the share of the edge's time behind it, of its distance and
+  // energy too (exact at constant speed; pro rata in time on a trapezoid).
+  const double full_s = drive_duration_s(config_.motion, m.arc.length_m, a.motion.move_speed_mps);
+  const double dt = now_s() - *a.motion.departed_s;
+  if (dt <= 0.0 || full_s <= 0.0) return;
+  const double share = std::min(1.0, dt / full_s);
+  r.moving_s += dt;
+  add_travel_time(agv, dt);
+  r.distance_m += m.arc.length_m * share;
+  if (a.work.task) result_.tasks[*a.work.task].distance_m += m.arc.length_m * share;
+  add_energy(agv, share * energy_.drive_j(m.arc.length_m, a.motion.move_speed_mps, a.work.payload_kg,
+                                          config_.motion.acceleration_mps2 > 0.0));
 }
 
 void SimulationEngine::decide(std::size_t agv, NodeIndex refused_to) {
@@ -102,18 +143,7 @@ void SimulationEngine::decide(std::size_t agv, NodeIndex refused_to) {
     a.pending.transition->refused = true;
     // A retry refused at the same place continues the first conflict.
     const bool same_place = refused_to == m->arc.to && a.wait.last_conflict;
-    if (!same_place) {
-      ConflictRecord c;
-      c.time_s = now_s();
-      c.kind = classify(agv, m->arc, *refusal);
-      c.agv = agv;
-      c.blocker = refusal->blocker;
-      c.node = m->arc.to;
-      c.aisle = m->arc.aisle;
-      result_.conflicts.push_back(c);
-      for (auto* o : observers_) o->on_conflict(c);
-      a.wait.last_conflict = result_.conflicts.size() - 1;
-    }
+    if (!same_place) a.wait.last_conflict = record_conflict(agv, m->arc, *refusal);
     if (refused_to == kNoNode) {  // one more chance to choose another way
       decide(agv, m->arc.to);
       return;
@@ -200,6 +230,8 @@ void SimulationEngine::begin_maneuver(std::size_t agv, const Maneuver& m) {
   safety_.begin_move(agv, a.motion.node, m.arc);
   a.motion.move = m;
   a.motion.move_from = a.motion.node;
+  a.motion.move_since_s = now_s();
+  a.motion.departed_s.reset();
   set_activity(agv, AgvActivity::moving);
   if (a.pending.transition) {
     a.pending.transition->turn_rad = m.turn_rad;
@@ -231,6 +263,7 @@ void SimulationEngine::depart(std::size_t agv) {
   a.motion.heading_rad = m.new_heading_rad;
   const double speed = cruise_speed_mps(config_.motion, m.arc, m.reverse);
   a.motion.move_speed_mps = speed;
+  a.motion.departed_s = now_s();
   const double duration = drive_duration_s(config_.motion, m.arc.length_m, speed);
   // The origin stays held until the AGV is a following gap away from it.
   const double gap_m = std::min(config_.motion.following_gap_m, m.arc.length_m);

@@ -80,7 +80,8 @@ struct AgvRecord {
   std::array<double, kTaskPhaseCount> energy_by_phase_j{};
   double moving_s = 0.0;   // driving or turning
   double wait_s = 0.0;     // refused by the safety layer, waiting for a release
-  double halt_s = 0.0;     // halted by its policy or after an invalid move
+  double halt_s = 0.0;     // halted by its policy or after an invalid move (not broken)
+  double broken_s = 0.0;   // from a breakdown to the end of its repair
   double service_s = 0.0;  // loading and unloading
   double idle_s = 0.0;     // parked without a task
   std::size_t tasks_done = 0;
