@@ -23,11 +23,13 @@ if(AGVSIM_BUILD_TESTS)
   enable_testing()
 endif()
 
-# Dependency direction: cli -> reports, policies, io -> core -> graph.
+# Dependency direction: cli -> runner, reports; runner -> policies, io;
+# reports -> io; policies, io -> core -> graph.
 add_subdirectory(graph)
 add_subdirectory(core)
 add_subdirectory(policies)
 add_subdirectory(io)
+add_subdirectory(runner)
 add_subdirectory(reports)
 add_subdirectory(cli)
 add_subdirectory(data)

@@ -32,7 +32,7 @@ struct CheckScenariosArguments {
 
 std::vector<std::string> policy_names() {
   std::vector<std::string> names;
-  for (const auto& p : list_policies()) names.push_back(p.name);
+  for (const auto& p : list_policies()) names.emplace_back(p.name);
   return names;
 }
 

@@ -7,9 +7,9 @@
 #include "interrupt_flag.hpp"
 #include "learner_training.hpp"
 
-#include "agvsim/core/lower_bound.hpp"
-#include "agvsim/core/trace_check.hpp"
+#include "agvsim/policies/registry.hpp"
 #include "agvsim/reports/summary_stats.hpp"
+#include "agvsim/runner/run_pipeline.hpp"
 
 #include <fmt/format.h>
 
@@ -31,19 +31,12 @@
 namespace agvsim::cli {
 namespace {
 
-// Per episode and evaluation: about 3x the slowest classical makespan on the
-// paper scenario (dstar-lite, 416 s), so a learner that wanders is cut off
-// early; MADDPG episodes that run to the limit dominate the cost.
-inline constexpr double kExperimentMaxSimTimeS = 1200.0;
-
-ScenarioArguments experiment_scenario() {
-  ScenarioArguments s;
-  s.max_sim_time_s = kExperimentMaxSimTimeS;
-  return s;
-}
-
 struct ExperimentArguments {
-  ScenarioArguments scenario = experiment_scenario();
+  RunSpec scenario = [] {
+    RunSpec spec = default_run_spec();
+    spec.max_sim_time_s = kLearnerMaxSimTimeS;  // every policy gets the learners' limit: one scenario
+    return spec;
+  }();
   std::size_t seeds = 5;
   // Small enough that the defaults finish in minutes on 2 cores (README).
   std::size_t episodes = 10;
@@ -58,84 +51,99 @@ struct ExperimentArguments {
   std::vector<std::string> policies;  // empty: all
 };
 
+// The paper compares eps-greedy MADDPG at these exploration rates.
+constexpr double kPaperEpsilons[] = {0.01, 0.05, 0.1};
+
 struct PolicyVariant {
   std::string label;   // row of the table, e.g. "eps-maddpg(0.05)"
   std::string policy;  // registry name
   bool learner = false;
-  LearnerOptions options;
+  double epsilon = LearnerOptions{}.epsilon;
 };
 
 std::size_t episodes_for(const ExperimentArguments& args, const PolicyVariant& v) {
+  if (!v.learner) return 0;
   return v.policy == "qlearning" ? args.qlearning_episodes : args.episodes;
 }
 
+// Every policy of the registry, the learners first (the paper's order), and
+// eps-maddpg once per exploration rate of the paper.
 std::vector<PolicyVariant> all_variants() {
-  std::vector<PolicyVariant> v{{"qlearning", "qlearning", true, {}}, {"maddpg", "maddpg", true, {}}};
-  for (const double epsilon : {0.01, 0.05, 0.1}) {
-    LearnerOptions options;
-    options.epsilon = epsilon;
-    v.push_back({fmt::format("eps-maddpg({})", epsilon), "eps-maddpg", true, options});
+  std::vector<PolicyVariant> v;
+  for (const bool learners : {true, false}) {
+    for (const PolicyInfo& p : list_policies()) {
+      if (p.learns != learners) continue;
+      if (p.name == "eps-maddpg") {
+        for (const double epsilon : kPaperEpsilons) {
+          v.push_back({fmt::format("eps-maddpg({})", epsilon), std::string(p.name), true, epsilon});
+        }
+      } else {
+        v.push_back({std::string(p.name), std::string(p.name), p.learns, LearnerOptions{}.epsilon});
+      }
+    }
   }
-  for (const char* name : {"shortest", "dstar-lite", "reserve"}) v.push_back({name, name, false, {}});
   return v;
 }
 
-// What one evaluation run gives the table.
-struct Evaluation {
-  RunResult result;
-  LowerBoundComparison bound;  // a run cut short against the work it did, never below 1
-  std::size_t violations = 0;  // found by the independent trace checker
-  std::vector<TraceEvent> events;
-};
-
-Evaluation evaluate_once(const Scenario& scenario, RoutingPolicy& policy, std::uint64_t seed) {
-  SimulationConfig config = scenario.simulation;
-  config.seed = seed;
-  Simulation sim(scenario.layout, scenario.tasks, config, policy, nullptr, make_dispatcher(scenario.dispatcher));
-  TraceRecorder trace;
-  sim.add_observer(trace);
-  Evaluation e;
-  e.result = sim.run();
-  e.bound = compare_with_lower_bound(scenario.layout, scenario.tasks, e.result, config.motion,
-                                     EnergyModel(config.energy));
-  const auto violations = validate(scenario.layout, trace.events);
-  for (const auto& v : violations) fmt::print(stderr, "collision ({} seed {}): {}\n", policy.name(), seed, v.what);
-  e.violations = violations.size();
-  e.events = std::move(trace.events);
-  return e;
-}
-
 // Progress on stderr (stdout keeps the table): one updated line on a
-// terminal, a line per finished step otherwise.
+// terminal, a line per finished step otherwise. The ETA weighs the steps
+// left by what a step of the same policy has cost so far (a MADDPG episode
+// costs many Q-learning ones), and by the mean step before a policy has run.
 class ProgressLine {
  public:
-  explicit ProgressLine(std::size_t total_steps)
-      : total_(total_steps), started_(std::chrono::steady_clock::now()), terminal_(::isatty(2) == 1) {}
+  // steps_per_variant[i]: steps of variant i per seed (episodes + the evaluation).
+  ProgressLine(std::vector<std::size_t> steps_per_variant, std::size_t seeds)
+      : steps_(std::move(steps_per_variant)), seeds_(seeds), spent_s_(steps_.size(), 0.0),
+        done_(steps_.size(), 0), started_(std::chrono::steady_clock::now()), last_(started_),
+        terminal_(::isatty(2) == 1) {}
 
-  void step(const std::string& what, bool finished_a_phase) {
-    ++done_;
-    const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-    const double eta_s = elapsed_s / static_cast<double>(done_) * static_cast<double>(total_ - done_);
-    const std::string line =
-        fmt::format("[{:>3.0f}%] {} | elapsed {} | ETA {}", 100.0 * static_cast<double>(done_) /
-                                                                 static_cast<double>(total_),
-                    what, format_duration(elapsed_s), format_duration(eta_s));
+  void step(std::size_t variant, const std::string& what, bool finished_a_phase) {
+    const auto now = std::chrono::steady_clock::now();
+    spent_s_[variant] += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    ++done_[variant];
+    const double elapsed_s = std::chrono::duration<double>(now - started_).count();
+    const double eta_s = remaining_s();
+    const double share = elapsed_s + eta_s > 0.0 ? elapsed_s / (elapsed_s + eta_s) : 1.0;
+    const std::string line = fmt::format("[{:>3.0f}%] {} | elapsed {} | ETA {}", 100.0 * share, what,
+                                         format_duration(elapsed_s), format_duration(eta_s));
     if (terminal_) {
       fmt::print(stderr, "\r\033[K{}", line);
-      if (done_ == total_) fmt::print(stderr, "\n");
+      if (eta_s <= 0.0) fmt::print(stderr, "\n");
     } else if (finished_a_phase) {
       fmt::print(stderr, "{}\n", line);
     }
     std::fflush(stderr);
   }
   void finish() {
-    if (terminal_ && done_ != total_) fmt::print(stderr, "\n");
+    if (terminal_ && remaining_s() > 0.0) fmt::print(stderr, "\n");
   }
 
  private:
-  std::size_t total_;
-  std::size_t done_ = 0;
+  double remaining_s() const {
+    double spent_s = 0.0;
+    std::size_t done = 0;
+    for (std::size_t v = 0; v < steps_.size(); ++v) {
+      spent_s += spent_s_[v];
+      done += done_[v];
+    }
+    const double mean_step_s = done > 0 ? spent_s / static_cast<double>(done) : 0.0;
+    double left_s = 0.0;
+    for (std::size_t v = 0; v < steps_.size(); ++v) {
+      const std::size_t planned = steps_[v] * seeds_;
+      const std::size_t left = planned > done_[v] ? planned - done_[v] : 0;
+      const double per_step_s = done_[v] > 0 ? spent_s_[v] / static_cast<double>(done_[v]) : mean_step_s;
+      left_s += per_step_s * static_cast<double>(left);
+    }
+    return left_s;
+  }
+
+  std::vector<std::size_t> steps_;
+  std::size_t seeds_;
+  std::vector<double> spent_s_;
+  std::vector<std::size_t> done_;
   std::chrono::steady_clock::time_point started_;
+  std::chrono::steady_clock::time_point last_;
   bool terminal_;
 };
 
@@ -143,23 +151,25 @@ struct PolicyRows {
   std::string label;
   std::vector<std::uint64_t> seeds;  // of the runs below, in order
   std::vector<double> energy_kj, energy_per_task_kj, makespan_s, conflicts, tasks, ratio;
+  std::vector<bool> all_done;  // every task of the run unloaded
   std::size_t completed_runs = 0;
   std::size_t gridlocked_runs = 0;  // not finished: the fleet stood still and was not freed
   std::size_t violations = 0;
 
-  void add(std::uint64_t seed, const RunResult& r, const LowerBoundComparison& bound,
+  void add(std::uint64_t seed, const RunResult& r, std::size_t task_count, const LowerBoundComparison& bound,
            std::size_t checker_violations) {
     seeds.push_back(seed);
+    all_done.push_back(r.tasks_completed == task_count);
     energy_kj.push_back(r.total_energy_j / 1e3);
     // A run without a finished task has no energy per task; it shows in `tasks`.
     if (r.tasks_completed > 0) {
       energy_per_task_kj.push_back(r.total_energy_j / 1e3 / static_cast<double>(r.tasks_completed));
     }
-    makespan_s.push_back(r.makespan_s);
+    if (r.tasks_completed > 0) makespan_s.push_back(r.makespan_s);  // no makespan without a finished task
     conflicts.push_back(static_cast<double>(r.conflict_count()));
     tasks.push_back(static_cast<double>(r.tasks_completed));
     if (bound.ratio) ratio.push_back(*bound.ratio);  // runs not comparable stay out of E/LB
-    if (r.status == RunStatus::completed) ++completed_runs;
+    if (r.status == RunStatus::completed || r.status == RunStatus::shift_end) ++completed_runs;
     if (r.status == RunStatus::gridlock) ++gridlocked_runs;
     violations += checker_violations;
   }
@@ -174,11 +184,11 @@ std::string cell(const std::vector<double>& values, int decimals) {
   if (s.n == 0) return "-";
   if (s.n < 2) return fmt::format("{:.{}f}", s.mean, decimals);
   // An interval over seeds that changed nothing would claim a precision the runs do not have.
-  if (all_equal(values)) return fmt::format("{:.{}f} (every seed)", s.mean, decimals);
+  if (all_equal(values)) return fmt::format("{:.{}f} (1 outcome)", s.mean, decimals);
   return fmt::format("{:.{}f} +- {:.{}f}", s.mean, decimals, s.ci95_half_width, decimals);
 }
 
-void print_table(const std::vector<PolicyRows>& rows, std::size_t task_count) {
+void print_table(const std::vector<PolicyRows>& rows, std::optional<std::size_t> task_count) {
   const std::vector<std::string> header{"policy",     "runs",      "completed", "energy kJ", "kJ/task",
                                         "makespan s", "conflicts", "tasks",     "E/LB",      "checker"};
   std::vector<std::vector<std::string>> table{header};
@@ -195,10 +205,11 @@ void print_table(const std::vector<PolicyRows>& rows, std::size_t task_count) {
   for (const auto& line : table) {
     for (std::size_t c = 0; c < line.size(); ++c) widths[c] = std::max(widths[c], line[c].size());
   }
-  fmt::print("\nmean +- 95% confidence half-width (Student t) over seeds; tasks out of {}; "
+  fmt::print("\nmean +- 95% confidence half-width (Student t) over seeds; {}; "
              "E/LB = energy / lower bound (of the work done for a run cut short; runs not comparable left "
              "out); checker = collisions the trace checker found\n",
-             task_count);
+             task_count ? fmt::format("tasks out of {}", *task_count)
+                        : std::string("tasks done (each seed its own shift)"));
   for (std::size_t i = 0; i < table.size(); ++i) {
     std::string text;
     for (std::size_t c = 0; c < table[i].size(); ++c) {
@@ -211,38 +222,30 @@ void print_table(const std::vector<PolicyRows>& rows, std::size_t task_count) {
 }
 
 // A - B on equal seeds, for the runs where both completed every task (a
-// run cut short spends less energy for less work: not comparable).
-void print_paired(const std::vector<PolicyRows>& rows, std::size_t task_count) {
-  const auto find = [&rows](const std::string& label) -> const PolicyRows* {
-    for (const PolicyRows& r : rows) {
-      if (r.label == label) return &r;
-    }
-    return nullptr;
-  };
-  std::vector<std::pair<std::string, std::string>> pairs{{"qlearning", "maddpg"}};
-  for (const char* eps : {"eps-maddpg(0.01)", "eps-maddpg(0.05)", "eps-maddpg(0.1)"}) pairs.emplace_back("maddpg", eps);
-  for (const char* learner : {"qlearning", "maddpg", "eps-maddpg(0.01)", "eps-maddpg(0.05)", "eps-maddpg(0.1)"}) {
-    pairs.emplace_back(learner, "shortest");
-    pairs.emplace_back(learner, "reserve");
-  }
+// run cut short spends less energy for less work: not comparable): every
+// learner against every planner, and the learners among themselves.
+void print_paired(const std::vector<PolicyVariant>& variants, const std::vector<PolicyRows>& rows) {
   std::vector<std::string> lines;
-  for (const auto& [a_label, b_label] : pairs) {
-    const PolicyRows* a = find(a_label);
-    const PolicyRows* b = find(b_label);
-    if (a == nullptr || b == nullptr) continue;
-    std::vector<double> diff;
-    for (std::size_t i = 0; i < a->seeds.size(); ++i) {
-      for (std::size_t j = 0; j < b->seeds.size(); ++j) {
-        const bool both_done = a->tasks[i] == static_cast<double>(task_count) && b->tasks[j] == static_cast<double>(task_count);
-        if (a->seeds[i] == b->seeds[j] && both_done) diff.push_back(a->energy_kj[i] - b->energy_kj[j]);
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    for (std::size_t k = i + 1; k < variants.size(); ++k) {
+      if (!variants[i].learner) continue;  // planners against planners: the report has them
+      const PolicyRows& a = rows[i];
+      const PolicyRows& b = rows[k];
+      std::vector<double> diff;
+      for (std::size_t x = 0; x < a.seeds.size(); ++x) {
+        for (std::size_t y = 0; y < b.seeds.size(); ++y) {
+          if (a.seeds[x] == b.seeds[y] && a.all_done[x] && b.all_done[y]) {
+            diff.push_back(a.energy_kj[x] - b.energy_kj[y]);
+          }
+        }
       }
+      if (diff.empty()) continue;
+      std::vector<double> sorted = diff;
+      std::sort(sorted.begin(), sorted.end());
+      const auto distinct = static_cast<std::size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+      lines.push_back(fmt::format("{:<18} - {:<18} {:>2} seeds  {:>24} kJ  ({} distinct)", a.label, b.label,
+                                  diff.size(), cell(diff, 1), distinct));
     }
-    if (diff.empty()) continue;
-    std::vector<double> sorted = diff;
-    std::sort(sorted.begin(), sorted.end());
-    const auto distinct = static_cast<std::size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
-    lines.push_back(fmt::format("{:<18} - {:<18} {:>2} seeds  {:>24} kJ  ({} distinct)", a_label, b_label, diff.size(),
-                                cell(diff, 1), distinct));
   }
   if (lines.empty()) return;
   fmt::print("\npaired energy differences on equal seeds (runs where both finished every task; mean +- 95% CI)\n");
@@ -279,82 +282,65 @@ std::vector<PolicyVariant> choose_variants(const std::vector<std::string>& names
 
 struct ExperimentContext {
   const ExperimentArguments& args;
-  const Scenario& scenario;
   ResultStore* store;  // null without --db
+  std::optional<std::int64_t> batch;
   const InterruptFlag& interrupt;
   ProgressLine& progress;
 };
 
-// One variant and seed: train and evaluate a learner, or run a classical
-// policy; stores the evaluation. Nothing when Ctrl-C stopped the training.
-std::optional<Evaluation> run_variant(const ExperimentContext& c, const PolicyVariant& v, std::uint64_t seed) {
-  const ExperimentArguments& args = c.args;
-  RunInfo info;
-  info.policy = v.policy;
-  info.layout = args.scenario.layout;
-  info.tasks_file = args.scenario.tasks_file();
-  info.seed = seed;
-  info.energy_preset = args.scenario.energy;
-  info.scenario = default_scenario_name(args.scenario.layout, args.scenario.tasks_file());
-  info.scenario_settings = describe_scenario_settings(c.scenario.simulation, c.scenario.agents);
-  info.params = {{"role", "evaluation"}, {"seed", fmt::format("{}", seed)}};
-  Evaluation evaluation;
-  if (v.learner) {
-    LearnerRun run;
-    apply_learner_options(args.learner, run);
-    run.options.epsilon = v.options.epsilon;
-    run.policy = v.policy;
-    run.seed = seed;
-    run.evaluation_seed = seed;  // the evaluation below: early stopping selects on this scenario
-    run.episodes = episodes_for(args, v);
-    run.max_sim_time_s = args.scenario.max_sim_time_s;
-    const std::size_t episodes = run.episodes;
-    auto policy = make_learning_policy(v.policy, c.scenario.layout, seed, run.options);
-    const auto on_episode = [&](const EpisodeStats& s) {
-      c.progress.step(
-          fmt::format("seed {}/{} {} episode {}/{}", seed, args.seeds, v.label, s.episode + 1, episodes),
-          s.episode + 1 == episodes);
-    };
-    const TrainingOutcome outcome = train_learner(c.scenario, args.scenario.layout, args.scenario.tasks_file(),
-                                                  *policy, run, c.store, &c.interrupt, on_episode);
-    if (c.store != nullptr) {
-      c.store->finish_training_run(outcome.training_run, outcome.interrupted ? "interrupted" : "completed", "");
-    }
-    if (outcome.interrupted) return std::nullopt;
-    policy->set_training(false);
-    evaluation = evaluate_once(c.scenario, *policy, seed);
-    info.params.emplace_back("episodes", fmt::format("{}", episodes));
-    info.params.emplace_back("epsilon", fmt::format("{}", v.options.epsilon));
-    info.params.emplace_back("actions", args.learner.actions);
-    info.params.emplace_back("reward", args.learner.reward);
-    if (outcome.best_evaluation) {
-      info.params.emplace_back("best_after_episodes",
-                               fmt::format("{}", outcome.evaluations[*outcome.best_evaluation].after_episodes));
-    }
-    if (c.store != nullptr) info.params.emplace_back("training_run", fmt::format("{}", outcome.training_run));
-  } else {
-    auto policy = make_policy(v.policy, c.scenario.layout, seed);
-    evaluation = evaluate_once(c.scenario, *policy, seed);
-  }
-  c.progress.step(fmt::format("seed {}/{} {} evaluated: {}/{} tasks", seed, args.seeds, v.label,
-                              evaluation.result.tasks_completed, c.scenario.tasks.size()),
-                  true);
+RunSpec spec_for(const ExperimentContext& c, const PolicyVariant& v, std::uint64_t seed) {
+  RunSpec spec = c.args.scenario;
+  spec.policy = v.policy;
+  spec.seed = seed;
+  spec.batch_id = c.batch;
+  spec.labels = {{"role", "evaluation"}};
   // The first seed's trace is stored too, so that the report can draw each
   // policy's routes (the paper's Figure 6); later seeds would only add rows.
-  const bool traced = seed == 1;
-  if (evaluation.bound.basis == BoundBasis::work_done) info.work_done_lower_bound_j = evaluation.bound.bound_j;
-  if (c.store != nullptr) {
-    c.store->write_run(info, evaluation.result, c.scenario.layout, c.scenario.tasks,
-                       traced ? &evaluation.events : nullptr);
+  spec.store_trace = seed == 1;
+  if (v.learner) {
+    apply_learner_options(c.args.learner, spec.training);
+    spec.training.options.epsilon = v.epsilon;
+    spec.training.episodes = episodes_for(c.args, v);
   }
-  return evaluation;
+  return spec;
 }
 
-int run_experiment(const ExperimentArguments& args) {
-  const Scenario scenario = load_scenario(args.scenario);
+// One variant and seed: train and evaluate a learner, or run a classical
+// policy; stores the evaluation. Nothing when Ctrl-C stopped the training.
+std::optional<ExecutedRun> run_variant(const ExperimentContext& c, std::size_t index, const PolicyVariant& v,
+                                       std::uint64_t seed, std::size_t& task_count) {
+  const ExperimentArguments& args = c.args;
+  PreparedRun prepared = prepare(spec_for(c, v, seed));
+  task_count = prepared.scenario->tasks.size();
+  if (v.learner) {
+    const std::size_t episodes = prepared.spec.training.episodes;
+    TrainingHooks hooks;
+    hooks.on_episode = [&](const EpisodeStats& s) {
+      c.progress.step(index,
+                      fmt::format("seed {}/{} {} episode {}/{}", seed, args.seeds, v.label, s.episode + 1, episodes),
+                      s.episode + 1 == episodes);
+    };
+    hooks.should_stop = [&c] { return c.interrupt.raised(); };
+    if (run_training(prepared, c.store, hooks).interrupted) return std::nullopt;
+  }
+  ExecutedRun run = execute(prepared, c.store);
+  for (const auto& violation : run.violations) {
+    fmt::print(stderr, "collision ({} seed {}): {}\n", v.label, seed, violation.what);
+  }
+  c.progress.step(index, fmt::format("seed {}/{} {} evaluated: {}/{} tasks", seed, args.seeds, v.label,
+                                     run.result.tasks_completed, task_count),
+                  true);
+  return run;
+}
+
+int run_experiment(ExperimentArguments args) {
+  settle_task_source(args.scenario);
   std::vector<PolicyVariant> variants;
   try {
+    const RunScenario scenario = load_run_scenario(args.scenario);  // bad files fail before any run
     variants = choose_variants(args.policies, scenario.layout);
+    RunSpec probe = args.scenario;
+    apply_learner_options(args.learner, probe.training);  // a bad curriculum fails now, not after a training
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "agvsim: {}\n", e.what());
     return kExitUsage;
@@ -363,35 +349,49 @@ int run_experiment(const ExperimentArguments& args) {
     fmt::print(stderr, "agvsim: no policy left to run\n");
     return kExitUsage;
   }
-  try {
-    (void)parse_curriculum(args.learner.curriculum);  // a bad one fails now, not after the first training
-  } catch (const std::invalid_argument& e) {
-    fmt::print(stderr, "agvsim: {}\n", e.what());
-    return kExitUsage;
-  }
   std::unique_ptr<ResultStore> store;
-  if (!args.db.empty()) store = std::make_unique<ResultStore>(args.db);
+  std::optional<std::int64_t> batch;
+  if (!args.db.empty()) {
+    store = std::make_unique<ResultStore>(args.db);
+    BatchInfo info;
+    info.kind = "experiment";
+    info.name = args.scenario.scenario.empty()
+                    ? default_scenario_name(args.scenario.layout, args.scenario.orders_per_seed
+                                                                      ? std::string("orders-per-seed")
+                                                                      : args.scenario.orders.empty()
+                                                                            ? args.scenario.tasks
+                                                                            : args.scenario.orders)
+                    : args.scenario.scenario;
+    info.planned_runs = variants.size() * args.seeds;
+    batch = store->begin_batch(info);
+  }
 
-  std::size_t steps_per_seed = 0;
-  for (const auto& v : variants) steps_per_seed += v.learner ? episodes_for(args, v) + 1 : 1;
-  ProgressLine progress(steps_per_seed * args.seeds);
+  std::vector<std::size_t> steps;
+  for (const auto& v : variants) steps.push_back(episodes_for(args, v) + 1);
+  ProgressLine progress(steps, args.seeds);
   std::vector<PolicyRows> rows;
-  for (const auto& v : variants) rows.push_back({v.label, {}, {}, {}, {}, {}, {}, {}, 0, 0, 0});
+  for (const auto& v : variants) {
+    PolicyRows r;
+    r.label = v.label;
+    rows.push_back(std::move(r));
+  }
 
   const InterruptFlag interrupt;
-  const ExperimentContext context{args, scenario, store.get(), interrupt, progress};
+  const ExperimentContext context{args, store.get(), batch, interrupt, progress};
+  std::size_t task_count = 0;
   for (std::uint64_t seed = 1; seed <= args.seeds && !interrupt.raised(); ++seed) {
     for (std::size_t i = 0; i < variants.size() && !interrupt.raised(); ++i) {
-      if (const auto evaluation = run_variant(context, variants[i], seed)) {
-        rows[i].add(seed, evaluation->result, evaluation->bound, evaluation->violations);
+      if (const auto run = run_variant(context, i, variants[i], seed, task_count)) {
+        rows[i].add(seed, run->result, task_count, run->bound, run->violations.size());
       }
     }
   }
   progress.finish();
+  if (store) store->finish_batch(*batch, interrupt.raised() ? "interrupted" : "completed");
   if (interrupt.raised()) fmt::print("interrupted: the table covers the runs finished so far\n");
-  print_table(rows, scenario.tasks.size());
-  print_paired(rows, scenario.tasks.size());
-  if (store) fmt::print("stored every evaluation run and training episode in {}\n", args.db);
+  print_table(rows, args.scenario.orders_per_seed ? std::nullopt : std::optional<std::size_t>(task_count));
+  print_paired(variants, rows);
+  if (store) fmt::print("stored every evaluation run and training episode in {} (batch {})\n", args.db, *batch);
 
   if (interrupt.raised()) return kExitInterrupted;
   const bool any_violation =
@@ -407,6 +407,8 @@ void add_experiment_command(CLI::App& app, CommandActions& actions) {
       "experiment", "Train and evaluate every learner and run every classical policy over several seeds");
   add_scenario_options(*cmd, args->scenario);
   add_learner_options(*cmd, args->learner);
+  cmd->add_option("--scenario", args->scenario.scenario,
+                  "Name of the scenario in the store (default: the layout's and the task file's names)");
   cmd->add_option("--seeds", args->seeds, "Seeds 1..N per policy")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--episodes", args->episodes, "Training episodes per MADDPG learner and seed")
       ->check(CLI::PositiveNumber)
@@ -417,8 +419,9 @@ void add_experiment_command(CLI::App& app, CommandActions& actions) {
       ->capture_default_str();
   cmd->add_option("--db", args->db, "SQLite file for runs and training episodes");
   cmd->add_option("--policies", args->policies,
-                  "Comma-separated subset: qlearning, maddpg, eps-maddpg (all three epsilons) or "
-                  "eps-maddpg(0.05), shortest, dstar-lite, reserve")
+                  fmt::format("Comma-separated subset of {} (eps-maddpg runs all three epsilons of the paper; "
+                              "eps-maddpg(0.05) one of them)",
+                              policy_names_text()))
       ->delimiter(',');
   cmd->footer("Exit codes: 0 done, 1 bad input or a collision, 2 usage, 130 stopped by Ctrl-C.");
   actions.push_back({cmd, [args] { return run_experiment(*args); }});

@@ -1,9 +1,6 @@
 #include "learner_training.hpp"
 
-#include "agvsim/io/input_error.hpp"
-#include "agvsim/io/layout_io.hpp"
-#include "agvsim/io/model_file.hpp"
-#include "agvsim/io/task_io.hpp"
+#include "agvsim/policies/registry.hpp"
 
 #include <fmt/format.h>
 
@@ -13,156 +10,68 @@
 
 namespace agvsim::cli {
 
-void add_scenario_options(CLI::App& command, ScenarioArguments& args) {
-  command.add_option("--layout", args.layout, "Layout folder or MovingAI .map")->capture_default_str();
-  auto* tasks = command.add_option("--tasks", args.tasks, "tasks.csv")->capture_default_str();
-  command.add_option("--orders", args.orders, "A shift's orders instead of --tasks (see `simulate --orders`)")
-      ->excludes(tasks);
-  add_shift_options(command, args.shift);
-  command.add_option("--energy", args.energy, "Energy model")
+RunSpec default_run_spec() {
+  RunSpec spec;
+  spec.layout = std::string(AGVSIM_DEFAULT_DATA_DIR) + "/paper";
+  spec.tasks = std::string(AGVSIM_DEFAULT_DATA_DIR) + "/paper/tasks.csv";
+  return spec;
+}
+
+namespace {
+
+// "RATE,HOURS" (orders per hour, shift hours), both positive.
+CLI::Validator orders_per_seed_validator() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double rate = 0.0, hours = 0.0;
+        char comma = 0;
+        std::istringstream in(text);
+        if ((in >> rate >> comma >> hours) && comma == ',' && (in >> std::ws).eof() && std::isfinite(rate) &&
+            std::isfinite(hours) && rate > 0.0 && hours > 0.0) {
+          return {};
+        }
+        return fmt::format("'{}' is not RATE,HOURS (orders per hour and shift hours, both positive, e.g. 125,8)",
+                           text);
+      },
+      "RATE,HOURS", "orders per seed");
+}
+
+}  // namespace
+
+void add_scenario_options(CLI::App& command, RunSpec& spec) {
+  command.add_option("--layout", spec.layout, "Layout folder or MovingAI .map")->capture_default_str();
+  auto* tasks = command.add_option("--tasks", spec.tasks, "tasks.csv (or a MovingAI .scen)")->capture_default_str();
+  auto* orders = command.add_option("--orders", spec.orders,
+                                    "A shift's orders (tasks.csv format with release_s, due_s, priority; see "
+                                    "`agvsim orders generate`)");
+  orders->excludes(tasks);
+  command
+      .add_option_function<std::string>(
+          "--orders-per-seed",
+          [&spec](const std::string& text) {
+            OrdersPerSeed o;
+            char comma = 0;
+            std::istringstream(text) >> o.rate_per_hour >> comma >> o.hours;
+            spec.orders_per_seed = o;
+          },
+          "A shift generated from each run's seed (as `agvsim orders generate --rate RATE --hours HOURS "
+          "--seed SEED`), so seeds vary the orders: RATE,HOURS")
+      ->check(orders_per_seed_validator())
+      ->excludes(tasks)
+      ->excludes(orders);
+  add_shift_options(command, spec.shift);
+  command.add_option("--energy", spec.energy, "Energy model")
       ->check(CLI::IsMember({"paper", "physical"}))
       ->capture_default_str();
-  command.add_option("--max-sim-time", args.max_sim_time_s, "Simulated-time limit per episode, s")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  command.add_option("--max-sim-time", spec.max_sim_time_s,
+                     fmt::format("Simulated-time limit (per episode when training), s (default: {} s for a "
+                                 "learner on tasks, {} s otherwise)",
+                                 kLearnerMaxSimTimeS, SimulationConfig{}.max_sim_time_s))
+      ->check(CLI::PositiveNumber);
 }
 
-Scenario load_scenario(const ScenarioArguments& args) {
-  Scenario s;
-  s.layout = load_layout(args.layout);
-  const bool shift = !args.orders.empty();
-  s.tasks = load_task_file(args.tasks_file(), s.layout, args.shift.agvs);
-  apply_shift_options(args.shift, shift, args.layout, s.layout, s.tasks, s.simulation);
-  s.dispatcher = !args.shift.dispatch.empty() ? args.shift.dispatch : (shift ? "fifo-nearest" : "fixed");
-  s.simulation.energy.preset = *parse_energy_preset(args.energy);
-  s.simulation.max_sim_time_s = args.max_sim_time_s;
-  s.agents = s.simulation.agv_count != 0 ? s.simulation.agv_count : fleet_size_for(s.tasks);
-  return s;
-}
-
-std::vector<Task> load_task_file(const std::string& path, const Layout& layout, std::size_t max_tasks) {
-  if (path.ends_with(".scen")) return load_movingai_scen(path, layout, max_tasks);
-  return load_tasks(path, layout);
-}
-
-TrainingEpisodeRow to_training_row(const EpisodeStats& stats) {
-  TrainingEpisodeRow row;
-  row.episode = stats.episode;
-  row.reward = stats.total_reward;
-  row.energy_j = stats.total_energy_j;
-  row.makespan_s = stats.makespan_s;
-  row.tasks_completed = stats.tasks_completed;
-  row.conflicts = stats.conflicts;
-  row.collisions = stats.collisions;
-  row.epsilon = stats.exploration_rate;
-  row.status = std::string(to_string(stats.status));
-  row.wall_s = stats.wall_s;
-  return row;
-}
-
-TrainingOutcome train_learner(const Scenario& scenario, const std::string& layout_path,
-                              const std::string& tasks_path, LearningPolicy& policy, const LearnerRun& run,
-                              ResultStore* store, const InterruptFlag* interrupt,
-                              const EpisodeProgressFn& progress, const EvaluationProgressFn& shown) {
-  TrainingOutcome outcome;
-  if (store != nullptr) {
-    TrainingRunInfo info;
-    info.policy = run.policy;
-    info.seed = run.seed;
-    info.episodes = run.episodes;
-    info.epsilon = run.options.epsilon;
-    info.layout = layout_path;
-    info.tasks_file = tasks_path;
-    info.actions = std::string(to_string(run.options.actions));
-    info.reward_kind = std::string(to_string(run.options.reward));
-    outcome.training_run = store->begin_training_run(info);
-  }
-  TrainingConfig config;
-  config.episodes = run.episodes;
-  config.seed = run.seed;
-  config.max_sim_time_s = run.max_sim_time_s;
-  config.dispatcher = scenario.dispatcher;
-  config.evaluate_every = run.evaluate_every;
-  config.patience = run.patience;
-  config.evaluation_seed = run.evaluation_seed;
-  config.curriculum = run.curriculum;
-  const auto on_episode = [&](const EpisodeStats& stats) {
-    // Written before anything else sees the episode, so Ctrl-C right after keeps it.
-    if (store != nullptr) store->write_training_episode(outcome.training_run, to_training_row(stats));
-    if (progress) progress(stats);
-  };
-  const auto on_evaluation = [&](const EvaluationStats& e) {
-    if (shown) shown(e);
-    if (store == nullptr) return;
-    TrainingEvaluationRow row;
-    row.after_episodes = e.after_episodes;
-    row.tasks_completed = e.stats.tasks_completed;
-    row.energy_j = e.stats.total_energy_j;
-    row.makespan_s = e.stats.makespan_s;
-    row.conflicts = e.stats.conflicts;
-    row.collisions = e.stats.collisions;
-    row.reward = e.stats.total_reward;
-    row.status = std::string(to_string(e.stats.status));
-    row.wall_s = e.stats.wall_s;
-    row.best = e.best_so_far;
-    store->write_training_evaluation(outcome.training_run, row);
-  };
-  const auto should_stop = [interrupt] { return interrupt != nullptr && interrupt->raised(); };
-  TrainingResult result = train_with_evaluations(scenario.layout, scenario.tasks, scenario.simulation, policy, config,
-                                                 on_episode, on_evaluation, should_stop);
-  outcome.episodes = std::move(result.episodes);
-  outcome.evaluations = std::move(result.evaluations);
-  outcome.best_evaluation = result.best_evaluation;
-  outcome.interrupted = !result.stopped_early && outcome.episodes.size() < run.episodes;
-  if (store != nullptr && outcome.best_evaluation) {
-    store->set_training_best(outcome.training_run, outcome.evaluations[*outcome.best_evaluation].after_episodes);
-  }
-  return outcome;
-}
-
-void save_model(const std::string& path, const std::string& policy_name, const Layout& layout,
-                const LearningPolicy& policy) {
-  std::ostringstream payload;
-  policy.save(payload);
-  ModelHeader header;
-  header.policy = policy_name;
-  header.layout_fingerprint = policy.portable() ? 0 : layout_fingerprint(layout);
-  header.agents = policy.agent_count();
-  write_model_file(path, header, payload.str());
-}
-
-void load_model(const std::string& path, const std::string& policy_name, const Layout& layout,
-                std::size_t agents, LearningPolicy& policy) {
-  const ModelFile model = read_model_file(path);
-  check_model_fits(model, path, policy_name, layout, agents);
-  std::istringstream payload(model.payload);
-  try {
-    policy.load(payload);
-  } catch (const std::exception& e) {
-    throw InputError(path, 0, fmt::format("the {} parameters cannot be read: {}", policy_name, e.what()));
-  }
-  if (!policy.portable() && policy.agent_count() != agents) {
-    throw InputError(path, 0, fmt::format("the header says {} AGVs but the parameters are for {}", agents,
-                                          policy.agent_count()));
-  }
-}
-
-std::unique_ptr<LearningPolicy> load_learner(const std::string& path, const std::string& policy_name,
-                                             const Layout& layout, std::size_t agents, std::uint64_t seed) {
-  const ModelFile model = read_model_file(path);
-  // The payload's first words say which kind of learner wrote it.
-  std::istringstream head(model.payload);
-  std::string magic;
-  int version = 0, shared = 0;
-  head >> magic >> version >> shared;
-  LearnerOptions options;
-  const bool route = magic.rfind("agvsim-route-", 0) == 0;
-  options.actions = route ? LearnerActions::route : LearnerActions::paper;
-  if (route) options.share_parameters = shared != 0;
-  auto policy = make_learning_policy(policy_name, layout, seed, options);
-  load_model(path, policy_name, layout, agents, *policy);
-  policy->set_training(false);
-  return policy;
+void settle_task_source(RunSpec& spec) {
+  if (!spec.orders.empty() || spec.orders_per_seed) spec.tasks.clear();
 }
 
 std::vector<TrainingConfig::Stage> parse_curriculum(const std::string& text) {
@@ -201,15 +110,15 @@ void add_learner_options(CLI::App& command, LearnerArguments& args) {
                      "Stages TASKS:EPISODES,... on the first TASKS tasks (e.g. 5:10,10:10,20:10), then all tasks");
 }
 
-void apply_learner_options(const LearnerArguments& args, LearnerRun& run) {
-  run.options.actions = *parse_learner_actions(args.actions);
-  run.options.reward = *parse_reward_kind(args.reward);
-  run.options.mask_actions = args.mask;
-  run.options.use_prior = args.prior;
-  if (!args.sharing) run.options.share_parameters = false;
-  run.evaluate_every = args.evaluate_every;
-  run.patience = args.patience;
-  run.curriculum = parse_curriculum(args.curriculum);
+void apply_learner_options(const LearnerArguments& args, LearnerTraining& training) {
+  training.options.actions = *parse_learner_actions(args.actions);
+  training.options.reward = *parse_reward_kind(args.reward);
+  training.options.mask_actions = args.mask;
+  training.options.use_prior = args.prior;
+  if (!args.sharing) training.options.share_parameters = false;
+  training.evaluate_every = args.evaluate_every;
+  training.patience = args.patience;
+  training.curriculum = parse_curriculum(args.curriculum);
 }
 
 std::string format_duration(double seconds) {

@@ -5,6 +5,8 @@
 
 #include "shift_options.hpp"
 
+#include "agvsim/runner/shift_settings.hpp"
+
 #include "agvsim/core/dispatch.hpp"
 #include "agvsim/core/simulation.hpp"
 #include "agvsim/core/trace.hpp"
@@ -23,8 +25,8 @@ namespace {
 constexpr double kJoulesPerKwh = 3.6e6;
 constexpr double kWattsPerKw = 1e3;
 
-ShiftOptions shift_options_for(const ScenarioSettings& s) {
-  ShiftOptions o;
+ShiftSpec shift_options_for(const ScenarioSettings& s) {
+  ShiftSpec o;
   if (s.agvs) o.agvs = *s.agvs;
   if (s.dispatch) o.dispatch = *s.dispatch;
   if (s.idle) o.idle = std::string(to_string(*s.idle));
@@ -156,7 +158,7 @@ ScenarioCheck check_scenario(const ConflictScenario& scenario, const ScenarioExp
   const ScenarioSettings& s = scenario.settings;
   try {
     SimulationConfig config;
-    apply_shift_options(shift_options_for(s), false, scenario.folder, scenario.layout, scenario.tasks, config);
+    apply_shift_spec(shift_options_for(s), false, scenario.folder, scenario.layout, scenario.tasks, config);
     config.seed = s.seed.value_or(config.seed);
     config.max_sim_time_s = s.max_sim_time_s.value_or(kDefaultScenarioSimTimeS);
     config.max_wall_time_s = options.max_wall_time_s;

@@ -13,6 +13,7 @@
 #include "agvsim/io/result_store.hpp"
 #include "agvsim/io/task_io.hpp"
 #include "agvsim/policies/registry.hpp"
+#include "agvsim/runner/run_pipeline.hpp"
 
 #include <fmt/format.h>
 
@@ -25,20 +26,8 @@ namespace agvsim::cli {
 namespace {
 
 struct SimulateArguments {
-  std::string layout = std::string(AGVSIM_DEFAULT_DATA_DIR) + "/paper";
-  std::string tasks = std::string(AGVSIM_DEFAULT_DATA_DIR) + "/paper/tasks.csv";
-  std::string orders;  // a shift's orders (tasks.csv format) instead of --tasks
-  ShiftOptions shift;
-  std::string policy = "dstar-lite";
-  std::uint64_t seed = 1;
+  RunSpec spec = default_run_spec();
   std::string db;
-  std::string scenario;  // name in the store; empty: default_scenario_name
-  std::string model;  // trained parameters of a learning policy, evaluated greedily
-  std::string energy = "paper";
-  bool trace = false;
-  bool check = true;
-  double max_sim_time_s = SimulationConfig{}.max_sim_time_s;
-  double max_wall_time_s = SimulationConfig{}.max_wall_time_s;
 };
 
 void print_shift_summary(const RunResult& r, const std::vector<Task>& tasks) {
@@ -129,10 +118,10 @@ void warn_gridlocks(const RunResult& r, const Layout& layout) {
   }
 }
 
-void print_run_summary(const SimulateArguments& args, const RunResult& r, std::size_t task_count,
+void print_run_summary(const RunSpec& spec, const RunResult& r, std::size_t task_count,
                        const LowerBoundComparison& bound) {
-  fmt::print("policy {} | dispatch {} | seed {} | energy model {}\n", args.policy, r.dispatcher, args.seed,
-             args.energy);
+  fmt::print("policy {} | dispatch {} | seed {} | energy model {}\n", spec.policy, r.dispatcher, spec.seed,
+             spec.energy);
   fmt::print("status           {}\n", to_string(r.status));
   fmt::print("tasks done       {} / {}\n", r.tasks_completed, task_count);
   fmt::print("makespan         {:.1f} s (last AGV parked at {:.1f} s)\n", r.makespan_s, r.end_s);
@@ -150,91 +139,44 @@ void print_run_summary(const SimulateArguments& args, const RunResult& r, std::s
   fmt::print("events           {} in {:.1f} ms\n", r.events, r.wall_s * 1e3);
 }
 
-int run_simulate(const SimulateArguments& args) {
-  if (!args.model.empty() && !is_learning_policy(args.policy)) {
-    fmt::print(stderr, "agvsim: --model needs a learning policy (qlearning, maddpg, eps-maddpg), not '{}'\n",
-               args.policy);
+int run_simulate(SimulateArguments args) {
+  settle_task_source(args.spec);
+  const RunSpec& spec = args.spec;
+  PreparedRun prepared;
+  try {
+    prepared = prepare(spec);
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "agvsim: {}\n", e.what());
     return kExitUsage;
   }
-  if (args.shift.battery.low_soc >= args.shift.battery.target_soc) {
-    fmt::print(stderr, "agvsim: --low-soc {} must be below --target-soc {}: a charge would never end above it\n",
-               args.shift.battery.low_soc, args.shift.battery.target_soc);
-    return kExitUsage;
-  }
-  const Layout layout = load_layout(args.layout);
-  const bool shift = !args.orders.empty();
-  const std::string& tasks_file = shift ? args.orders : args.tasks;
-  const std::vector<Task> tasks = load_task_file(tasks_file, layout, args.shift.agvs);
-  SimulationConfig config;
-  apply_shift_options(args.shift, shift, args.layout, layout, tasks, config);
-  const std::string dispatch =
-      !args.shift.dispatch.empty() ? args.shift.dispatch : (shift ? "fifo-nearest" : "fixed");
-  config.seed = args.seed;
-  config.max_sim_time_s = args.max_sim_time_s;
-  config.max_wall_time_s = args.max_wall_time_s;
-  config.energy.preset = *parse_energy_preset(args.energy);
-  // Open the store first: a bad --db path fails before the run, not after.
+  // Open the store before the run: a bad --db path fails first, not after.
   std::unique_ptr<ResultStore> store;
   if (!args.db.empty()) store = std::make_unique<ResultStore>(args.db);
-
-  std::unique_ptr<RoutingPolicy> policy;
-  if (!args.model.empty()) {
-    // Greedy: no exploration, no updates.
-    auto learner = load_learner(args.model, args.policy, layout,
-                                config.agv_count ? config.agv_count : fleet_size_for(tasks), args.seed);
-    fmt::print("model            {} (greedy)\n", args.model);
-    policy = std::move(learner);
-  } else {
-    if (is_learning_policy(args.policy)) {
-      fmt::print("note             {} is untrained (greedy: route-level learners then drive on the planner's "
-                 "prior, like shortest); train it with `agvsim train --save FILE` and pass --model FILE\n",
-                 args.policy);
-      auto learner = make_learning_policy(args.policy, layout, args.seed);
-      learner->set_training(false);
-      policy = std::move(learner);
-    } else {
-      policy = make_policy(args.policy, layout, args.seed);
-    }
+  if (!spec.model.empty()) {
+    fmt::print("model            {} (greedy)\n", spec.model);
+  } else if (prepared.learner != nullptr) {
+    fmt::print("note             {} is untrained (greedy: route-level learners then drive on the planner's "
+               "prior, like shortest); train it with `agvsim train --save FILE` and pass --model FILE\n",
+               spec.policy);
   }
-  Simulation sim(layout, tasks, config, *policy, nullptr, make_dispatcher(dispatch));
-  TraceRecorder trace;
-  if (args.trace || args.check) sim.add_observer(trace);
   ProgressPrinter progress;
-  sim.add_observer(progress);
-  const RunResult result = sim.run();
+  const ExecutedRun run = execute(prepared, store.get(), {&progress});
   progress.finish();
-  const LowerBoundComparison bound =
-      compare_with_lower_bound(layout, tasks, result, config.motion, EnergyModel(config.energy));
-  print_run_summary(args, result, tasks.size(), bound);
-  warn_gridlocks(result, layout);
-  if (shift || !result.charges.empty() || result.orders_refused > 0) print_shift_summary(result, tasks);
-
-  if (args.check) {
-    const auto violations = validate(layout, trace.events);
-    for (const auto& v : violations) fmt::print(stderr, "collision: {}\n", v.what);
-    if (!violations.empty()) return kExitInvalidInput;
-    fmt::print("checker          no collisions in {} trace events\n", trace.events.size());
+  const RunResult& result = run.result;
+  const RunScenario& scenario = *prepared.scenario;
+  print_run_summary(spec, result, scenario.tasks.size(), run.bound);
+  warn_gridlocks(result, scenario.layout);
+  if (is_shift(spec) || !result.charges.empty() || result.orders_refused > 0) {
+    print_shift_summary(result, scenario.tasks);
   }
-  if (store) {
-    RunInfo info;
-    info.policy = args.policy;
-    info.layout = args.layout;
-    info.tasks_file = tasks_file;
-    info.seed = args.seed;
-    info.energy_preset = args.energy;
-    info.scenario = args.scenario.empty() ? default_scenario_name(args.layout, tasks_file) : args.scenario;
-    info.scenario_settings = describe_scenario_settings(config, result.agvs.size());
-    if (bound.basis == BoundBasis::work_done) info.work_done_lower_bound_j = bound.bound_j;
-    if (!args.model.empty()) info.params.emplace_back("model", args.model);
-    info.params.insert(info.params.end(), {{"energy", args.energy}, {"dispatch", dispatch}});
-    const auto more = run_limit_params(config);
-    info.params.insert(info.params.end(), more.begin(), more.end());
-    const auto run_id = store->write_run(info, result, layout, tasks, args.trace ? &trace.events : nullptr);
-    fmt::print("stored           run {} in {}\n", run_id, args.db);
+  if (spec.check) {
+    for (const auto& v : run.violations) fmt::print(stderr, "collision: {}\n", v.what);
+    if (run.violations.empty()) fmt::print("checker          no collisions in {} trace events\n", run.events.size());
   }
+  if (run.run_id) fmt::print("stored           run {} in {}\n", *run.run_id, args.db);
+  if (!run.violations.empty()) return kExitInvalidInput;
   if (result.status == RunStatus::gridlock) return kExitGridlock;
-  const bool finished = result.status == RunStatus::completed || result.status == RunStatus::shift_end;
-  return finished ? kExitOk : kExitRunIncomplete;
+  return finished(run) ? kExitOk : kExitRunIncomplete;
 }
 
 }  // namespace
@@ -242,29 +184,21 @@ int run_simulate(const SimulateArguments& args) {
 void add_simulate_commands(CLI::App& app, CommandActions& actions) {
   auto args = std::make_shared<SimulateArguments>();
   CLI::App* sim = app.add_subcommand("simulate", "Run one routing policy on a layout and its tasks");
-  sim->add_option("--layout", args->layout, "Layout folder or MovingAI .map")->capture_default_str();
-  auto* tasks_opt = sim->add_option("--tasks", args->tasks, "tasks.csv")->capture_default_str();
-  sim->add_option("--orders", args->orders,
-                  "A shift's orders (tasks.csv format with release_s, due_s, priority; see `agvsim "
-                  "orders generate`)")
-      ->excludes(tasks_opt);
-  add_shift_options(*sim, args->shift);
-  sim->add_option("--policy", args->policy, "Routing policy (see `agvsim policies`)")->capture_default_str();
-  sim->add_option("--seed", args->seed, "Seed of every random stream of the run")
+  add_scenario_options(*sim, args->spec);
+  sim->add_option("--policy", args->spec.policy, fmt::format("Routing policy: {}", policy_names_text()))
+      ->check(CLI::IsMember(policy_names()))
+      ->capture_default_str();
+  sim->add_option("--seed", args->spec.seed, "Seed of every random stream of the run")
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}))  // SQLite integers are signed
       ->capture_default_str();
   sim->add_option("--db", args->db, "SQLite file to append the run to");
-  sim->add_option("--scenario", args->scenario,
+  sim->add_option("--scenario", args->spec.scenario,
                   "Name of the scenario in the store (default: the layout's and the task file's names, "
                   "e.g. paper/tasks); reports group runs by the scenario's fingerprint, whatever the name");
-  sim->add_option("--model", args->model, "Model file from `agvsim train`: evaluate the learner greedily");
-  sim->add_option("--energy", args->energy, "Energy model")
-      ->check(CLI::IsMember({"paper", "physical"}))
-      ->capture_default_str();
-  sim->add_flag("--trace", args->trace, "Also store every event in the events table");
-  sim->add_flag("!--no-check", args->check, "Skip the independent collision checker");
-  sim->add_option("--max-sim-time", args->max_sim_time_s, "Simulated-time limit, s")->capture_default_str();
-  sim->add_option("--max-wall-time", args->max_wall_time_s, "Wall-time limit, s")->capture_default_str();
+  sim->add_option("--model", args->spec.model, "Model file from `agvsim train`: evaluate the learner greedily");
+  sim->add_flag("--trace", args->spec.store_trace, "Also store every event in the events table");
+  sim->add_flag("!--no-check", args->spec.check, "Skip the independent collision checker");
+  sim->add_option("--max-wall-time", args->spec.max_wall_time_s, "Wall-time limit, s")->capture_default_str();
   sim->footer("Exit codes: 0 all tasks done (or the shift ran to its end), 1 bad input or a collision, "
               "2 usage, 3 run incomplete, 4 gridlock (the fleet stood still with work pending and was not "
               "freed; a warning names the AGVs and their nodes).");
@@ -272,7 +206,9 @@ void add_simulate_commands(CLI::App& app, CommandActions& actions) {
 
   CLI::App* list = app.add_subcommand("policies", "List the routing policies");
   actions.push_back({list, [] {
-                       for (const auto& p : list_policies()) fmt::print("{:<14} {}\n", p.name, p.summary);
+                       for (const auto& p : list_policies()) {
+                         fmt::print("{:<14} {}{}\n", p.name, p.summary, p.learns ? " (learns)" : "");
+                       }
                        return kExitOk;
                      }});
 }

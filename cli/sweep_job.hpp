@@ -5,8 +5,13 @@
 
 #include "agvsim/io/result_store.hpp"
 #include "agvsim/io/sweep_file.hpp"
+#include "agvsim/runner/run_spec.hpp"
 
 namespace agvsim::cli {
+
+// The RunSpec of a row: what `agvsim simulate` would be given for it, plus
+// the row's job id as the label sweep_job.
+RunSpec run_spec_for(const SweepJob& job);
 
 // Classical policies: one run. Learners: `episodes` training episodes (one
 // training_runs row) then one greedy evaluation run, as `agvsim experiment`.

@@ -7,6 +7,7 @@
 
 #include "agvsim/io/input_error.hpp"
 #include "agvsim/io/result_store.hpp"
+#include "agvsim/io/store_merge.hpp"
 #include "agvsim/io/text_file.hpp"
 
 #include <fmt/format.h>
@@ -119,8 +120,20 @@ int finish_sweep(const SweepArguments& args, const std::vector<SweepJob>& jobs,
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     if (records[j].status == "completed") shards.push_back(scratch.shard(j));
   }
-  const std::size_t runs = merge_stores(args.db, shards).runs;
+  // The sweep's runs form one batch, so a report keeps an interrupted or
+  // partly failed sweep apart from complete ones.
+  std::int64_t batch = 0;
+  {
+    ResultStore out(args.db);
+    BatchInfo info;
+    info.kind = "sweep";
+    info.name = args.file;
+    info.planned_runs = jobs.size();
+    batch = out.begin_batch(info);
+  }
+  const std::size_t runs = merge_stores(args.db, shards, batch).runs;
   write_sweep_jobs(args.db, records);
+  ResultStore(args.db).finish_batch(batch, interrupted ? "interrupted" : failed == 0 ? "completed" : "failed");
   std::filesystem::remove_all(scratch.folder);
   fmt::print("{} jobs: {} completed, {} failed; {} runs merged into {} in {:.2f} s\n", jobs.size(), completed,
              failed, runs, args.db, seconds_since(merge_start));

@@ -8,6 +8,8 @@
 
 #include "agvsim/io/input_error.hpp"
 #include "agvsim/policies/registry.hpp"
+#include "agvsim/runner/model_files.hpp"
+#include "agvsim/runner/run_pipeline.hpp"
 
 #include <fmt/format.h>
 
@@ -27,23 +29,34 @@ namespace {
 inline constexpr std::size_t kRewardWindow = 10;
 
 struct TrainArguments {
-  ScenarioArguments scenario;
-  std::string policy = "qlearning";
-  double epsilon = LearnerOptions{}.epsilon;
-  std::size_t episodes = 100;
-  std::uint64_t seed = 1;
+  RunSpec spec = [] {
+    RunSpec s = default_run_spec();
+    s.policy = "qlearning";
+    s.training.episodes = 100;
+    return s;
+  }();
   std::string save;
   std::string db;
   LearnerArguments learner;
 };
 
-int run_train(const TrainArguments& args) {
-  if (!is_learning_policy(args.policy)) {
-    fmt::print(stderr, "agvsim: '{}' does not learn; train takes qlearning, maddpg or eps-maddpg\n",
-               args.policy);
+int run_train(TrainArguments args) {
+  settle_task_source(args.spec);
+  if (!is_learning_policy(args.spec.policy)) {
+    fmt::print(stderr, "agvsim: '{}' does not learn; train takes a learning policy ({})\n", args.spec.policy,
+               learning_policy_names_text());
     return kExitUsage;
   }
-  const Scenario scenario = load_scenario(args.scenario);
+  try {
+    const double epsilon = args.spec.training.options.epsilon;
+    apply_learner_options(args.learner, args.spec.training);
+    args.spec.training.options.epsilon = epsilon;
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "agvsim: {}\n", e.what());
+    return kExitUsage;
+  }
+  const RunSpec& spec = args.spec;
+  const RunScenario scenario = load_run_scenario(spec);
   // A bad --db path or --save folder fails before hours of training, not after.
   std::unique_ptr<ResultStore> store;
   if (!args.db.empty()) store = std::make_unique<ResultStore>(args.db);
@@ -55,24 +68,12 @@ int run_train(const TrainArguments& args) {
     }
   }
 
-  LearnerRun run;
-  run.policy = args.policy;
-  try {
-    apply_learner_options(args.learner, run);
-  } catch (const std::invalid_argument& e) {
-    fmt::print(stderr, "agvsim: {}\n", e.what());
-    return kExitUsage;
-  }
-  run.evaluation_seed = args.seed;
-  run.options.epsilon = args.epsilon;
-  run.seed = args.seed;
-  run.episodes = args.episodes;
-  run.max_sim_time_s = args.scenario.max_sim_time_s;
-  auto policy = make_learning_policy(args.policy, scenario.layout, args.seed, run.options);
+  auto policy = make_learning_policy(spec.policy, scenario.layout, spec.seed, spec.training.options);
+  const std::size_t episodes = spec.training.episodes;
 
-  fmt::print("training {} | {} actions, {} reward | {} episodes | seed {} | {} AGVs, {} tasks{}\n", args.policy,
-             args.learner.actions, args.learner.reward, args.episodes, args.seed, scenario.agents,
-             scenario.tasks.size(), args.policy == "eps-maddpg" ? fmt::format(" | epsilon {}", args.epsilon) : "");
+  fmt::print("training {} | {} actions, {} reward | {} episodes | seed {} | {} AGVs, {} tasks{}\n", spec.policy,
+             args.learner.actions, args.learner.reward, episodes, spec.seed, scenario.agents, scenario.tasks.size(),
+             spec.policy == "eps-maddpg" ? fmt::format(" | epsilon {}", spec.training.options.epsilon) : "");
   const auto started = std::chrono::steady_clock::now();
   std::deque<double> recent_rewards;
   const auto progress = [&](const EpisodeStats& s) {
@@ -82,10 +83,10 @@ int run_train(const TrainArguments& args) {
                                static_cast<double>(recent_rewards.size());
     const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     const double done = static_cast<double>(s.episode + 1);
-    const double eta_s = elapsed_s / done * (static_cast<double>(args.episodes) - done);
+    const double eta_s = elapsed_s / done * (static_cast<double>(episodes) - done);
     fmt::print("episode {:>5}/{} | reward {:>10.1f} (mean {:>10.1f}) | energy {:>8.1f} kJ | tasks {:>3}/{} | "
                "conflicts {:>4} | collisions {:>4} | eps {:.3f} | {:>6.2f} s | ETA {}{}\n",
-               s.episode + 1, args.episodes, s.total_reward, mean_reward, s.total_energy_j / 1e3,
+               s.episode + 1, episodes, s.total_reward, mean_reward, s.total_energy_j / 1e3,
                s.tasks_completed, scenario.tasks.size(), s.conflicts, s.collisions, s.exploration_rate, s.wall_s,
                format_duration(eta_s),
                s.status == RunStatus::completed ? "" : fmt::format(" | {}", to_string(s.status)));
@@ -101,11 +102,11 @@ int run_train(const TrainArguments& args) {
   TrainingOutcome outcome;
   {
     const InterruptFlag interrupt;
-    outcome = train_learner(scenario, args.scenario.layout, args.scenario.tasks_file(), *policy, run, store.get(),
-                            &interrupt, progress, on_evaluation);
+    outcome = train_learner(scenario, spec, *policy, store.get(),
+                            TrainingHooks{progress, on_evaluation, [&interrupt] { return interrupt.raised(); }});
   }
   if (outcome.interrupted) {
-    fmt::print("interrupted after {} of {} episodes\n", outcome.episodes.size(), args.episodes);
+    fmt::print("interrupted after {} of {} episodes\n", outcome.episodes.size(), episodes);
   }
   if (outcome.best_evaluation) {
     const EvaluationStats& best = outcome.evaluations[*outcome.best_evaluation];
@@ -119,7 +120,7 @@ int run_train(const TrainArguments& args) {
     if (outcome.episodes.empty()) {
       fmt::print("no episode ran, so no model was saved\n");
     } else {
-      save_model(args.save, args.policy, scenario.layout, *policy);
+      save_model(args.save, spec.policy, scenario.layout, *policy);
       model_file = args.save;
       fmt::print("saved model to {} ({})\n", args.save,
                  policy->portable() ? std::string("any layout and fleet size")
@@ -140,16 +141,16 @@ int run_train(const TrainArguments& args) {
 void add_train_command(CLI::App& app, CommandActions& actions) {
   auto args = std::make_shared<TrainArguments>();
   CLI::App* cmd = app.add_subcommand("train", "Train a learning routing policy over episodes");
-  add_scenario_options(*cmd, args->scenario);
-  cmd->add_option("--policy", args->policy, "Learning policy: qlearning, maddpg or eps-maddpg")
+  add_scenario_options(*cmd, args->spec);
+  cmd->add_option("--policy", args->spec.policy, fmt::format("Learning policy: {}", learning_policy_names_text()))
       ->capture_default_str();
-  cmd->add_option("--epsilon", args->epsilon, "eps-maddpg: probability of a random action")
+  cmd->add_option("--epsilon", args->spec.training.options.epsilon, "eps-maddpg: probability of a random action")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  cmd->add_option("--episodes", args->episodes, "Training episodes")
+  cmd->add_option("--episodes", args->spec.training.episodes, "Training episodes")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Seed of the learner and of the episodes (episode e uses seed + e)")
+  cmd->add_option("--seed", args->spec.seed, "Seed of the learner and of the episodes (episode e uses seed + e)")
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}))
       ->capture_default_str();
   cmd->add_option("--save", args->save, "Model file to write at the end (also after Ctrl-C)");

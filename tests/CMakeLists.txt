@@ -25,7 +25,7 @@ foreach(source IN LISTS test_sources)
   # from the precompiled header; the libraries keep both warnings.
   target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds -Wno-stringop-overflow>)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_link_libraries(${name} PRIVATE agvsim::reports agvsim::policies agvsim::io agvsim::core
+  target_link_libraries(${name} PRIVATE agvsim::runner agvsim::reports agvsim::policies agvsim::io agvsim::core
                         agvsim::graph GTest::gtest_main agvsim::warnings agvsim::options)
   target_compile_definitions(${name} PRIVATE
     AGVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

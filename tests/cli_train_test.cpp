@@ -82,7 +82,7 @@ TEST_F(AgvsimTrainCli, SimulateRefusesAModelOfAnotherPolicy) {
   ASSERT_EQ(agvsim("train --episodes 1 " + kTinyArgs + " --save '" + path("q.model") + "'").exit_code, 0);
   const auto wrong = agvsim("simulate --policy shortest --model '" + path("q.model") + "' " + kTinyArgs);
   EXPECT_EQ(wrong.exit_code, 2);
-  EXPECT_NE(wrong.err.find("--model needs a learning policy"), std::string::npos) << wrong.err;
+  EXPECT_NE(wrong.err.find("a model file needs a learning policy"), std::string::npos) << wrong.err;
 }
 
 TEST_F(AgvsimTrainCli, SimulateRefusesAFileThatIsNotAModel) {

@@ -101,8 +101,8 @@ TEST(SweepFile, RowErrorsNameTheirLineAndAreAllReported) {
             (std::vector<std::string>{
                 "sweeps/s.csv:3: job 'a' already on line 2",
                 "sweeps/s.csv:4: job is empty",
-                "sweeps/s.csv:5: give exactly one of tasks and orders",
-                "sweeps/s.csv:6: give exactly one of tasks and orders",
+                "sweeps/s.csv:5: give exactly one of tasks, orders and params orders_per_seed=RATE:HOURS",
+                "sweeps/s.csv:6: give exactly one of tasks, orders and params orders_per_seed=RATE:HOURS",
                 "sweeps/s.csv:7: seed '-1' is not an integer >= 0",
                 "sweeps/s.csv:8: seed 'x' is not an integer >= 0",
                 "sweeps/s.csv:8: episodes '0' is not a positive integer",
@@ -116,7 +116,7 @@ TEST(SweepFile, ParamsErrorsNameTheirLineKeyAndValue) {
             (std::vector<std::string>{"sweeps/s.csv:2: params: agvs='0' is not a positive integer"}));
   EXPECT_EQ(errors_of(header + "a,l,t,p,1,agvs=2;speed=3\n"),
             (std::vector<std::string>{"sweeps/s.csv:2: params: unknown key 'speed' (known: agvs, hours, energy, "
-                                      "max_sim_time, battery_kwh, mtbf_h, epsilon)"}));
+                                      "max_sim_time, battery_kwh, mtbf_h, epsilon, orders_per_seed)"}));
   EXPECT_EQ(errors_of(header + "a,l,t,p,1,hours\n"),
             (std::vector<std::string>{"sweeps/s.csv:2: params: 'hours' is not key=value"}));
   EXPECT_EQ(errors_of(header + "a,l,t,p,1,hours=1;hours=2\n"),

@@ -1,6 +1,7 @@
 // The results store's schema and its versions (PRAGMA user_version).
 #include "result_schema.hpp"
 #include "result_schema_v5.hpp"
+#include "result_schema_v7.hpp"
 #include "result_views.hpp"
 
 #include <fmt/format.h>
@@ -318,8 +319,27 @@ CREATE TABLE training_evaluations (
 )sql";
 
 // kMigrations[v] brings a file at schema version v to v + 1 (version 0 = empty file).
-constexpr std::array<std::string_view, ResultStore::kSchemaVersion> kMigrations{kSchemaV1, kSchemaV2, kSchemaV3,
-                                                                                kSchemaV4, kSchemaV5, kSchemaV6};
+constexpr std::array<std::string_view, ResultStore::kSchemaVersion> kMigrations{
+    kSchemaV1, kSchemaV2, kSchemaV3, kSchemaV4, kSchemaV5, kSchemaV6, kSchemaV7};
+
+std::int64_t read_pragma(const sqlite::Database& db, std::string_view pragma) {
+  sqlite::Statement statement(db, fmt::format("PRAGMA {}", pragma));
+  if (!statement.step("cannot read the schema")) db.fail("cannot read the schema");
+  return statement.column_integer(0);
+}
+
+// Drops runs.makespan_s's NOT NULL in place (result_schema_v7.hpp), inside
+// the migration's transaction; must run before kSchemaV7 writes a NULL.
+void drop_makespan_not_null(const sqlite::Database& db) {
+  const std::int64_t schema_version = read_pragma(db, "schema_version");
+  db.execute("PRAGMA writable_schema = ON", "cannot edit the schema");
+  sqlite::Statement edit(db, "UPDATE sqlite_schema SET sql = replace(sql, ?1, ?2) WHERE type = 'table' AND name = 'runs'");
+  edit.bind_text(1, kSchemaV7RunsDefinitionFrom);
+  edit.bind_text(2, kSchemaV7RunsDefinitionTo);
+  edit.step("cannot drop NOT NULL from runs.makespan_s");
+  db.execute(fmt::format("PRAGMA schema_version = {}", schema_version + 1), "cannot edit the schema");
+  db.execute("PRAGMA writable_schema = OFF", "cannot edit the schema");
+}
 
 std::int64_t count_schema_objects(const sqlite::Database& db) {
   sqlite::Statement statement(db, "SELECT count(*) FROM sqlite_schema");
@@ -351,6 +371,7 @@ void migrate(const sqlite::Database& db) {
   const std::int64_t version = read_schema_version(db);
   check_schema_version(db, version);
   for (std::int64_t v = version; v < ResultStore::kSchemaVersion; ++v) {
+    if (v == 6) drop_makespan_not_null(db);
     db.execute(kMigrations[static_cast<std::size_t>(v)],
                fmt::format("cannot migrate the schema from version {} to {}", v, v + 1));
   }

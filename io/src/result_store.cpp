@@ -12,6 +12,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cassert>
@@ -55,7 +57,7 @@ struct ResultStore::Connection {
                     "status", "wall_s", "dispatcher", "shift_s", "orders_refused", "orders_per_hour", "lead_p50_s",
                     "lead_p90_s", "lead_p95_s", "lead_max_s", "lead_mean_s", "energy_per_order_j",
                     "energy_per_hour_j", "late_orders", "max_charger_queue", "flat_batteries", "breakdowns",
-                    "gridlocks", "gridlock_s", "work_lower_bound_j", "energy_ratio", "scenario_key"}};
+                    "gridlocks", "gridlock_s", "work_lower_bound_j", "energy_ratio", "scenario_key", "batch_id"}};
   TableInsert run_params{db, "run_params", {"run_id", "key", "value"}};
   TableInsert tasks{db,
                     "tasks",
@@ -68,7 +70,7 @@ struct ResultStore::Connection {
                    {"run_id", "agv", "home_node", "distance_m", "energy_j", "energy_to_load_j", "energy_loaded_j",
                     "energy_returning_j", "energy_idle_j", "moving_s", "idle_s", "wait_s", "halt_s", "service_s",
                     "tasks_done", "decisions", "invalid_moves", "refused_moves", "finished_s", "final_soc",
-                    "charges", "breakdowns"}};
+                    "charges", "breakdowns", "broken_s"}};
   TableInsert conflicts{
       db, "conflicts", {"run_id", "conflict_index", "time_s", "kind", "agv", "blocker", "node", "aisle", "duration_s"}};
   TableInsert deadlocks{
@@ -126,7 +128,7 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
   runs_row
       .text(info.policy).text(info.scenario).count(info.seed).text(info.layout).text(info.tasks_file)
       .text(info.energy_preset).count(result.agvs.size()).count(tasks.size()).count(result.tasks_completed)
-      .real(result.makespan_s).real(result.end_s).real(result.total_energy_j).real(result.energy_lower_bound_j)
+      .real(result.tasks_completed > 0 ? std::optional<double>(result.makespan_s) : std::nullopt).real(result.end_s).real(result.total_energy_j).real(result.energy_lower_bound_j)
       .count(result.conflict_count())
       .count(by_kind[static_cast<std::size_t>(ConflictKind::vertex)])
       .count(by_kind[static_cast<std::size_t>(ConflictKind::head_on)])
@@ -148,7 +150,12 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
   } else {
     runs_row.null();
   }
-  runs_row.text(scenario_fingerprint(layout, tasks, info.energy_preset, info.scenario_settings));
+  runs_row.text(scenario_fingerprint(layout, tasks, info.energy_preset, info.scenario_settings, info.tasks_generator));
+  if (info.batch_id) {
+    runs_row.integer(*info.batch_id);
+  } else {
+    runs_row.null();
+  }
   runs_row.insert();
   const std::int64_t run_id = sqlite3_last_insert_rowid(c.db.get());
 
@@ -188,7 +195,7 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
         .real(phase_j(TaskPhase::idle)).real(rec.moving_s).real(rec.idle_s).real(rec.wait_s).real(rec.halt_s)
         .real(rec.service_s).count(rec.tasks_done).count(rec.decisions).count(rec.invalid_moves)
         .count(rec.refused_moves).real(rec.finished_s).real(rec.final_soc).count(rec.charges)
-        .count(rec.breakdowns)
+        .count(rec.breakdowns).real(rec.broken_s)
         .insert();
   }
 
@@ -299,6 +306,36 @@ void ResultStore::finish_training_run(std::int64_t training_run, const std::stri
   if (sqlite3_changes(c.db.get()) != 1) {
     throw StoreError(path(), fmt::format("training_runs: no training run {}", training_run));
   }
+  transaction.commit();
+}
+
+std::int64_t ResultStore::begin_batch(const BatchInfo& info) {
+  Connection& c = *connection_;
+  if (info.planned_runs > kIntegerMax) {
+    throw StoreError(path(), fmt::format("batches.planned_runs: {} is above 2^63 - 1", info.planned_runs));
+  }
+  sqlite::ImmediateTransaction transaction(c.db);
+  sqlite::Statement insert(c.db, "INSERT INTO batches (kind, name, status, planned_runs, pid) "
+                                 "VALUES (?1, ?2, 'running', ?3, ?4)");
+  insert.bind_text(1, info.kind);
+  insert.bind_text(2, info.name);
+  insert.bind_integer(3, static_cast<std::int64_t>(info.planned_runs));
+  insert.bind_integer(4, static_cast<std::int64_t>(::getpid()));
+  insert.step("cannot write batches");
+  const std::int64_t id = sqlite3_last_insert_rowid(c.db.get());
+  transaction.commit();
+  return id;
+}
+
+void ResultStore::finish_batch(std::int64_t batch_id, const std::string& status) {
+  Connection& c = *connection_;
+  sqlite::ImmediateTransaction transaction(c.db);
+  sqlite::Statement update(c.db, "UPDATE batches SET status = ?1, "
+                                 "finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE batch_id = ?2");
+  update.bind_text(1, status);
+  update.bind_integer(2, batch_id);
+  update.step("cannot update batches");
+  if (sqlite3_changes(c.db.get()) != 1) throw StoreError(path(), fmt::format("batches: no batch {}", batch_id));
   transaction.commit();
 }
 

@@ -73,7 +73,8 @@ KeyValues describe_scenario_settings(const SimulationConfig& c, std::size_t flee
 }
 
 std::string scenario_fingerprint(const Layout& layout, const std::vector<Task>& tasks,
-                                 std::string_view energy_preset, const KeyValues& settings) {
+                                 std::string_view energy_preset, const KeyValues& settings,
+                                 std::string_view tasks_generator) {
   Fnv1a64 h;
   h.add(fmt::format("nodes {}", layout.node_count()));
   for (const Node& n : layout.nodes()) {
@@ -91,8 +92,13 @@ std::string scenario_fingerprint(const Layout& layout, const std::vector<Task>& 
     h.add(static_cast<double>(a.lanes));
     h.add(a.max_speed_mps);
   }
-  h.add(fmt::format("tasks {}", tasks.size()));
+  if (!tasks_generator.empty()) {
+    h.add("generated tasks");
+    h.add(tasks_generator);
+  }
+  h.add(fmt::format("tasks {}", tasks_generator.empty() ? tasks.size() : 0));
   for (const Task& t : tasks) {
+    if (!tasks_generator.empty()) break;
     h.add(t.id);
     h.add(to_string(t.type));
     for (NodeIndex n : t.load_nodes) h.add(layout.node(n).id);

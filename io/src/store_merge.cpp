@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <string_view>
@@ -32,7 +33,7 @@ CREATE TABLE IF NOT EXISTS {}sweep_jobs (
 )sql";
 
 // Which column of each table holds an id to shift, and by which offset.
-enum class IdKind { run, training_run, none };
+enum class IdKind { run, training_run, batch, none };
 struct TableIds {
   std::string_view table;
   std::string_view column;
@@ -40,6 +41,7 @@ struct TableIds {
 };
 // Parents before children, so foreign keys hold row by row.
 constexpr TableIds kTables[] = {
+    {"batches", "batch_id", IdKind::batch},
     {"runs", "run_id", IdKind::run},
     {"run_params", "run_id", IdKind::run},
     {"tasks", "run_id", IdKind::run},
@@ -96,19 +98,39 @@ bool is_known_table(const std::string& name) {
   return false;
 }
 
-// The SELECT list of one table: its id column shifted; in run_params the
+struct IdOffsets {
+  std::int64_t run = 0;
+  std::int64_t training_run = 0;
+  std::int64_t batch = 0;
+  std::optional<std::int64_t> into_batch;  // every copied run joins this batch
+};
+
+std::int64_t offset_of(IdKind kind, const IdOffsets& offsets) {
+  switch (kind) {
+    case IdKind::run: return offsets.run;
+    case IdKind::training_run: return offsets.training_run;
+    case IdKind::batch: return offsets.batch;
+    case IdKind::none: break;
+  }
+  return 0;
+}
+
+// The SELECT list of one table: its id column shifted; runs.batch_id
+// shifted like batches.batch_id (or set to into_batch); in run_params the
 // value of key training_run, which names a training_runs.id, shifted too.
-std::string select_list(const TableIds& t, const std::vector<std::string>& columns, std::int64_t run_offset,
-                        std::int64_t training_offset) {
+std::string select_list(const TableIds& t, const std::vector<std::string>& columns, const IdOffsets& offsets) {
   std::string list;
   for (const std::string& c : columns) {
     std::string expression = fmt::format("\"{}\"", c);
     if (c == t.column) {
-      expression = fmt::format("\"{}\" + {}", c, t.kind == IdKind::run ? run_offset : training_offset);
+      expression = fmt::format("\"{}\" + {}", c, offset_of(t.kind, offsets));
+    } else if (t.table == "runs" && c == "batch_id") {
+      expression = offsets.into_batch ? fmt::format("{}", *offsets.into_batch)
+                                      : fmt::format("\"batch_id\" + {}", offsets.batch);
     } else if (t.table == "run_params" && c == "value") {
       expression = fmt::format("CASE WHEN key = 'training_run' THEN CAST(CAST(value AS INTEGER) + {} AS TEXT) "
                                "ELSE value END",
-                               training_offset);
+                               offsets.training_run);
     }
     list += (list.empty() ? "" : ", ") + expression;
   }
@@ -121,7 +143,8 @@ std::string select_list(const TableIds& t, const std::vector<std::string>& colum
 // again for every shard of a sweep cost as much as copying a small shard.
 using ColumnCache = std::map<std::string, std::vector<std::string>, std::less<>>;
 
-MergeCounts merge_attached(const sqlite::Database& out, const std::string& shard_path, ColumnCache& cache) {
+MergeCounts merge_attached(const sqlite::Database& out, const std::string& shard_path, ColumnCache& cache,
+                           std::optional<std::int64_t> into_batch) {
   if (!std::filesystem::is_regular_file(shard_path)) throw StoreError(shard_path, "no such store");
   {
     sqlite::Statement attach(out, "ATTACH DATABASE ?1 AS shard");
@@ -148,10 +171,13 @@ MergeCounts merge_attached(const sqlite::Database& out, const std::string& shard
   MergeCounts counts;
   {
     sqlite::ImmediateTransaction transaction(out);
-    const std::int64_t run_offset =
-        single_integer(out, "SELECT coalesce(max(run_id), 0) FROM main.runs", "cannot read the last run id");
-    const std::int64_t training_offset = single_integer(out, "SELECT coalesce(max(id), 0) FROM main.training_runs",
-                                                        "cannot read the last training run id");
+    IdOffsets offsets;
+    offsets.run = single_integer(out, "SELECT coalesce(max(run_id), 0) FROM main.runs", "cannot read the last run id");
+    offsets.training_run = single_integer(out, "SELECT coalesce(max(id), 0) FROM main.training_runs",
+                                          "cannot read the last training run id");
+    offsets.batch = single_integer(out, "SELECT coalesce(max(batch_id), 0) FROM main.batches",
+                                   "cannot read the last batch id");
+    offsets.into_batch = into_batch;
     for (const TableIds& t : kTables) {
       if (shard_tables.count(std::string(t.table)) == 0) continue;
       if (t.kind == IdKind::none) out.execute(fmt::format(kSweepJobsTable, "main."), "cannot create sweep_jobs");
@@ -161,7 +187,7 @@ MergeCounts merge_attached(const sqlite::Database& out, const std::string& shard
       std::string names;
       for (const std::string& c : columns) names += (names.empty() ? "\"" : ", \"") + c + "\"";
       out.execute(fmt::format("INSERT INTO main.\"{}\" ({}) SELECT {} FROM shard.\"{}\"", t.table, names,
-                              select_list(t, columns, run_offset, training_offset), t.table),
+                              select_list(t, columns, offsets), t.table),
                   fmt::format("cannot copy table {} from {}", t.table, shard_path));
       const auto copied = static_cast<std::size_t>(sqlite3_changes(out.get()));
       if (t.table == "runs") counts.runs = copied;
@@ -179,7 +205,8 @@ MergeCounts merge_store(const std::string& out_path, const std::string& shard_pa
   return merge_stores(out_path, {shard_path});
 }
 
-MergeCounts merge_stores(const std::string& out_path, const std::vector<std::string>& shard_paths) {
+MergeCounts merge_stores(const std::string& out_path, const std::vector<std::string>& shard_paths,
+                         std::optional<std::int64_t> into_batch) {
   const sqlite::Database out = open_result_store(out_path);
   // In WAL mode NORMAL skips the fsync of each shard's commit (the WAL is
   // synced at checkpoints): a power cut may lose the last shards merged but
@@ -189,7 +216,7 @@ MergeCounts merge_stores(const std::string& out_path, const std::vector<std::str
   MergeCounts total;
   ColumnCache columns;
   for (const std::string& shard : shard_paths) {
-    const MergeCounts c = merge_attached(out, shard, columns);
+    const MergeCounts c = merge_attached(out, shard, columns, into_batch);
     total.runs += c.runs;
     total.training_runs += c.training_runs;
     total.sweep_jobs += c.sweep_jobs;

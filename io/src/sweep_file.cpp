@@ -58,6 +58,13 @@ void parse_param(std::string_view item, SweepParams& p, DiagnosticSink& sink, co
     const auto v = parse_double(value);
     if (!v || *v < 0.0) return bad("a number >= 0 (0: no breakdowns)");
     p.mtbf_h = v;
+  } else if (key == "orders_per_seed") {
+    // RATE:HOURS (',' separates the file's columns, ';' its params).
+    const auto colon = value.find(':');
+    const auto rate = colon == std::string::npos ? std::nullopt : positive_double(std::string_view(value).substr(0, colon));
+    const auto hours = colon == std::string::npos ? std::nullopt : positive_double(std::string_view(value).substr(colon + 1));
+    if (!rate || !hours) return bad("RATE:HOURS, both positive (e.g. 125:8)");
+    p.orders_per_seed = SweepOrdersPerSeed{*rate, *hours};
   } else if (key == "hours" || key == "max_sim_time" || key == "battery_kwh") {
     const auto v = positive_double(value);
     if (!v) return bad("a positive number");
@@ -65,7 +72,7 @@ void parse_param(std::string_view item, SweepParams& p, DiagnosticSink& sink, co
   } else {
     sink.add(file, line,
              fmt::format("params: unknown key '{}' (known: agvs, hours, energy, max_sim_time, battery_kwh, "
-                         "mtbf_h, epsilon)",
+                         "mtbf_h, epsilon, orders_per_seed)",
                          key));
   }
 }
@@ -140,7 +147,6 @@ std::vector<SweepJob> parse_sweep(std::string_view text, const std::string& file
     for (const char* required : {"job", "layout", "policy", "seed"}) {
       if (field(required).empty()) sink.add(file_name, line, fmt::format("{} is empty", required));
     }
-    if (job.tasks.empty() == job.orders.empty()) sink.add(file_name, line, "give exactly one of tasks and orders");
     if (!job.id.empty()) {
       if (const auto [it, fresh] = job_lines.emplace(job.id, line); !fresh) {
         sink.add(file_name, line, fmt::format("job '{}' already on line {}", job.id, it->second));
@@ -163,6 +169,10 @@ std::vector<SweepJob> parse_sweep(std::string_view text, const std::string& file
       }
     }
     job.params = parse_params(field("params"), sink, file_name, line);
+    const int sources = int{!job.tasks.empty()} + int{!job.orders.empty()} + int{job.params.orders_per_seed.has_value()};
+    if (sources != 1) {
+      sink.add(file_name, line, "give exactly one of tasks, orders and params orders_per_seed=RATE:HOURS");
+    }
     jobs.push_back(std::move(job));
   }
   sink.throw_if_any();

@@ -12,21 +12,6 @@
 
 namespace agvsim {
 
-std::vector<PolicyInfo> list_policies() {
-  return {
-      {"shortest", "A* on distance with a turn penalty; waits when blocked"},
-      {"dstar-lite", "D* Lite per AGV; replans incrementally around a blocked node (Koenig & Likhachev 2002)"},
-      {"qlearning", "tabular Q-learning over route-level actions, one table for the fleet, energy reward; train first"},
-      {"maddpg", "MADDPG (Lowe et al. 2017): shared actor, critic over the AGV and its nearest AGVs; train first"},
-      {"eps-maddpg", "the paper's epsilon-greedy MADDPG (Algorithm 1), epsilon 0.1 by default; train first"},
-      {"reserve", "prioritised planning in a space-time reservation table with safe intervals (Silver 2005; Phillips & Likhachev 2011)"},
-  };
-}
-
-bool is_learning_policy(std::string_view name) {
-  return name == "qlearning" || name == "maddpg" || name == "eps-maddpg";
-}
-
 std::string_view to_string(LearnerActions actions) {
   return actions == LearnerActions::paper ? "paper" : "route";
 }
@@ -84,15 +69,84 @@ std::unique_ptr<LearningPolicy> make_learning_policy(std::string_view name, cons
   throw std::invalid_argument("'" + std::string(name) + "' is not a learning policy");
 }
 
+namespace {
+
+template <typename Policy>
+std::unique_ptr<RoutingPolicy> make_planner(std::string_view, const Layout& layout, std::uint64_t,
+                                            const LearnerOptions&) {
+  return std::make_unique<Policy>(layout);
+}
+
+std::unique_ptr<RoutingPolicy> make_learner(std::string_view name, const Layout& layout, std::uint64_t seed,
+                                            const LearnerOptions& options) {
+  return make_learning_policy(name, layout, seed, options);
+}
+
+constexpr std::string_view kPlannerSeed = "nothing (deterministic)";
+constexpr std::string_view kLearnerSeed = "training, exploration";
+
+}  // namespace
+
+std::vector<PolicyInfo> list_policies() {
+  return {
+      {"shortest", "A* on distance with a turn penalty; waits when blocked", false, kPlannerSeed,
+       &make_planner<ShortestPolicy>},
+      {"dstar-lite", "D* Lite per AGV; replans incrementally around a blocked node (Koenig & Likhachev 2002)",
+       false, kPlannerSeed, &make_planner<DStarLitePolicy>},
+      {"qlearning", "tabular Q-learning over route-level actions, one table for the fleet, energy reward; train first",
+       true, kLearnerSeed, &make_learner},
+      {"maddpg", "MADDPG (Lowe et al. 2017): shared actor, critic over the AGV and its nearest AGVs; train first",
+       true, kLearnerSeed, &make_learner},
+      {"eps-maddpg", "the paper's epsilon-greedy MADDPG (Algorithm 1), epsilon 0.1 by default; train first", true,
+       kLearnerSeed, &make_learner},
+      {"reserve",
+       "prioritised planning in a space-time reservation table with safe intervals (Silver 2005; Phillips & "
+       "Likhachev 2011)",
+       false, kPlannerSeed, &make_planner<ReservePolicy>},
+  };
+}
+
+const PolicyInfo* find_policy(std::string_view name) {
+  // The table is a handful of rows of literals: built once, read-only after.
+  static const std::vector<PolicyInfo> table = list_policies();
+  for (const PolicyInfo& p : table) {
+    if (p.name == name) return &p;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> policy_names() {
+  std::vector<std::string> names;
+  for (const PolicyInfo& p : list_policies()) names.emplace_back(p.name);
+  return names;
+}
+
+std::string policy_names_text() {
+  std::string known;
+  for (const PolicyInfo& p : list_policies()) known += (known.empty() ? "" : ", ") + std::string(p.name);
+  return known;
+}
+
+std::string learning_policy_names_text() {
+  std::string known;
+  for (const PolicyInfo& p : list_policies()) {
+    if (p.learns) known += (known.empty() ? "" : ", ") + std::string(p.name);
+  }
+  return known;
+}
+
+bool is_learning_policy(std::string_view name) {
+  const PolicyInfo* p = find_policy(name);
+  return p != nullptr && p->learns;
+}
+
 std::unique_ptr<RoutingPolicy> make_policy(std::string_view name, const Layout& layout,
                                            std::uint64_t seed) {
-  if (is_learning_policy(name)) return make_learning_policy(name, layout, seed);
-  if (name == "shortest") return std::make_unique<ShortestPolicy>(layout);
-  if (name == "dstar-lite") return std::make_unique<DStarLitePolicy>(layout);
-  if (name == "reserve") return std::make_unique<ReservePolicy>(layout);
-  std::string known;
-  for (const auto& p : list_policies()) known += (known.empty() ? "" : ", ") + p.name;
-  throw std::invalid_argument("unknown policy '" + std::string(name) + "' (known: " + known + ")");
+  const PolicyInfo* p = find_policy(name);
+  if (p == nullptr) {
+    throw std::invalid_argument("unknown policy '" + std::string(name) + "' (known: " + policy_names_text() + ")");
+  }
+  return p->make(name, layout, seed, LearnerOptions{});
 }
 
 }  // namespace agvsim

@@ -34,10 +34,24 @@ struct RunInfo {
   // run_params (keys not in params) and, with the layout, tasks and energy
   // preset, fingerprinted into runs.scenario_key.
   KeyValues scenario_settings;
+  // Set when the tasks were drawn per seed: the generator's settings, which
+  // identify the scenario instead of the tasks (scenario_fingerprint).
+  std::string tasks_generator;
   // The lower bound of the work done (energy_lower_bound_done_j) of a run
   // that did not finish every task, for runs.energy_ratio; without it such a
   // run is stored as not comparable (NULL). A finished run needs none.
   std::optional<double> work_done_lower_bound_j;
+  // The experiment or sweep the run belongs to (begin_batch); none for a
+  // run of its own (simulate).
+  std::optional<std::int64_t> batch_id;
+};
+
+// An experiment or a sweep (batches): its runs carry its id, and its status
+// says whether it ran to the end.
+struct BatchInfo {
+  std::string kind;  // "experiment" | "sweep"
+  std::string name;  // what it ran: the sweep file, the experiment's scenario
+  std::size_t planned_runs = 0;
 };
 
 // A training run: one learner trained for a number of episodes (training_runs).
@@ -98,7 +112,7 @@ class ResultStore {
  public:
   // PRAGMA user_version of the schema this build writes; older files are
   // migrated on open, newer ones refused.
-  static constexpr std::int64_t kSchemaVersion = 6;
+  static constexpr std::int64_t kSchemaVersion = 7;
   static constexpr int kBusyTimeoutMs = 10'000;
 
   // Opens or creates the file: WAL journal, foreign keys on, schema created
@@ -138,6 +152,12 @@ class ResultStore {
   // Sets the final status ("completed", "interrupted", "failed") and the model
   // file written (empty: none).
   void finish_training_run(std::int64_t training_run, const std::string& status, const std::string& model_file);
+
+  // Starts a batch with status "running", recording this process's id, and
+  // returns its batch_id.
+  std::int64_t begin_batch(const BatchInfo& info);
+  // Sets the final status ("completed", "interrupted", "failed") and the end time.
+  void finish_batch(std::int64_t batch_id, const std::string& status);
 
   // PRAGMA user_version of the open file.
   std::int64_t schema_version() const;

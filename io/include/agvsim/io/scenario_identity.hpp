@@ -32,9 +32,12 @@ KeyValues describe_scenario_settings(const SimulationConfig& config, std::size_t
 // positions, lengths, directions, lanes, speed limits), the tasks (ids,
 // types, endpoint candidates, release, due, priority, payload, AGV), the
 // energy preset and the settings. FNV-1a over a canonical text, so it is the
-// same on every machine and build (std::hash promises neither).
+// same on every machine and build (std::hash promises neither). Tasks drawn
+// per seed (tasks_generator: the generator's settings, seed left out) are
+// fingerprinted by the generator, so the seeds of one shift are one scenario.
 std::string scenario_fingerprint(const Layout& layout, const std::vector<Task>& tasks,
-                                 std::string_view energy_preset, const KeyValues& settings);
+                                 std::string_view energy_preset, const KeyValues& settings,
+                                 std::string_view tasks_generator = {});
 
 // A readable default name: the layout's and the task file's base names,
 // e.g. "paper/tasks" or "g300/orders900".

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,11 @@ struct MergeCounts {
 // leaves the output as it was before this shard.
 MergeCounts merge_store(const std::string& out_path, const std::string& shard_path);
 // The same for several shards in order, the output opened once; shards
-// merged before a failing one stay merged.
-MergeCounts merge_stores(const std::string& out_path, const std::vector<std::string>& shard_paths);
+// merged before a failing one stay merged. Batches are copied with their
+// ids shifted like runs; with `into_batch` every copied run instead joins
+// that batch of the output (a sweep's workers write shards without one).
+MergeCounts merge_stores(const std::string& out_path, const std::vector<std::string>& shard_paths,
+                         std::optional<std::int64_t> into_batch = std::nullopt);
 
 // One job of a sweep as its table sweep_jobs records it (docs/sweeps.md).
 struct SweepJobRecord {

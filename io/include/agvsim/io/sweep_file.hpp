@@ -14,6 +14,12 @@
 namespace agvsim {
 
 // The `params` column's key=value overrides; unset: the command's default.
+// A shift generated from each job's seed (orders_per_seed=RATE:HOURS).
+struct SweepOrdersPerSeed {
+  double rate_per_hour = 0.0;
+  double hours = 0.0;
+};
+
 struct SweepParams {
   std::optional<std::size_t> agvs;
   std::optional<double> hours;
@@ -22,6 +28,7 @@ struct SweepParams {
   std::optional<double> battery_kwh;
   std::optional<double> mtbf_h;
   std::optional<double> epsilon;
+  std::optional<SweepOrdersPerSeed> orders_per_seed;
 };
 
 struct SweepJob {

@@ -14,10 +14,6 @@
 
 namespace agvsim {
 
-struct PolicyInfo {
-  std::string name;
-  std::string summary;  // one line for `agvsim policies`
-};
 
 // Options the learners share; each learner's own config keeps its defaults.
 enum class LearnerActions : std::uint8_t { route, paper };
@@ -38,8 +34,27 @@ struct LearnerOptions {
   std::optional<bool> share_parameters;
 };
 
-// Every policy the factory knows, in a stable order.
+// One row of the policy table: everything `agvsim policies`, --help, error
+// messages, sweeps and the run pipeline need to know about a policy.
+struct PolicyInfo {
+  std::string_view name;
+  std::string_view summary;  // one line for `agvsim policies`
+  bool learns = false;
+  // What the run's seed changes in the policy itself (the scenario's random
+  // streams, breakdowns and generated orders, come on top).
+  std::string_view seed_changes;
+  std::unique_ptr<RoutingPolicy> (*make)(std::string_view name, const Layout& layout, std::uint64_t seed,
+                                         const LearnerOptions& options) = nullptr;
+};
+
+// Every policy, in a stable order: the one table the names are read from.
 std::vector<PolicyInfo> list_policies();
+// The policy's row, or null for a name no policy has.
+const PolicyInfo* find_policy(std::string_view name);
+// "shortest, dstar-lite, ..." for messages and --help; the learners alone.
+std::string policy_names_text();
+std::string learning_policy_names_text();
+std::vector<std::string> policy_names();
 // Throws std::invalid_argument naming the known policies when `name` is unknown.
 std::unique_ptr<RoutingPolicy> make_policy(std::string_view name, const Layout& layout,
                                            std::uint64_t seed);

@@ -1,0 +1,30 @@
+#include "agvsim/runner/run_spec.hpp"
+
+#include <string>
+
+namespace agvsim {
+
+bool is_shift(const RunSpec& spec) { return !spec.orders.empty() || spec.orders_per_seed.has_value(); }
+
+double default_max_sim_time_s(const RunSpec& spec) {
+  if (spec.max_sim_time_s) return *spec.max_sim_time_s;
+  return is_learning_policy(spec.policy) && !is_shift(spec) ? kLearnerMaxSimTimeS : SimulationConfig{}.max_sim_time_s;
+}
+
+std::string seed_changes(const RunSpec& spec) {
+  std::string changes;
+  const auto add = [&changes](std::string_view what) {
+    changes += changes.empty() ? "" : ", ";
+    changes += what;
+  };
+  if (spec.orders_per_seed) add("orders");
+  if (spec.shift.mtbf_h > 0.0) add("breakdowns");
+  // A learner trained in the run draws its training and exploration from
+  // the seed; one evaluated from a model file or untrained is greedy.
+  if (is_learning_policy(spec.policy) && spec.model.empty() && spec.training.episodes > 0) {
+    add("training, exploration");
+  }
+  return changes.empty() ? "nothing" : changes;
+}
+
+}  // namespace agvsim
