@@ -216,3 +216,37 @@ TEST(GridlockStoreMerge, CopiesTheEpisodesWithTheirRunsIdsShifted) {
 
 }  // namespace
 }  // namespace agvsim
+
+namespace agvsim {
+namespace {
+
+// Version 7: a run of an older file where no task finished had makespan 0;
+// migrated, it has none (NULL), and new runs of that kind can be written.
+TEST(BatchStoreMigration, AnOlderRunWithoutAFinishedTaskHasNoMakespan) {
+  ScratchFolder scratch;
+  const std::string path = scratch.path("results.db");
+  execute_raw(path, test::kStoreSchemaV1);
+  execute_raw(path, test::kStoreSchemaV2Additions);
+  execute_raw(path, test::kStoreSchemaV3Additions);
+  execute_raw(path, test::kStoreSchemaV4Additions);
+  execute_raw(path,
+              "INSERT INTO runs (policy, scenario, seed, layout, tasks_file, energy_preset, agvs, tasks, "
+              "tasks_completed, makespan_s, end_s, total_energy_j, energy_lower_bound_j, conflicts, "
+              "conflicts_vertex, conflicts_head_on, conflicts_following, deadlocks, wait_s, events, status, "
+              "wall_s, dispatcher) VALUES "
+              "('shortest', 'old', 1, 'l', 't', 'paper', 1, 2, 2, 40.5, 50.5, 1000.0, 800.0, 0, 0, 0, 0, 0, 0.0, "
+              "12, 'completed', 0.1, 'fixed'),"
+              "('shortest', 'old', 2, 'l', 't', 'paper', 1, 2, 0, 0.0, 50.5, 784.0, 1000.0, 0, 0, 0, 0, 0, 0.0, "
+              "12, 'sim_time_limit', 0.1, 'fixed');"
+              "PRAGMA user_version = 4;");
+  ResultStore store(path);
+  EXPECT_EQ(store.query("SELECT run_id, makespan_s, batch_id FROM runs ORDER BY run_id"),
+            (Rows{{"1", "40.5", ""}, {"2", "", ""}}));
+  EXPECT_EQ(store.query("SELECT makespan_mean_s FROM policy_comparison"), (Rows{{"40.5"}}));  // 0 is not averaged in
+  EXPECT_EQ(store.query("SELECT \"notnull\" FROM pragma_table_info('runs') WHERE name = 'makespan_s'"),
+            (Rows{{"0"}}));
+  EXPECT_EQ(store.query("PRAGMA integrity_check"), (Rows{{"ok"}}));
+}
+
+}  // namespace
+}  // namespace agvsim
