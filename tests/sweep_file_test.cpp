@@ -142,7 +142,11 @@ TEST(SweepFile, TheShippedSampleReadsAndNamesFilesThatExist) {
   for (const SweepJob& job : jobs) {
     policies.insert(job.policy);
     EXPECT_TRUE(std::filesystem::is_directory(job.layout)) << job.layout;
-    EXPECT_TRUE(std::filesystem::is_regular_file(job.tasks.empty() ? job.orders : job.tasks)) << job.id;
+    if (job.params.orders_per_seed) {
+      EXPECT_TRUE(job.tasks.empty() && job.orders.empty()) << job.id;
+    } else {
+      EXPECT_TRUE(std::filesystem::is_regular_file(job.tasks.empty() ? job.orders : job.tasks)) << job.id;
+    }
     if (job.policy == "qlearning") {
       EXPECT_EQ(job.episodes, 20U);
     }
