@@ -6,7 +6,9 @@
 #include "agvsim/core/order_stream.hpp"
 #include "agvsim/core/simulation.hpp"
 #include "agvsim/graph/grid_warehouse.hpp"
+#include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/result_store.hpp"
+#include "agvsim/io/task_io.hpp"
 #include "agvsim/policies/registry.hpp"
 
 #include <fmt/format.h>
@@ -36,6 +38,7 @@ bool close(double a, double b) {
 // One generated run's settings, drawn from its seed; `describe` goes into
 // every assertion message so that a failure names what to rerun.
 struct Case {
+  std::string label = "generated";
   std::uint64_t seed = 0;
   GridWarehouseConfig layout;
   std::string policy, dispatcher;
@@ -43,8 +46,8 @@ struct Case {
   SimulationConfig config;
   OrderStreamConfig orders;
   std::string describe() const {
-    return fmt::format(
-        "seed {} policy {} dispatcher {} agvs {} {} hours {:.3f} rate {:.0f}/h max_sim_time {:.0f} s shift {} "
+    return label + fmt::format(
+        ": seed {} policy {} dispatcher {} agvs {} {} hours {:.3f} rate {:.0f}/h max_sim_time {:.0f} s shift {} "
         "mtbf {:.0f} s battery {:.0f} J soc0 {:.2f} energy {} accel {} idle {} layout {}x{}x{} parks {} doors {} "
         "chargers {} repairs {}",
         seed, policy, dispatcher, config.agv_count, shift ? "shift" : "fixed tasks", orders.hours,
@@ -98,6 +101,13 @@ Case make_case(std::uint64_t seed) {
     s.breakdowns.mtbf_s = real(200.0, 1500.0);
     s.breakdowns.response_s = real(10.0, 120.0);
     s.breakdowns.repair_s = real(30.0, 300.0);
+    if (coin(0.4)) {  // failures faster than repairs: AGVs queue for the bay, some with an order
+      s.breakdowns.mtbf_s = real(60.0, 300.0);
+      s.breakdowns.repair_s = real(200.0, 600.0);
+      c.layout.repair_count = 1;
+      c.layout.park_count = agvs;
+      s.idle = coin(0.5) ? IdleRule::home : IdleRule::nearest_park;
+    }
   }
   if (coin(0.4)) {  // small batteries: charges, queues and flat AGVs
     s.battery.capacity_j = real(2e4, 2e5);
@@ -223,53 +233,104 @@ struct Tally {
   void add(const std::string& what) { ++seen[what]; }
 };
 
+// A store in a temporary file, removed afterwards.
+struct TempStore {
+  std::filesystem::path path;
+  ResultStore store;
+  explicit TempStore(const std::string& name)
+      : path(std::filesystem::temp_directory_path() / fmt::format("agvsim_{}_{}.sqlite", name, ::getpid())),
+        store((std::filesystem::remove(path), path.string())) {}
+  ~TempStore() { std::filesystem::remove(path); }
+};
+
+// Runs the case, checks the result, stores it and checks the stored run.
+void run_and_check(const Case& c, const Layout& layout, const std::vector<Task>& tasks, ResultStore& store,
+                   Tally& tally) {
+  auto policy = make_policy(c.policy, layout, c.seed);
+  Simulation sim(layout, tasks, c.config, *policy, nullptr, make_dispatcher(c.dispatcher));
+  const RunResult r = sim.run();
+  check_result(c, r);
+  RunInfo info;
+  info.policy = c.policy;
+  info.layout = c.label;
+  info.tasks_file = c.label;
+  info.seed = c.seed;
+  info.energy_preset = std::string(to_string(c.config.energy.preset));
+  info.scenario = "accounting";
+  check_store(c, store, store.write_run(info, r, layout, tasks));
+  tally.add(std::string(to_string(r.status)));
+  if (!r.breakdowns.empty()) tally.add("with breakdowns");
+  if (!r.charges.empty()) tally.add("with charges");
+  if (!r.flat_batteries.empty()) tally.add("with a flat battery");
+  if (r.tasks_completed == 0) tally.add("no task done");
+  if (r.wait_s > 0.0) tally.add("with waits");
+  if (!r.deadlocks.empty()) tally.add("with deadlocks");
+}
+
+std::string summary(const Tally& tally) {
+  std::string seen;
+  for (const auto& [what, n] : tally.seen) seen += fmt::format("{} {}, ", what, n);
+  return seen;
+}
+
 TEST(AccountingProperty, SumsHoldOnGeneratedRuns) {
-  const auto db = std::filesystem::temp_directory_path() /
-                  fmt::format("agvsim_accounting_{}.sqlite", ::getpid());
-  std::filesystem::remove(db);
-  ResultStore store(db.string());
+  TempStore db("accounting");
   Tally tally;
   std::size_t runs = 0;
   for (std::uint64_t k = 0; k < kRuns; ++k) {
     const Case c = make_case(0x5eed0000 + 7919 * k);  // a fixed list of seeds
     const Layout layout = make_grid_warehouse(c.layout);
-    const std::vector<Task> tasks = make_tasks(c, layout);
-    auto policy = make_policy(c.policy, layout, c.seed);
-    Simulation sim(layout, tasks, c.config, *policy, nullptr, make_dispatcher(c.dispatcher));
-    const RunResult r = sim.run();
+    run_and_check(c, layout, make_tasks(c, layout), db.store, tally);
     ++runs;
-    check_result(c, r);
-    RunInfo info;
-    info.policy = c.policy;
-    info.layout = "generated";
-    info.tasks_file = "generated";
-    info.seed = c.seed;
-    info.energy_preset = std::string(to_string(c.config.energy.preset));
-    info.scenario = "accounting";
-    const std::int64_t run_id = store.write_run(info, r, layout, tasks);
-    check_store(c, store, run_id);
-    tally.add(std::string(to_string(r.status)));
-    if (!r.breakdowns.empty()) tally.add("with breakdowns");
-    if (!r.charges.empty()) tally.add("with charges");
-    if (!r.flat_batteries.empty()) tally.add("with a flat battery");
-    if (r.tasks_completed == 0) tally.add("no task done");
-    if (r.wait_s > 0.0) tally.add("with waits");
-    if (!r.deadlocks.empty()) tally.add("with deadlocks");
     if (::testing::Test::HasFailure()) {
       ADD_FAILURE() << "stopping after the first failing run: " << c.describe();
       break;
     }
   }
   EXPECT_EQ(runs, kRuns);
-  std::string seen;
-  for (const auto& [what, n] : tally.seen) seen += fmt::format("{} {}, ", what, n);
-  std::printf("%zu runs: %s\n", runs, seen.c_str());
+  std::printf("%zu runs: %s\n", runs, summary(tally).c_str());
   // The generator must reach the situations the sums are about.
   EXPECT_GT(tally.seen["with breakdowns"], 10);
   EXPECT_GT(tally.seen["with charges"], 10);
   EXPECT_GT(tally.seen["sim_time_limit"] + tally.seen["shift_end"], 30);
   EXPECT_GT(tally.seen["no task done"], 0);
-  std::filesystem::remove(db);
+}
+
+// The paper's warehouse and its 8-hour shift of orders (30 AGVs) with
+// breakdowns every hour and small batteries: the scale users run.
+TEST(AccountingProperty, SumsHoldOnThePaperShiftWithBreakdowns) {
+  const Layout layout = load_layout(std::string(AGVSIM_SOURCE_DIR) + "/data/paper");
+  const std::vector<Task> orders = load_tasks(std::string(AGVSIM_SOURCE_DIR) + "/data/paper/orders.csv", layout);
+  TempStore db("accounting_paper");
+  Tally tally;
+  struct PaperRun {
+    const char* policy;
+    const char* dispatcher;
+    IdleRule idle;
+    double battery_kwh;
+  };
+  // Home parking (simulate's default) with breakdowns is where a broken AGV
+  // finds its home taken and once turned idle with its order.
+  const PaperRun kPaperRuns[] = {{"dstar-lite", "fifo-nearest", IdleRule::home, 1.0},
+                                 {"shortest", "energy", IdleRule::nearest_park, 0.3},
+                                 {"reserve", "fifo-nearest", IdleRule::home, 0.3}};
+  for (const PaperRun& p : kPaperRuns) {
+    Case c;
+    c.label = fmt::format("data/paper orders, idle {}, battery {} kWh", to_string(p.idle), p.battery_kwh);
+    c.seed = 7;
+    c.policy = p.policy;
+    c.dispatcher = p.dispatcher;
+    c.shift = true;
+    c.config.seed = c.seed;
+    c.config.agv_count = 30;
+    c.config.idle = p.idle;
+    c.config.shift_s = 8 * 3600.0;
+    c.config.breakdowns.mtbf_s = 3600.0;
+    c.config.battery.capacity_j = p.battery_kwh * 3.6e6;
+    run_and_check(c, layout, orders, db.store, tally);
+  }
+  std::printf("paper shifts: %s\n", summary(tally).c_str());
+  EXPECT_GT(tally.seen["with breakdowns"], 0);
 }
 
 }  // namespace
