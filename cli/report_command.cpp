@@ -4,6 +4,7 @@
 #include "command.hpp"
 
 #include "agvsim/io/result_store.hpp"
+#include "agvsim/reports/comparison_figure.hpp"
 #include "agvsim/reports/comparison_report.hpp"
 #include "agvsim/reports/figures.hpp"
 #include "agvsim/reports/report_filter.hpp"
@@ -12,6 +13,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -27,6 +29,7 @@ struct ReportArguments {
   ReportFilter filter;
   std::string format = "table";
   std::string out;
+  std::vector<std::string> sections;  // --section: only these tables, in report order; empty: all
 };
 
 struct ReportSection {
@@ -34,14 +37,16 @@ struct ReportSection {
   Table table;
 };
 
-std::vector<ReportSection> report_sections(const ResultStore& store, const ReportFilter& filter) {
+std::vector<ReportSection> report_sections(const ResultStore& store, const ReportFilter& filter,
+                                           const std::vector<std::string>& only) {
   std::vector<ReportSection> all{{"policy_comparison", policy_comparison_table(store, filter)},
                                  {"paired_comparison", paired_comparison_table(store, filter)},
                                  {"shift_kpis", shift_kpis_table(store, filter)},
                                  {"training_runs", training_summary_table(store, filter)}};
   std::vector<ReportSection> shown;
   for (ReportSection& section : all) {
-    if (!section.table.rows.empty()) shown.push_back(std::move(section));
+    const bool asked = only.empty() || std::find(only.begin(), only.end(), section.name) != only.end();
+    if (asked && !section.table.rows.empty()) shown.push_back(std::move(section));
   }
   return shown;
 }
@@ -62,9 +67,11 @@ std::string selection_text(const ReportFilter& filter) {
   return text.empty() ? "every run" : text;
 }
 
-// The whole report in one document (table and markdown formats).
+// The whole report in one document (table and markdown formats). With
+// --section just the tables asked for, ready to paste (e.g. into a README).
 std::string report_document(const std::vector<ReportSection>& sections, const ReportArguments& args) {
-  std::string text = args.format == "markdown"
+  std::string text = !args.sections.empty()    ? std::string()
+                     : args.format == "markdown"
                          ? fmt::format("# agvsim report\n\nStore `{}`, {}.\n\n", args.db, selection_text(args.filter))
                          : fmt::format("agvsim report of {} ({})\n\n", args.db, selection_text(args.filter));
   for (const ReportSection& section : sections) text += render(section.table, args.format) + "\n";
@@ -89,6 +96,7 @@ std::vector<std::string> write_report_files(const ResultStore& store, const std:
     written.push_back(file.string());
   }
   for (std::string& figure : write_report_figures(store, args.filter, args.out)) written.push_back(std::move(figure));
+  for (std::string& figure : write_comparison_figures(store, args.filter, args.out)) written.push_back(std::move(figure));
   return written;
 }
 
@@ -104,7 +112,7 @@ int run_report(const ReportArguments& args) {
     return kExitInvalidInput;
   }
   const ResultStore store(args.db);
-  const std::vector<ReportSection> sections = report_sections(store, args.filter);
+  const std::vector<ReportSection> sections = report_sections(store, args.filter, args.sections);
   if (sections.empty()) {
     fmt::print("no runs and no training runs in {} match the selection ({})\n", args.db, selection_text(args.filter));
     return kExitOk;
@@ -137,6 +145,10 @@ void add_report_command(CLI::App& app, CommandActions& actions) {
   cmd->add_option("--out", args->out,
                   "Folder for the files: report.txt (table), report.md (markdown) or one .csv per table, "
                   "and the figures");
+  cmd->add_option("--section", args->sections,
+                  "Only this table (repeat for several; shown in report order): policy_comparison, "
+                  "paired_comparison, shift_kpis, training_runs")
+      ->check(CLI::IsMember({"policy_comparison", "paired_comparison", "shift_kpis", "training_runs"}));
   cmd->footer("Exit codes: 0 done (also for an empty selection), 1 missing or unreadable store, 2 usage.");
   actions.push_back({cmd, [args] { return run_report(*args); }});
 }

@@ -157,6 +157,65 @@ TEST_F(CliReportTest, AFileThatIsNotAStoreIsAnError) {
   EXPECT_EQ(read_text(text), "not a database, just notes\n");
 }
 
+// Pipes of `line` that separate cells (not escaped with a backslash).
+std::size_t cell_separators(const std::string& line) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < line.size(); ++i) n += line[i] == '|' && (i == 0 || line[i - 1] != '\\');
+  return n;
+}
+
+TEST_F(CliReportTest, MarkdownEscapesWhatGithubWouldRenderAndKeepsEveryRowAsWideAsItsHeader) {
+  const std::string db = path("results.db");
+  {
+    ResultStore store(db);
+    write_hand_run(store, hand_run("a|b *x* <y> _z_ `c`", 1, 10000.0, 2));
+    write_hand_run(store, hand_run("plain_name", 1, 12000.0, 2));
+  }
+  const auto run = agvsim("report --db " + quoted(db) + " --format markdown --section policy_comparison");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("| a\\|b \\*x\\* \\<y> \\_z\\_ \\`c\\` |"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("| plain_name |"), std::string::npos) << "an _ inside a word stays bare";
+  EXPECT_NE(run.out.find("| policy | scenario | dispatcher | runs | seeds | tasks | energy_kj |"), std::string::npos);
+  std::vector<std::string> table;
+  for (const auto& line : lines_of(run.out)) {
+    if (line.rfind("|", 0) == 0) table.push_back(line);
+  }
+  ASSERT_EQ(table.size(), 4U) << run.out;  // header, rule, two rows
+  for (const auto& line : table) EXPECT_EQ(cell_separators(line), cell_separators(table[0])) << line;
+  EXPECT_EQ(table[1].find_first_not_of("|-: "), std::string::npos) << table[1];
+}
+
+TEST_F(CliReportTest, SectionPrintsOnlyTheTablesAskedForWithoutTheDocumentHeading) {
+  const std::string db = small_store();
+  const auto paired = agvsim("report --db " + quoted(db) + " --format markdown --section paired_comparison");
+  ASSERT_EQ(paired.exit_code, 0) << paired.err;
+  EXPECT_EQ(paired.out.rfind("## Paired differences", 0), 0U) << paired.out;
+  EXPECT_EQ(paired.out.find("# agvsim report"), std::string::npos);
+  EXPECT_EQ(paired.out.find(kPolicyTitle), std::string::npos);
+  EXPECT_EQ(paired.out.find("Training runs"), std::string::npos);
+
+  // Repeated: both tables, in the report's order whatever the order asked.
+  const auto two =
+      agvsim("report --db " + quoted(db) + " --section training_runs --section policy_comparison");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(two.out.rfind(kPolicyTitle, 0), 0U) << two.out;
+  EXPECT_NE(two.out.find("Training runs"), std::string::npos);
+  EXPECT_EQ(two.out.find("Paired differences"), std::string::npos);
+
+  EXPECT_EQ(agvsim("report --db " + quoted(db) + " --section nonsense").exit_code, 2);
+}
+
+TEST_F(CliReportTest, OutWritesOneComparisonChartPerScenario) {
+  const std::string db = small_store();
+  const std::filesystem::path out = path("charts");
+  const auto run = agvsim("report --db " + quoted(db) + " --out " + quoted(out.string()));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string key = ResultStore(db).query("SELECT substr(scenario_key, 1, 8) FROM runs LIMIT 1").at(0).at(0);
+  const auto chart = out / ("comparison_paper_" + key + ".svg");
+  EXPECT_TRUE(std::filesystem::exists(chart)) << run.out;
+  EXPECT_NE(run.out.find("wrote " + chart.string()), std::string::npos) << run.out;
+}
+
 TEST_F(CliReportTest, UnknownFormatIsAUsageError) {
   const std::string db = small_store();
   EXPECT_EQ(agvsim("report --db " + quoted(db) + " --format html").exit_code, 2);

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cstddef>
 #include <stdexcept>
@@ -50,13 +51,24 @@ std::string padded(std::string_view cell, std::size_t width, bool right) {
   return right ? fill + std::string(cell) : std::string(cell) + fill;
 }
 
+bool is_word_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; }
+
+// A cell shows its text as written on GitHub: `|` would end the cell, and
+// \ ` * ~ < & and a `_` at either end of a word would start code, emphasis,
+// strike-through, HTML or an entity, so they get a backslash. An `_` inside
+// a word (energy_sd_kj) is literal in GitHub Markdown and stays bare, as do
+// brackets not followed by a link target ("paper [f15db8c2]").
 std::string markdown_cell(std::string_view cell) {
   std::string out;
-  for (const char c : cell) {
-    if (c == '|') {
-      out += "\\|";
-    } else if (c == '\n' || c == '\r') {
+  for (std::size_t i = 0; i < cell.size(); ++i) {
+    const char c = cell[i];
+    const bool inside_word = i > 0 && i + 1 < cell.size() && is_word_char(cell[i - 1]) && is_word_char(cell[i + 1]);
+    if (c == '\n' || c == '\r') {
       out += ' ';
+    } else if (std::string_view("|\\`*~<&").find(c) != std::string_view::npos || (c == '_' && !inside_word) ||
+               (c == '[' && cell.find("](", i) != std::string_view::npos)) {
+      out += '\\';
+      out += c;
     } else {
       out += c;
     }

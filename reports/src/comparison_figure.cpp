@@ -1,0 +1,156 @@
+// The comparison charts (comparison_figure.hpp): one bar chart per scenario
+// over the rows of policy_comparison, read by column name so that new view
+// columns never shift what the chart shows.
+#include "agvsim/reports/comparison_figure.hpp"
+
+#include "agvsim/io/report_views.hpp"
+#include "agvsim/reports/chart.hpp"
+#include "agvsim/reports/comparison_report.hpp"
+
+#include "figure_parts.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+#include <string_view>
+
+namespace agvsim {
+namespace {
+
+constexpr double kJoulesPerKilojoule = 1e3;
+constexpr std::size_t kShownKeyDigits = 8;
+
+// The columns of policy_comparison the chart needs, in this order.
+constexpr std::string_view kColumns =
+    "policy, scenario, dispatcher, coalesce(scenario_key, ''), batch_id, batch_status, "
+    "energy_per_task_runs, energy_per_task_mean_j, energy_per_task_ci95_j, energy_outcomes, "
+    "energy_per_order_runs, energy_per_order_mean_j, energy_per_order_ci95_j, energy_per_order_outcomes";
+
+struct PolicyBar {
+  std::string policy;
+  std::string dispatcher;
+  std::string batch_id;
+  std::string batch_status;
+  // Energy per task and per order: runs with a value, mean, CI, distinct outcomes.
+  std::string task_runs, task_mean_j, task_ci95_j, task_outcomes;
+  std::string order_runs, order_mean_j, order_ci95_j, order_outcomes;
+};
+
+struct ScenarioBars {
+  std::string name;
+  std::string key;  // "" before schema 6
+  std::vector<PolicyBar> bars;
+};
+
+// A shift scenario: some group has a shift KPI (energy per order is NULL,
+// and its count 0, for runs without a shift).
+bool is_shift(const ScenarioBars& scenario) {
+  return std::any_of(scenario.bars.begin(), scenario.bars.end(),
+                     [](const PolicyBar& b) { return !b.order_runs.empty() && b.order_runs != "0"; });
+}
+
+std::vector<ScenarioBars> scenarios_of(const ResultStore& store, const ReportFilter& filter) {
+  const RunCondition c = run_condition(filter, "");
+  std::vector<ScenarioBars> scenarios;
+  for (const auto& r : store.query(fmt::format("SELECT {} FROM ({})", kColumns, policy_comparison_sql(c.sql)),
+                                   c.params)) {
+    // Grouped by the scenario itself: an interrupted batch's bars stand in
+    // its scenario's chart, labelled, beside the pooled ones.
+    auto it = std::find_if(scenarios.begin(), scenarios.end(),
+                           [&](const ScenarioBars& s) { return s.key == r[3] && (!s.key.empty() || s.name == r[1]); });
+    if (it == scenarios.end()) it = scenarios.insert(scenarios.end(), {r[1], r[3], {}});
+    it->bars.push_back({r[0], r[2], r[4], r[5], r[6], r[7], r[8], r[9], r[10], r[11], r[12], r[13]});
+  }
+  return scenarios;
+}
+
+double kilojoules(const std::string& joules) {
+  return joules.empty() ? std::numeric_limits<double>::quiet_NaN() : figures::to_number(joules) / kJoulesPerKilojoule;
+}
+
+std::string chart_file_name(const ScenarioBars& scenario) {
+  if (scenario.key.empty()) return fmt::format("comparison_{}.svg", figures::file_name_part(scenario.name));
+  return fmt::format("comparison_{}_{}.svg", figures::file_name_part(scenario.name),
+                     scenario.key.substr(0, kShownKeyDigits));
+}
+
+std::string render_scenario(const ScenarioBars& scenario) {
+  const bool per_order = is_shift(scenario);
+  const bool several_dispatchers =
+      std::any_of(scenario.bars.begin(), scenario.bars.end(),
+                  [&](const PolicyBar& b) { return b.dispatcher != scenario.bars.front().dispatcher; });
+  BarChart chart;
+  chart.title = fmt::format("Energy per {} by policy, {}", per_order ? "order" : "task",
+                            scenario_label(scenario.name, scenario.key));
+  chart.subtitle = fmt::format(
+      "mean over runs (seeds) of policy_comparison.{}; error bars: Student-t 95% CI half-width",
+      per_order ? "energy_per_order_mean_j" : "energy_per_task_mean_j");
+  chart.category_name = several_dispatchers ? "dispatcher: policy" : "policy";
+  chart.y = {per_order ? "energy per order" : "energy per task", "kJ", true};
+  BarSeries series;
+  series.label = chart.y.name;
+  for (const PolicyBar& bar : scenario.bars) {
+    const std::string& runs = per_order ? bar.order_runs : bar.task_runs;
+    const std::string& outcomes = per_order ? bar.order_outcomes : bar.task_outcomes;
+    std::string label = several_dispatchers ? fmt::format("{}: {}", bar.dispatcher, bar.policy) : bar.policy;
+    if (!bar.batch_id.empty()) label += fmt::format(" ({} batch {})", bar.batch_status, bar.batch_id);
+    // No interval to draw: the label says why, so a missing bar is never
+    // read as a tight one.
+    double half_width = kilojoules(per_order ? bar.order_ci95_j : bar.task_ci95_j);
+    if (runs == "0") {
+      label += per_order ? " (no completed order)" : " (no completed task)";
+    } else if (runs == "1") {
+      label += " (1 run, no interval)";
+    } else if (outcomes == "1") {
+      label += " (1 outcome, no interval)";
+      half_width = std::numeric_limits<double>::quiet_NaN();
+    }
+    chart.categories.push_back(std::move(label));
+    series.values.push_back(kilojoules(per_order ? bar.order_mean_j : bar.task_mean_j));
+    series.error_half_width.push_back(half_width);
+  }
+  chart.series.push_back(std::move(series));
+  return render_bar_chart(chart);
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> comparison_figures(const ResultStore& store,
+                                                                    const ReportFilter& filter) {
+  std::vector<std::pair<std::string, std::string>> figures;
+  for (const ScenarioBars& scenario : scenarios_of(store, filter)) {
+    figures.emplace_back(chart_file_name(scenario), render_scenario(scenario));
+  }
+  return figures;
+}
+
+std::vector<std::string> write_comparison_figures(const ResultStore& store, const ReportFilter& filter,
+                                                  const std::string& out_dir) {
+  std::filesystem::create_directories(out_dir);
+  std::vector<std::string> written;
+  for (const auto& [name, svg] : comparison_figures(store, filter)) {
+    // Written aside and renamed, so a failed write never leaves half a chart.
+    const std::filesystem::path path = std::filesystem::path(out_dir) / name;
+    const std::filesystem::path partial = std::filesystem::path(out_dir) / (name + ".partial");
+    {
+      std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+      out << svg;
+      out.close();
+      if (!out) {
+        std::error_code ignored;
+        std::filesystem::remove(partial, ignored);
+        throw std::runtime_error(fmt::format("{}: could not write the figure", path.string()));
+      }
+    }
+    std::filesystem::rename(partial, path);
+    written.push_back(path.string());
+  }
+  return written;
+}
+
+}  // namespace agvsim
