@@ -30,6 +30,7 @@ struct ReportArguments {
   std::string format = "table";
   std::string out;
   std::vector<std::string> sections;  // --section: only these tables, in report order; empty: all
+  FigureOptions figures;
 };
 
 struct ReportSection {
@@ -95,7 +96,9 @@ std::vector<std::string> write_report_files(const ResultStore& store, const std:
     write_file_atomically(file, report_document(sections, args));
     written.push_back(file.string());
   }
-  for (std::string& figure : write_report_figures(store, args.filter, args.out)) written.push_back(std::move(figure));
+  for (std::string& figure : write_report_figures(store, args.filter, args.out, args.figures)) {
+    written.push_back(std::move(figure));
+  }
   for (std::string& figure : write_comparison_figures(store, args.filter, args.out)) written.push_back(std::move(figure));
   return written;
 }
@@ -145,6 +148,9 @@ void add_report_command(CLI::App& app, CommandActions& actions) {
   cmd->add_option("--out", args->out,
                   "Folder for the files: report.txt (table), report.md (markdown) or one .csv per table, "
                   "and the figures");
+  cmd->add_flag("--run-figures", args->figures.run_figures,
+                "With --out, also the figures of single runs (route maps, congestion maps, Gantt charts of the "
+                "AGVs' states, shift charts), named by run, policy and scenario; --run draws them for its runs");
   cmd->add_option("--section", args->sections,
                   "Only this table (repeat for several; shown in report order): policy_comparison, "
                   "paired_comparison, shift_kpis, training_runs")

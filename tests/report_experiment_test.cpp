@@ -1,6 +1,6 @@
 // From `agvsim experiment --db` to the report's pictures: the first seed of
-// each policy keeps its trace, so the report draws a route map per policy
-// next to the paper's Figure 5.
+// each policy keeps its trace, so the report asked for per-run figures draws
+// a route map per policy next to the paper's Figure 5.
 #include "agvsim/io/result_store.hpp"
 #include "agvsim/reports/figures.hpp"
 
@@ -32,13 +32,22 @@ TEST_F(ReportExperimentTest, TheFirstSeedOfEachPolicyIsTracedAndGetsARouteMap) {
 
   const auto out = scratch() / "figures";
   std::set<std::string> names;
-  for (const auto& path : write_report_figures(store, {}, out.string())) {
+  FigureOptions options;
+  options.run_figures = true;
+  for (const auto& path : write_report_figures(store, {}, out.string(), options)) {
     names.insert(std::filesystem::path(path).filename().string());
     const auto xml = test::parse_xml(testing::read_text(path));
     EXPECT_TRUE(xml.ok()) << path << ": " << xml.problem;
   }
-  EXPECT_EQ(names, (std::set<std::string>{"fig5_energy_by_goods.svg", "fig6_route_map_run1.svg",
-                                          "fig6_route_map_run2.svg"}));
+  std::set<std::string> route_maps;
+  for (const auto& name : names) {
+    if (name.starts_with("fig6_")) route_maps.insert(name);
+  }
+  EXPECT_TRUE(names.contains("fig5_energy_by_goods.svg"));
+  // The traced runs, seed 1 of each policy, named with policy and scenario.
+  EXPECT_EQ(route_maps, (std::set<std::string>{"fig6_route_map_run1_shortest_paper-tasks.svg",
+                                               "fig6_route_map_run2_reserve_paper-tasks.svg"}));
+  EXPECT_TRUE(names.contains("gantt_run1_shortest_paper-tasks.svg"));
 }
 
 }  // namespace

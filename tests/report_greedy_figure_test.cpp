@@ -1,6 +1,7 @@
 // The chart beside the paper's Figure 4: tasks completed in the greedy
-// evaluations during training (fig4_greedy_tasks.svg), one line per training
-// run that has evaluations, its best evaluation ringed, written by
+// evaluations during training (fig4_greedy_tasks_<learner>.svg, one per
+// learner as Figure 4 is), one line per training run that has evaluations,
+// its best evaluation ringed, written by
 // write_report_figures (and so by `agvsim report --out`) only when the store
 // has evaluations.
 #include "agvsim/io/result_store.hpp"
@@ -11,6 +12,8 @@
 #include "support/xml_check.hpp"
 
 #include <gtest/gtest.h>
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -99,55 +102,67 @@ std::vector<std::string> points_of(const XmlElement& polyline) {
 
 std::vector<const XmlElement*> lines_of(const XmlElement& root) { return group(root, "series").all("polyline"); }
 
-TEST_F(GreedyFigureTest, HasOneLinePerTrainingRunWithEvaluationsLabelledAsInFigure4) {
+// The subtitle of a chart with one line names it.
+bool names_line(const XmlElement& root, const std::string& label) {
+  const auto texts = root.texts();
+  return std::any_of(texts.begin(), texts.end(), [&](const std::string& t) { return t.ends_with(": " + label); });
+}
+
+TEST_F(GreedyFigureTest, HasAChartPerLearnerWithEvaluationsLabelledAsInFigure4) {
   ResultStore store(scratch_.path("results.db"));
   fill(store);
   const auto names = write(store);
-  EXPECT_TRUE(names.contains("fig4_reward_convergence.svg"));
-  ASSERT_TRUE(names.contains("fig4_greedy_tasks.svg"));
-  const auto greedy = figure("fig4_greedy_tasks.svg");
-  ASSERT_TRUE(greedy.ok()) << greedy.problem;
-  const auto lines = lines_of(*greedy.root);
-  ASSERT_EQ(lines.size(), 2U) << "training run 3 has no evaluations";
-  EXPECT_EQ(points_of(*lines[0]).size(), 3U);
-  EXPECT_EQ(points_of(*lines[1]).size(), 3U);
-  const std::vector<std::string> labels{"qlearning \u03b5=0.1 seed 3 (#1)", "maddpg \u03b5=0.1 seed 4 (#2)"};
-  EXPECT_EQ(group(*greedy.root, "legend").texts(), labels);
-  // Figure 4 names the same runs the same way (and run 3, which trained without evaluations).
-  const auto rewards = figure("fig4_reward_convergence.svg");
-  ASSERT_TRUE(rewards.ok()) << rewards.problem;
-  const auto reward_labels = group(*rewards.root, "legend").texts();
-  EXPECT_EQ(std::vector<std::string>(reward_labels.begin(), reward_labels.begin() + 2), labels);
-  const auto texts = greedy.root->texts();
-  EXPECT_NE(std::find(texts.begin(), texts.end(), "tasks completed (tasks)"), texts.end());
-  EXPECT_NE(std::find(texts.begin(), texts.end(), "training episodes before the evaluation (number)"), texts.end());
+  EXPECT_EQ(names, (std::set<std::string>{"fig4_reward_convergence_qlearning.svg", "fig4_reward_convergence_maddpg.svg",
+                                          "fig4_reward_convergence_eps-maddpg.svg", "fig4_greedy_tasks_qlearning.svg",
+                                          "fig4_greedy_tasks_maddpg.svg", "fig5_energy_by_goods.svg"}))
+      << "training run 3 (eps-maddpg) has no evaluations";
+  for (const auto& [learner, label] : {std::pair{"qlearning", "qlearning \u03b5=0.1 seed 3 (#1)"},
+                                       std::pair{"maddpg", "maddpg \u03b5=0.1 seed 4 (#2)"}}) {
+    const auto greedy = figure(fmt::format("fig4_greedy_tasks_{}.svg", learner));
+    ASSERT_TRUE(greedy.ok()) << greedy.problem;
+    const auto lines = lines_of(*greedy.root);
+    ASSERT_EQ(lines.size(), 1U) << learner;
+    EXPECT_EQ(points_of(*lines[0]).size(), 3U) << learner;
+    EXPECT_TRUE(names_line(*greedy.root, label)) << learner;
+    // Figure 4 names the same run the same way.
+    const auto rewards = figure(fmt::format("fig4_reward_convergence_{}.svg", learner));
+    ASSERT_TRUE(rewards.ok()) << rewards.problem;
+    EXPECT_TRUE(names_line(*rewards.root, label)) << learner;
+    const auto texts = greedy.root->texts();
+    EXPECT_NE(std::find(texts.begin(), texts.end(), "tasks completed (tasks)"), texts.end());
+    EXPECT_NE(std::find(texts.begin(), texts.end(), "training episodes before the evaluation (number)"), texts.end());
+  }
 }
 
 TEST_F(GreedyFigureTest, RingsTheKeptEvaluationElseTheLastBestSoFar) {
   ResultStore store(scratch_.path("results.db"));
   fill(store);
   write(store);
-  const auto xml = figure("fig4_greedy_tasks.svg");
-  ASSERT_TRUE(xml.ok()) << xml.problem;
-  const auto lines = lines_of(*xml.root);
-  ASSERT_EQ(lines.size(), 2U);
-  const auto rings = group(*xml.root, "rings").all("circle");
-  ASSERT_EQ(rings.size(), 2U) << "one ring per line";
-  // Run 1 kept the evaluation after 2 episodes (its 2nd point); run 2 kept
-  // none, and its last best so far is after 1 episode (also its 2nd point).
-  for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(rings[i]->attribute("cx") + "," + rings[i]->attribute("cy"), points_of(*lines[i]).at(1)) << i;
-    EXPECT_EQ(rings[i]->attribute("stroke"), lines[i]->attribute("stroke")) << "the ring has its line's colour";
+  // Run 1 (qlearning) kept the evaluation after 2 episodes (its 2nd point);
+  // run 2 (maddpg) kept none, and its last best so far is after 1 episode
+  // (also its 2nd point).
+  for (const auto* learner : {"qlearning", "maddpg"}) {
+    const auto xml = figure(fmt::format("fig4_greedy_tasks_{}.svg", learner));
+    ASSERT_TRUE(xml.ok()) << xml.problem;
+    const auto lines = lines_of(*xml.root);
+    ASSERT_EQ(lines.size(), 1U);
+    const auto rings = group(*xml.root, "rings").all("circle");
+    ASSERT_EQ(rings.size(), 1U) << "one ring per line";
+    EXPECT_EQ(rings[0]->attribute("cx") + "," + rings[0]->attribute("cy"), points_of(*lines[0]).at(1)) << learner;
+    EXPECT_EQ(rings[0]->attribute("stroke"), lines[0]->attribute("stroke")) << "the ring has its line's colour";
   }
   // More tasks is higher up: run 1 went from 0 to 2 tasks.
+  const auto xml = figure("fig4_greedy_tasks_qlearning.svg");
+  ASSERT_TRUE(xml.ok()) << xml.problem;
+  const auto line = lines_of(*xml.root).front();
   const auto y_of = [](const std::string& point) { return std::stod(point.substr(point.find(',') + 1)); };
-  EXPECT_GT(y_of(points_of(*lines[0]).at(0)), y_of(points_of(*lines[0]).at(1)));
+  EXPECT_GT(y_of(points_of(*line).at(0)), y_of(points_of(*line).at(1)));
 }
 
 TEST_F(GreedyFigureTest, TrainingWithoutEvaluationsDrawsNoGreedyChart) {
   ResultStore store(scratch_.path("results.db"));
   write_hand_training(store, "qlearning", 1, {-2.0, -1.0});
-  EXPECT_EQ(write(store), (std::set<std::string>{"fig4_reward_convergence.svg"}));
+  EXPECT_EQ(write(store), (std::set<std::string>{"fig4_reward_convergence_qlearning.svg"}));
 }
 
 TEST_F(GreedyFigureTest, TheReportsFiltersKeepTheirTrainingRuns) {
@@ -155,28 +170,28 @@ TEST_F(GreedyFigureTest, TheReportsFiltersKeepTheirTrainingRuns) {
   fill(store);
   ReportFilter by_policy;
   by_policy.policies = {"qlearning"};
-  ASSERT_TRUE(write(store, by_policy).contains("fig4_greedy_tasks.svg"));
-  const auto qlearning = figure("fig4_greedy_tasks.svg");
+  EXPECT_EQ(write(store, by_policy),
+            (std::set<std::string>{"fig4_reward_convergence_qlearning.svg", "fig4_greedy_tasks_qlearning.svg"}));
+  const auto qlearning = figure("fig4_greedy_tasks_qlearning.svg");
   ASSERT_TRUE(qlearning.ok()) << qlearning.problem;
   EXPECT_EQ(lines_of(*qlearning.root).size(), 1U);
   // One line has no legend: the subtitle names it.
   EXPECT_EQ(qlearning.root->find_group("legend"), nullptr);
-  bool named = false;
-  for (const auto& t : qlearning.root->texts()) named = named || t.ends_with(": qlearning \u03b5=0.1 seed 3 (#1)");
-  EXPECT_TRUE(named);
+  EXPECT_TRUE(names_line(*qlearning.root, "qlearning \u03b5=0.1 seed 3 (#1)"));
 
   fs::remove_all(out_dir());
   ReportFilter by_run;
   by_run.runs = {1};  // the greedy run of training run 2
-  ASSERT_TRUE(write(store, by_run).contains("fig4_greedy_tasks.svg"));
-  const auto maddpg = figure("fig4_greedy_tasks.svg");
+  ASSERT_TRUE(write(store, by_run).contains("fig4_greedy_tasks_maddpg.svg"));
+  const auto maddpg = figure("fig4_greedy_tasks_maddpg.svg");
   ASSERT_TRUE(maddpg.ok()) << maddpg.problem;
   ASSERT_EQ(lines_of(*maddpg.root).size(), 1U);
   EXPECT_EQ(points_of(*lines_of(*maddpg.root).front()).size(), 3U);
 
+  fs::remove_all(out_dir());
   ReportFilter nobody;
   nobody.policies = {"shortest"};
-  EXPECT_FALSE(write(store, nobody).contains("fig4_greedy_tasks.svg"));
+  for (const auto& name : write(store, nobody)) EXPECT_FALSE(name.starts_with("fig4_")) << name;
 }
 
 }  // namespace

@@ -82,11 +82,16 @@ PlotArea plot_area(const ChartStyle& style, bool with_legend) {
 void draw_header(SvgDocument& svg, const std::string& title, const std::string& subtitle,
                  const ChartStyle& style) {
   svg.title(title);
-  svg.rect(0.0, 0.0, style.width_px, style.height_px, fill_style("#ffffff"));
+  svg.background("#ffffff");
   svg.text(style.margin_left_px, 24.0, title, text_style(style.title_font_px, kTextColour, "start", "bold"));
   if (!subtitle.empty()) {
     svg.text(style.margin_left_px, 42.0, subtitle, text_style(style.subtitle_font_px, kMutedTextColour));
   }
+  // A title longer than the chart is wide widens the picture rather than being cut off.
+  svg.grow_to(style.margin_left_px + style.margin_right_px +
+                  std::max(estimated_text_width_px(title, style.title_font_px),
+                           estimated_text_width_px(subtitle, style.subtitle_font_px)),
+              0.0);
 }
 
 // Horizontal grid lines, y ticks and the y axis label.

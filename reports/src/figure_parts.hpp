@@ -3,8 +3,10 @@
 // that returns its SVG documents by file name.
 #pragma once
 
+#include "agvsim/core/records.hpp"
 #include "agvsim/io/result_store.hpp"
 #include "agvsim/reports/report_filter.hpp"
+#include "agvsim/reports/svg.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -16,9 +18,10 @@
 namespace agvsim::figures {
 
 struct FigureLimits {
-  // Route maps: the first traced run of each policy, at most this many
-  // (each map is a whole warehouse, and a sweep may trace hundreds of runs).
-  std::size_t max_route_maps = 8;
+  // Per-run figures the report picks itself (no --run): the first run of
+  // each policy and scenario, at most this many of each kind (a route map is
+  // a whole warehouse, and a sweep may store hundreds of runs).
+  std::size_t max_runs_per_figure = 8;
   // Shift runs drawn (four charts each); the rest are named in a note.
   std::size_t max_shift_runs = 20;
   // Above this fleet size the utilisation chart shows the fleet only.
@@ -26,7 +29,58 @@ struct FigureLimits {
   // Above this fleet size the battery chart gives every AGV the same colour
   // and one legend entry; the fleet mean stays on top.
   std::size_t max_coloured_agvs = 8;
+  // Gantt charts draw at most this many AGVs' rows; the subtitle says so.
+  std::size_t max_gantt_rows = 60;
 };
+
+// A run that gets figures of its own.
+struct FigureRun {
+  std::string run_id;
+  std::string policy;    // as labelled: "eps-maddpg(0.05)"
+  std::string scenario;  // runs.scenario: "paper/tasks"
+  std::string layout_path;
+};
+
+// The runs of one kind of per-run figure, among those meeting `condition`
+// (SQL over runs aliased r, e.g. an EXISTS on a child table): every run the
+// filter names (--run); else the first run of each policy and scenario, at
+// most limits.max_runs_per_figure, with a note on stderr naming `what` when
+// some were left out.
+std::vector<FigureRun> figure_runs(const ResultStore& store, const ReportFilter& filter, const FigureLimits& limits,
+                                   std::string_view condition, std::string_view what);
+
+// `text` fit for a file name: runs of characters outside [A-Za-z0-9._-]
+// become one '-', none at either end ("paper/tasks" -> "paper-tasks").
+std::string file_name_part(std::string_view text);
+// "<kind>_run<id>_<policy>_<scenario>.svg", each part through file_name_part.
+std::string run_figure_name(std::string_view kind, std::string_view run_id, std::string_view policy,
+                            std::string_view scenario);
+std::string run_figure_name(std::string_view kind, const FigureRun& run);
+
+// One colour per AgvState, shared by the utilisation bars and the Gantt chart.
+std::string_view agv_state_colour(AgvState state);
+
+// A legend column (route map, congestion map, Gantt chart), one row each:
+// measured before it is drawn, so that the column is as wide as its longest
+// entry, and the picture grows to hold it.
+enum class LegendSwatch { heading, line, circle, diamond, box };
+struct LegendRow {
+  LegendSwatch swatch = LegendSwatch::heading;  // heading: bold text, no swatch
+  SvgStyle style;                               // of the swatch
+  std::string text;
+};
+struct LegendLook {
+  double heading_font_px = 12.0;
+  double entry_font_px = 11.0;
+  double row_px = 17.0;
+  double swatch_px = 22.0;  // from a row's swatch to its text
+};
+double legend_column_width_px(const std::vector<LegendRow>& rows, const LegendLook& look = {});
+// Draws the rows from `corner` in <g id="group_id"> and grows the picture to hold them.
+void draw_legend_column(SvgDocument& svg, const std::vector<LegendRow>& rows, SvgPoint corner,
+                     std::string_view group_id, const LegendLook& look = {});
+// A diamond of "radius" r around c (a deadlock's mark).
+void draw_diamond(SvgDocument& svg, SvgPoint c, double r, const SvgStyle& style);
 
 // A shift run, over runs aliased r: a shift clock, or orders handed out by a
 // dynamic dispatcher. The paper's single waves (Figure 5) are the others.
@@ -63,6 +117,11 @@ std::vector<Figure> greedy_evaluation_figure(const ResultStore& store, const Rep
 std::vector<Figure> energy_by_goods_figure(const ResultStore& store, const ReportFilter& filter);
 std::vector<Figure> route_map_figures(const ResultStore& store, const ReportFilter& filter,
                                       const FigureLimits& limits);
+// Waiting time per node and aisle (conflicts.duration_s) on the layout.
+std::vector<Figure> congestion_figures(const ResultStore& store, const ReportFilter& filter,
+                                       const FigureLimits& limits);
+// One row per AGV, its states over time (the trace; agv_states without one).
+std::vector<Figure> gantt_figures(const ResultStore& store, const ReportFilter& filter, const FigureLimits& limits);
 std::vector<Figure> shift_figures(const ResultStore& store, const ReportFilter& filter,
                                   const FigureLimits& limits);
 

@@ -4,12 +4,16 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <stdexcept>
+#include <utility>
 
 namespace agvsim {
 namespace figures {
@@ -30,7 +34,84 @@ std::vector<std::string> run_ids_as_text(const ReportFilter& filter) {
   return ids;
 }
 
+// One colour per AgvState, in enum order: driving in blues, work in green,
+// trouble in warm colours, rest in greys (Okabe-Ito plus two greys).
+constexpr std::array<std::string_view, kAgvStateCount> kStateColours = {
+    "#56B4E9",  // moving
+    "#0072B2",  // loaded
+    "#009E73",  // servicing
+    "#D55E00",  // blocked
+    "#E69F00",  // halted
+    "#F0E442",  // idle
+    "#bbbbbb",  // parked
+    "#CC79A7",  // charging
+    "#000000",  // broken
+    "#777777",  // flat
+};
+
 }  // namespace
+
+std::vector<FigureRun> figure_runs(const ResultStore& store, const ReportFilter& filter, const FigureLimits& limits,
+                                   std::string_view condition, std::string_view what) {
+  SqlQuery query{fmt::format("SELECT r.run_id, r.policy, COALESCE(e.value, ''), r.scenario, "
+                             "COALESCE(r.scenario_key, r.scenario), r.layout FROM runs r "
+                             "LEFT JOIN run_params e ON e.run_id = r.run_id AND e.key = 'epsilon' WHERE {}",
+                             condition),
+                 {}};
+  append_run_filter(query, filter, "r");
+  query.sql += " ORDER BY r.run_id";
+  const bool named = !filter.runs.empty();
+  std::vector<FigureRun> runs;
+  std::set<std::pair<std::string, std::string>> seen;  // policy label, scenario key
+  std::size_t left_out = 0;
+  for (const auto& row : store.query(query.sql, query.params)) {
+    FigureRun run{row[0], policy_label(row[1], row[2]), row[3], row[5]};
+    if (!named) {
+      if (!seen.emplace(run.policy, row[4]).second) continue;
+      if (runs.size() == limits.max_runs_per_figure) {
+        ++left_out;
+        continue;
+      }
+    }
+    runs.push_back(std::move(run));
+  }
+  if (left_out > 0) {
+    fmt::print(stderr, "note: {} drawn for the first {} policies and scenarios; {} more left out (name them with --run)\n",
+               what, runs.size(), left_out);
+  }
+  return runs;
+}
+
+std::string file_name_part(std::string_view text) {
+  std::string out;
+  bool pending_dash = false;
+  for (const char c : text) {
+    const bool kept = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' ||
+                      c == '_' || c == '-';
+    if (!kept) {
+      pending_dash = true;
+      continue;
+    }
+    if (pending_dash && !out.empty()) out += '-';
+    pending_dash = false;
+    out += c;
+  }
+  // "." or ".." alone would name a folder, not a file.
+  if (out.find_first_not_of('.') == std::string::npos) out = "unnamed";
+  return out;
+}
+
+std::string run_figure_name(std::string_view kind, std::string_view run_id, std::string_view policy,
+                            std::string_view scenario) {
+  return fmt::format("{}_run{}_{}_{}.svg", kind, file_name_part(run_id), file_name_part(policy),
+                     file_name_part(scenario));
+}
+
+std::string run_figure_name(std::string_view kind, const FigureRun& run) {
+  return run_figure_name(kind, run.run_id, run.policy, run.scenario);
+}
+
+std::string_view agv_state_colour(AgvState state) { return kStateColours.at(static_cast<std::size_t>(state)); }
 
 void append_run_filter(SqlQuery& query, const ReportFilter& filter, const std::string& runs_alias) {
   if (!filter.policies.empty()) append_in_list(query, runs_alias + ".policy", filter.policies);
@@ -78,15 +159,25 @@ std::string policy_label(const std::string& policy, const std::string& epsilon) 
 
 }  // namespace figures
 
+bool draws_run_figures(const ReportFilter& filter, const FigureOptions& options) {
+  return options.run_figures || !filter.runs.empty();
+}
+
 std::vector<std::string> write_report_figures(const ResultStore& store, const ReportFilter& filter,
-                                              const std::string& out_dir) {
+                                              const std::string& out_dir, const FigureOptions& options) {
   const figures::FigureLimits limits;
   std::vector<figures::Figure> all;
-  for (auto&& part : {figures::reward_convergence_figure(store, filter),
-                      figures::greedy_evaluation_figure(store, filter), figures::energy_by_goods_figure(store, filter),
-                      figures::route_map_figures(store, filter, limits),
-                      figures::shift_figures(store, filter, limits)}) {
-    all.insert(all.end(), part.begin(), part.end());
+  auto add = [&all](std::vector<figures::Figure> part) {
+    all.insert(all.end(), std::make_move_iterator(part.begin()), std::make_move_iterator(part.end()));
+  };
+  add(figures::reward_convergence_figure(store, filter));
+  add(figures::greedy_evaluation_figure(store, filter));
+  add(figures::energy_by_goods_figure(store, filter));
+  if (draws_run_figures(filter, options)) {
+    add(figures::route_map_figures(store, filter, limits));
+    add(figures::congestion_figures(store, filter, limits));
+    add(figures::gantt_figures(store, filter, limits));
+    add(figures::shift_figures(store, filter, limits));
   }
   std::filesystem::create_directories(out_dir);
   std::vector<std::string> written;

@@ -145,9 +145,13 @@ void draw_outline_and_ticks(SvgDocument& svg, const MapFrame& frame, Outline out
     svg.text(p.x_px - 7.0, p.y_px + 3.0, fmt::format("{:g}", y), left_text);
   }
   const auto corner = frame.at({outline.width_m, 0.0});
+  constexpr std::string_view kUnitNote = "x, y in metres (north up)";
   SvgTextStyle unit = tick_text;
-  unit.anchor = "end";
-  svg.text(corner.x_px, corner.y_px + 27.0, "x, y in metres (north up)", unit);
+  // Under the map's right corner; a map narrower than the note starts it at
+  // the left corner instead, so that it does not run off the picture.
+  const bool fits = estimated_text_width_px(kUnitNote, unit.font_size_px) <= outline.width_m * frame.px_per_m;
+  unit.anchor = fits ? "end" : "start";
+  svg.text(fits ? corner.x_px : frame.at({0.0, 0.0}).x_px, corner.y_px + 27.0, kUnitNote, unit);
 }
 
 void draw_obstacles(SvgDocument& svg, const Layout& layout, const MapFrame& frame) {
@@ -262,8 +266,8 @@ void draw_task_marks(SvgDocument& svg, const Layout& layout, const MapFrame& fra
   svg.end_group();
 }
 
-void draw_legend(SvgDocument& svg, const Layout& layout, double x_px, double y_px,
-                 bool with_tasks) {
+// Returns the baseline of its last row.
+double draw_legend(SvgDocument& svg, const Layout& layout, double x_px, double y_px, bool with_tasks) {
   const auto heading = text_style(12.0, "#222222", "start", "bold");
   const auto entry = text_style(11.0, "#222222");
   constexpr double kRow = 17.0;
@@ -316,8 +320,10 @@ void draw_legend(SvgDocument& svg, const Layout& layout, double x_px, double y_p
     y_px += kRow;
     svg.circle(x_px + 6.0, y_px - 4.0, 6.0, fill_style("none", kUnloadColour, 1.6));
     svg.text(x_px + 18.0, y_px, "unload", entry);
+    y_px += kRow;
   }
   svg.end_group();
+  return y_px - kRow;
 }
 
 }  // namespace
@@ -341,17 +347,21 @@ std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks,
   const std::string title = options.title.empty() ? "agvsim layout" : options.title;
   svg.title(title);
   svg.arrow_marker("one-way", kOneWayColour, std::max(6.0, 0.6 * options.px_per_m));
-  svg.rect(0.0, 0.0, std::ceil(width), std::ceil(height), fill_style("#fafafa"));
-  svg.text(options.margin_px, 22.0, title, text_style(17.0, "#111111", "start", "bold"));
+  svg.background("#fafafa");
+  constexpr double kTitleFont_px = 17.0;
+  constexpr double kSummaryFont_px = 11.0;
+  svg.text(options.margin_px, 22.0, title, text_style(kTitleFont_px, "#111111", "start", "bold"));
   std::size_t racks = 0;
   for (const auto& o : layout.obstacles()) racks += o.kind == "rack" ? 1 : 0;
-  svg.text(options.margin_px, 38.0,
-           fmt::format("{:g} x {:g} m, {} nodes, {} aisles, {} racks{}; 1 m = {:g} px",
-                       outline.width_m, outline.height_m, layout.node_count(),
-                       layout.aisle_count(), racks,
-                       tasks.empty() ? std::string() : fmt::format(", {} tasks", tasks.size()),
-                       options.px_per_m),
-           text_style(11.0, "#555555"));
+  const std::string summary = fmt::format(
+      "{:g} x {:g} m, {} nodes, {} aisles, {} racks{}; 1 m = {:g} px", outline.width_m, outline.height_m,
+      layout.node_count(), layout.aisle_count(), racks,
+      tasks.empty() ? std::string() : fmt::format(", {} tasks", tasks.size()), options.px_per_m);
+  svg.text(options.margin_px, 38.0, summary, text_style(kSummaryFont_px, "#555555"));
+  // A small warehouse must not cut its own title off.
+  svg.grow_to(std::ceil(2.0 * options.margin_px + std::max(estimated_text_width_px(title, kTitleFont_px),
+                                                           estimated_text_width_px(summary, kSummaryFont_px))),
+              0.0);
 
   draw_outline_and_ticks(svg, frame, outline, options);
   draw_obstacles(svg, layout, frame);
@@ -363,7 +373,10 @@ std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks,
                  {options.margin_px + map_w + 24.0 + options.legend_width_px, frame.origin_y_px + 4.0});
   }
   draw_node_labels(svg, layout, frame, options);
-  draw_legend(svg, layout, options.margin_px + map_w + 24.0, frame.origin_y_px + 4.0, !tasks.empty());
+  const double legend_bottom_px =
+      draw_legend(svg, layout, options.margin_px + map_w + 24.0, frame.origin_y_px + 4.0, !tasks.empty());
+  // The legend of a small warehouse is taller than its map: the picture grows to hold it.
+  svg.grow_to(0.0, std::ceil(legend_bottom_px + options.margin_px / 2.0));
   return svg.finish();
 }
 

@@ -9,10 +9,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <utility>
 
 namespace agvsim::figures {
 namespace {
@@ -25,32 +27,51 @@ std::string training_run_label(const std::vector<std::string>& row) {
   return fmt::format("{} \u03b5={} seed {} (#{})", row[1], row[2], row[3], row[0]);
 }
 
+using Rows = std::vector<std::vector<std::string>>;
+
+// Training rows (policy in column 1) by learner, learners in the order they
+// first trained. Learners train for different numbers of episodes
+// (Q-learning 60, MADDPG 10 in the experiment): on one shared axis the
+// shorter curve would be squashed against the y axis, so each learner gets
+// a chart of its own.
+std::vector<std::pair<std::string, Rows>> by_learner(const Rows& rows) {
+  std::vector<std::pair<std::string, Rows>> learners;
+  for (const auto& row : rows) {
+    auto it = std::find_if(learners.begin(), learners.end(), [&](const auto& l) { return l.first == row[1]; });
+    if (it == learners.end()) it = learners.insert(learners.end(), {row[1], {}});
+    it->second.push_back(row);
+  }
+  return learners;
+}
+
 }  // namespace
 
 std::vector<Figure> reward_convergence_figure(const ResultStore& store, const ReportFilter& filter) {
   SqlQuery runs{"SELECT t.id, t.policy, t.epsilon, t.seed FROM training_runs t WHERE 1 = 1", {}};
   append_training_filter(runs, filter, "t");
   runs.sql += " AND EXISTS (SELECT 1 FROM training_episodes e WHERE e.run = t.id) ORDER BY t.id";
-  const auto rows = store.query(runs.sql, runs.params);
-  if (rows.empty()) return {};
-
-  LineChart chart;
-  chart.title = "Reward per training episode (the paper's Figure 4)";
-  chart.subtitle = "training_episodes.reward, summed over every AGV and step; one line per training run";
-  chart.x = {"training episode", "number, from 0", false};
-  chart.y = {"reward per episode", "dimensionless", false};
-  for (const auto& row : rows) {
-    LineSeries series;
-    series.label = training_run_label(row);
-    for (const auto& e :
-         store.query("SELECT episode, reward FROM training_episodes WHERE run = ? ORDER BY episode", {row[0]})) {
-      series.points.push_back({to_number(e[0]), to_number(e[1])});
+  std::vector<Figure> figures;
+  for (const auto& [learner, rows] : by_learner(store.query(runs.sql, runs.params))) {
+    LineChart chart;
+    chart.title = fmt::format("Reward per training episode, {} (the paper's Figure 4)", learner);
+    chart.subtitle = "training_episodes.reward over every AGV and step";
+    chart.x = {"training episode", "number, from 0", false};
+    chart.y = {"reward per episode", "dimensionless", false};
+    for (const auto& row : rows) {
+      LineSeries series;
+      series.label = training_run_label(row);
+      for (const auto& e :
+           store.query("SELECT episode, reward FROM training_episodes WHERE run = ? ORDER BY episode", {row[0]})) {
+        series.points.push_back({to_number(e[0]), to_number(e[1])});
+      }
+      chart.series.push_back(std::move(series));
     }
-    chart.series.push_back(std::move(series));
+    // One line has no legend: the subtitle names it.
+    chart.subtitle += chart.series.size() == 1 ? ": " + chart.series.front().label : "; a line per training run";
+    figures.emplace_back(fmt::format("fig4_reward_convergence_{}.svg", file_name_part(learner)),
+                         render_line_chart(chart));
   }
-  // One line has no legend: the subtitle names it.
-  if (chart.series.size() == 1) chart.subtitle += ": " + chart.series.front().label;
-  return {{"fig4_reward_convergence.svg", render_line_chart(chart)}};
+  return figures;
 }
 
 std::vector<Figure> greedy_evaluation_figure(const ResultStore& store, const ReportFilter& filter) {
@@ -63,29 +84,29 @@ std::vector<Figure> greedy_evaluation_figure(const ResultStore& store, const Rep
                 {}};
   append_training_filter(runs, filter, "t");
   runs.sql += " AND EXISTS (SELECT 1 FROM training_evaluations v WHERE v.run = t.id) ORDER BY t.id";
-  const auto rows = store.query(runs.sql, runs.params);
-  if (rows.empty()) return {};
-
-  LineChart chart;
-  chart.title = "Tasks completed in greedy evaluation during training (next to Figure 4)";
-  chart.subtitle = "training_evaluations.tasks_completed, the learner without exploration on the full scenario; "
-                   "ring: best evaluation";
-  // After N episodes is where episode N (0-based) starts on Figure 4's x axis.
-  chart.x = {"training episodes before the evaluation", "number", true};
-  chart.y = {"tasks completed", "tasks", true};
-  for (const auto& row : rows) {
-    LineSeries series;
-    series.label = training_run_label(row);  // as in Figure 4, so the two legends match
-    for (const auto& v : store.query(
-             "SELECT after_episodes, tasks_completed FROM training_evaluations WHERE run = ? ORDER BY after_episodes",
-             {row[0]})) {
-      series.points.push_back({to_number(v[0]), to_number(v[1])});
-      if (!row[4].empty() && v[0] == row[4]) series.rings.push_back(series.points.back());
+  std::vector<Figure> figures;
+  for (const auto& [learner, rows] : by_learner(store.query(runs.sql, runs.params))) {
+    LineChart chart;
+    chart.title = fmt::format("Tasks done in greedy evaluations, {} (next to Figure 4)", learner);
+    chart.subtitle = "training_evaluations.tasks_completed, no exploration, full scenario; ring: best";
+    // After N episodes is where episode N (0-based) starts on Figure 4's x axis.
+    chart.x = {"training episodes before the evaluation", "number", true};
+    chart.y = {"tasks completed", "tasks", true};
+    for (const auto& row : rows) {
+      LineSeries series;
+      series.label = training_run_label(row);  // as in Figure 4, so the two legends match
+      for (const auto& v : store.query("SELECT after_episodes, tasks_completed FROM training_evaluations "
+                                       "WHERE run = ? ORDER BY after_episodes",
+                                       {row[0]})) {
+        series.points.push_back({to_number(v[0]), to_number(v[1])});
+        if (!row[4].empty() && v[0] == row[4]) series.rings.push_back(series.points.back());
+      }
+      chart.series.push_back(std::move(series));
     }
-    chart.series.push_back(std::move(series));
+    if (chart.series.size() == 1) chart.subtitle += ": " + chart.series.front().label;
+    figures.emplace_back(fmt::format("fig4_greedy_tasks_{}.svg", file_name_part(learner)), render_line_chart(chart));
   }
-  if (chart.series.size() == 1) chart.subtitle += ": " + chart.series.front().label;
-  return {{"fig4_greedy_tasks.svg", render_line_chart(chart)}};
+  return figures;
 }
 
 std::vector<Figure> energy_by_goods_figure(const ResultStore& store, const ReportFilter& filter) {

@@ -3,6 +3,7 @@
 // stock at the end.
 #include "figure_parts.hpp"
 
+#include "agvsim/core/rack_stock.hpp"
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/reports/chart.hpp"
 #include "agvsim/reports/layout_map.hpp"
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -32,57 +34,35 @@ struct RouteMapLook {
   double min_marker_px = 4.0;  // radius of a hot spot seen once
   double max_marker_px = 14.0;  // radius of the run's worst hot spot
   double rack_square_m = 0.9;
-  double legend_width_px = 230.0;
-  std::size_t max_legend_agvs = 12;
 };
 
 constexpr std::string_view kConflictColour = "#D55E00";
 constexpr std::string_view kDeadlockColour = "#000000";
-// The paper's shelf colours: green has room, yellow holds goods, crimson is full.
-constexpr std::string_view kRackEmptyColour = "#2ca02c";
-constexpr std::string_view kRackStockedColour = "#F0E442";
-constexpr std::string_view kRackFullColour = "#b2182b";
 
-struct TracedRun {
-  std::string run_id;
-  std::string label;
-  std::string layout_path;
+// Rack stock as a share of the slot's capacity, in fixed classes: the same
+// fill has the same colour in every run's map, so two maps compare. Light
+// is empty, dark is full (a sequential scale, after ColorBrewer YlOrBr).
+struct StockClass {
+  double up_to_share;  // the class holds fills up to this share of capacity
+  std::string_view colour;
+  std::string_view label;
 };
+constexpr std::array<StockClass, 6> kStockClasses = {{
+    {0.0, "#ffffff", "empty"},
+    {0.25, "#fee391", "up to 25 % of capacity"},
+    {0.5, "#fec44f", "25-50 %"},
+    {0.75, "#fe9929", "50-75 %"},
+    {0.999999, "#d95f0e", "over 75 %, not full"},
+    {std::numeric_limits<double>::infinity(), "#b2182b", "full"},
+}};
 
 struct RunMarks {
   std::map<std::int64_t, std::vector<std::string>> routes;  // AGV -> nodes it was placed at or arrived at
   std::vector<std::pair<std::string, std::int64_t>> conflicts;  // node, count
   std::vector<std::pair<std::string, std::int64_t>> deadlocks;
   std::vector<std::pair<std::string, std::int64_t>> rack_fill;  // node, fill at the end
-  double full_fill = 0.0;  // what counts as a full slot
+  double capacity = 0.0;  // units of a full slot
 };
-
-std::vector<TracedRun> traced_runs(const ResultStore& store, const ReportFilter& filter, const FigureLimits& limits) {
-  SqlQuery query{
-      "SELECT r.run_id, r.policy, COALESCE(e.value, ''), r.layout FROM runs r "
-      "LEFT JOIN run_params e ON e.run_id = r.run_id AND e.key = 'epsilon' "
-      "WHERE EXISTS (SELECT 1 FROM events ev WHERE ev.run_id = r.run_id)",
-      {}};
-  append_run_filter(query, filter, "r");
-  query.sql += " ORDER BY r.run_id";
-  std::vector<TracedRun> runs;
-  std::set<std::string> labels;
-  std::size_t left_out = 0;
-  for (const auto& row : store.query(query.sql, query.params)) {
-    const std::string label = policy_label(row[1], row[2]);
-    if (labels.contains(label)) continue;
-    labels.insert(label);
-    if (runs.size() == limits.max_route_maps) {
-      ++left_out;
-      continue;
-    }
-    runs.push_back({row[0], label, row[3]});
-  }
-  if (left_out > 0) {
-    fmt::print(stderr, "note: route maps drawn for the first {} policies; {} more left out\n", runs.size(), left_out);
-  }
-  return runs;
-}
 
 std::vector<std::pair<std::string, std::int64_t>> counted(const ResultStore& store, const std::string& sql,
                                                           const std::string& run_id) {
@@ -105,22 +85,35 @@ RunMarks read_marks(const ResultStore& store, const std::string& run_id) {
                             "SELECT f.node, f.fill FROM rack_fill f WHERE f.run_id = ?1 AND f.change_index = "
                             "(SELECT max(g.change_index) FROM rack_fill g WHERE g.run_id = ?1 AND g.node = f.node)",
                             run_id);
-  // A slot is full at the run's configured capacity; without one, at the
-  // most any slot held during the run.
+  // A slot is full at the run's configured capacity; a run that did not
+  // record it ran with the engine's default. Never the most the run held:
+  // that would rescale every map to its own run.
   const auto capacity =
       store.query("SELECT value FROM run_params WHERE run_id = ? AND key = 'stock_default_capacity'", {run_id});
-  if (!capacity.empty()) {
-    marks.full_fill = to_number(capacity.front()[0]);
-  } else {
-    const auto most = store.query("SELECT max(fill) FROM rack_fill WHERE run_id = ?", {run_id});
-    marks.full_fill = most.empty() ? 0.0 : to_number(most.front()[0]);
-  }
+  marks.capacity = capacity.empty() ? static_cast<double>(RackStockConfig{}.default_capacity)
+                                    : to_number(capacity.front()[0]);
   return marks;
 }
 
-std::string_view rack_colour(std::int64_t fill, double full_fill) {
-  if (fill <= 0) return kRackEmptyColour;
-  return static_cast<double>(fill) >= full_fill ? kRackFullColour : kRackStockedColour;
+const StockClass& stock_class(std::int64_t fill, double capacity) {
+  if (fill <= 0) return kStockClasses.front();
+  const double share = capacity > 0.0 ? static_cast<double>(fill) / capacity : 1.0;
+  for (const auto& c : kStockClasses) {
+    if (share <= c.up_to_share) return c;
+  }
+  return kStockClasses.back();
+}
+
+// A colour per AGV while the palette has enough distinct ones; beyond that
+// AGVs with neighbouring numbers share a colour, and the legend names each group.
+struct RouteColours {
+  std::size_t agvs_per_colour = 1;
+  std::size_t group_of(std::size_t position) const { return position / agvs_per_colour; }
+  std::string_view colour(std::size_t position) const { return chart_colour(group_of(position)); }
+};
+
+RouteColours route_colours(std::size_t agvs) {
+  return {std::max<std::size_t>(1, (agvs + kChartPaletteSize - 1) / kChartPaletteSize)};
 }
 
 double marker_radius(std::int64_t count, std::int64_t most, const RouteMapLook& look) {
@@ -140,21 +133,53 @@ std::int64_t total_of(const std::vector<std::pair<std::string, std::int64_t>>& c
   return total;
 }
 
-void draw_diamond(SvgDocument& svg, SvgPoint c, double r, const SvgStyle& style) {
-  const std::array<SvgPoint, 5> corners = {SvgPoint{c.x_px, c.y_px - r}, SvgPoint{c.x_px + r, c.y_px},
-                                           SvgPoint{c.x_px, c.y_px + r}, SvgPoint{c.x_px - r, c.y_px},
-                                           SvgPoint{c.x_px, c.y_px - r}};
-  svg.polyline(corners, style);
-}
-
 SvgStyle hot_spot_style(std::string_view colour) {
   auto style = fill_style(colour, colour, 1.5);
   style.opacity = 0.6;
   return style;
 }
 
-void draw_overlay(SvgDocument& svg, const Layout& layout, const RunMarks& marks,
-                  const std::function<SvgPoint(Point)>& at, SvgPoint legend, const RouteMapLook& look) {
+SvgStyle route_style(std::string_view colour, const RouteMapLook& look) {
+  auto style = stroke_style(colour, look.route_width_px);
+  style.opacity = look.route_opacity;
+  return style;
+}
+
+std::vector<LegendRow> legend_rows(const RunMarks& marks, const RouteColours& colours, const RouteMapLook& look) {
+  std::vector<LegendRow> rows;
+  rows.push_back({LegendSwatch::heading, {},
+                  colours.agvs_per_colour == 1
+                      ? fmt::format("AGV routes ({})", marks.routes.size())
+                      : fmt::format("AGV routes ({}, up to {} per colour)", marks.routes.size(),
+                                    colours.agvs_per_colour)});
+  std::vector<std::int64_t> agvs;
+  for (const auto& [agv, nodes] : marks.routes) agvs.push_back(agv);
+  for (std::size_t first = 0; first < agvs.size(); first += colours.agvs_per_colour) {
+    const std::size_t last = std::min(agvs.size(), first + colours.agvs_per_colour) - 1;
+    const std::string text =
+        first == last ? fmt::format("AGV {} ({} stops)", agvs[first], marks.routes.at(agvs[first]).size())
+                      : fmt::format("AGVs {}-{} ({} AGVs)", agvs[first], agvs[last], last - first + 1);
+    rows.push_back({LegendSwatch::line, route_style(colours.colour(first), look), text});
+  }
+  rows.push_back({LegendSwatch::heading, {}, "Hot spots (size: count)"});
+  rows.push_back({LegendSwatch::circle, hot_spot_style(kConflictColour),
+                  fmt::format("conflicts: {}, at most {} at a node", total_of(marks.conflicts),
+                              most_of(marks.conflicts))});
+  rows.push_back({LegendSwatch::diamond, hot_spot_style(kDeadlockColour),
+                  fmt::format("deadlocks: {}", total_of(marks.deadlocks))});
+  if (!marks.rack_fill.empty()) {
+    rows.push_back({LegendSwatch::heading, {}, fmt::format("Rack stock at the end (capacity {:g})", marks.capacity)});
+    for (const auto& c : kStockClasses) {
+      const std::string text =
+          &c == &kStockClasses.back() ? fmt::format("full ({:g} units or more)", marks.capacity) : std::string(c.label);
+      rows.push_back({LegendSwatch::box, fill_style(c.colour, "#555555", 0.5), text});
+    }
+  }
+  return rows;
+}
+
+void draw_overlay(SvgDocument& svg, const Layout& layout, const RunMarks& marks, const RouteColours& colours,
+                  const std::function<SvgPoint(Point)>& at, const RouteMapLook& look) {
   auto where = [&](const std::string& id) -> std::optional<SvgPoint> {
     const auto n = layout.find(id);
     if (!n) return std::nullopt;
@@ -167,7 +192,7 @@ void draw_overlay(SvgDocument& svg, const Layout& layout, const RunMarks& marks,
     for (const auto& [node, fill] : marks.rack_fill) {
       if (const auto p = where(node)) {
         svg.rect(p->x_px - side / 2.0, p->y_px - side / 2.0, side, side,
-                 fill_style(rack_colour(fill, marks.full_fill), "#555555", 0.5));
+                 fill_style(stock_class(fill, marks.capacity).colour, "#555555", 0.5));
       }
     }
     svg.end_group();
@@ -181,9 +206,7 @@ void draw_overlay(SvgDocument& svg, const Layout& layout, const RunMarks& marks,
     for (const auto& id : nodes) {
       if (const auto p = where(id)) points.push_back({p->x_px + offset, p->y_px + offset});
     }
-    auto style = stroke_style(chart_colour(i), look.route_width_px);
-    style.opacity = look.route_opacity;
-    svg.polyline(points, style);
+    svg.polyline(points, route_style(colours.colour(i), look));
     ++i;
   }
   svg.end_group();
@@ -204,56 +227,6 @@ void draw_overlay(SvgDocument& svg, const Layout& layout, const RunMarks& marks,
   };
   hot_spots(marks.conflicts, kConflictColour, "conflicts", false);
   hot_spots(marks.deadlocks, kDeadlockColour, "deadlocks", true);
-
-  // The legend of what this overlay adds, in its own column.
-  const auto heading = text_style(12.0, "#222222", "start", "bold");
-  const auto entry = text_style(11.0, "#222222");
-  constexpr double kRow = 17.0;
-  double y = legend.y_px;
-  const double x = legend.x_px;
-  svg.begin_group({}, "route-legend");
-  svg.text(x, y, fmt::format("AGV routes ({})", marks.routes.size()), heading);
-  y += kRow;
-  i = 0;
-  for (const auto& [agv, nodes] : marks.routes) {
-    if (i == look.max_legend_agvs) {
-      svg.text(x, y, fmt::format("... and {} more AGVs", marks.routes.size() - i), entry);
-      y += kRow;
-      break;
-    }
-    auto style = stroke_style(chart_colour(i), look.route_width_px);
-    style.opacity = look.route_opacity;
-    svg.line({x, y - 4.0}, {x + 16.0, y - 4.0}, style);
-    svg.text(x + 22.0, y, fmt::format("AGV {} ({} stops)", agv, nodes.size()), entry);
-    y += kRow;
-    ++i;
-  }
-  y += kRow / 2.0;
-  svg.text(x, y, "Hot spots (size: count)", heading);
-  y += kRow;
-  svg.circle(x + 7.0, y - 4.0, 6.0, hot_spot_style(kConflictColour));
-  svg.text(x + 22.0, y,
-           fmt::format("conflicts: {}, at most {} at a node", total_of(marks.conflicts), most_of(marks.conflicts)),
-           entry);
-  y += kRow;
-  draw_diamond(svg, {x + 7.0, y - 4.0}, 6.0, hot_spot_style(kDeadlockColour));
-  svg.text(x + 22.0, y, fmt::format("deadlocks: {}", total_of(marks.deadlocks)), entry);
-  y += kRow;
-  if (!marks.rack_fill.empty()) {
-    y += kRow / 2.0;
-    svg.text(x, y, "Rack stock at the end", heading);
-    y += kRow;
-    const std::array<std::pair<std::string_view, std::string>, 3> classes = {
-        std::pair{kRackEmptyColour, std::string("empty (has room)")},
-        std::pair{kRackStockedColour, std::string("holds goods")},
-        std::pair{kRackFullColour, fmt::format("full ({:g} units)", marks.full_fill)}};
-    for (const auto& [colour, text] : classes) {
-      svg.rect(x, y - 10.0, 14.0, 10.0, fill_style(colour, "#555555", 0.5));
-      svg.text(x + 22.0, y, text, entry);
-      y += kRow;
-    }
-  }
-  svg.end_group();
 }
 
 }  // namespace
@@ -262,7 +235,8 @@ std::vector<Figure> route_map_figures(const ResultStore& store, const ReportFilt
                                       const FigureLimits& limits) {
   const RouteMapLook look;
   std::vector<Figure> figures;
-  for (const auto& run : traced_runs(store, filter, limits)) {
+  for (const auto& run : figure_runs(store, filter, limits,
+                                     "EXISTS (SELECT 1 FROM events ev WHERE ev.run_id = r.run_id)", "route maps")) {
     Layout layout;
     try {
       // As stored: relative paths are taken from the current directory.
@@ -273,16 +247,18 @@ std::vector<Figure> route_map_figures(const ResultStore& store, const ReportFilt
       continue;
     }
     const RunMarks marks = read_marks(store, run.run_id);
+    const RouteColours colours = route_colours(marks.routes.size());
+    const auto rows = legend_rows(marks, colours, look);
     LayoutMapOptions options;
-    options.title = fmt::format("AGV routes of run {} ({}), conflicts and deadlocks (the paper's Figure 6)",
-                                run.run_id, run.label);
+    options.title = fmt::format("AGV routes of run {} ({}, {}), conflicts and deadlocks (the paper's Figure 6)",
+                                run.run_id, run.policy, run.scenario);
     LayoutMapOverlay overlay;
-    overlay.legend_width_px = look.legend_width_px;
+    overlay.legend_width_px = legend_column_width_px(rows);
     overlay.draw = [&](SvgDocument& svg, const std::function<SvgPoint(Point)>& at, SvgPoint corner) {
-      draw_overlay(svg, layout, marks, at, corner, look);
+      draw_overlay(svg, layout, marks, colours, at, look);
+      draw_legend_column(svg, rows, corner, "route-legend");
     };
-    figures.emplace_back(fmt::format("fig6_route_map_run{}.svg", run.run_id),
-                         render_layout_svg(layout, {}, options, overlay));
+    figures.emplace_back(run_figure_name("fig6_route_map", run), render_layout_svg(layout, {}, options, overlay));
   }
   return figures;
 }

@@ -22,24 +22,11 @@ constexpr double kJoulesPerKilojoule = 1e3;
 constexpr double kPercent = 100.0;
 constexpr std::array<TaskType, 3> kGoods = {TaskType::delivered, TaskType::transported, TaskType::relocated};
 
-// One colour per AgvState, in enum order: driving in blues, work in green,
-// trouble in warm colours, rest in greys (Okabe-Ito plus two greys).
-constexpr std::array<std::string_view, kAgvStateCount> kStateColours = {
-    "#56B4E9",  // moving
-    "#0072B2",  // loaded
-    "#009E73",  // servicing
-    "#D55E00",  // blocked
-    "#E69F00",  // halted
-    "#F0E442",  // idle
-    "#bbbbbb",  // parked
-    "#CC79A7",  // charging
-    "#000000",  // broken
-    "#777777",  // flat
-};
-
 struct ShiftRun {
   std::string run_id;
   std::string label;  // "run 4 (dstar-lite, fifo-nearest)"
+  std::string policy;
+  std::string scenario;
   double hours = 1.0;  // whole hours the charts span
   double total_energy_j = 0.0;
   std::string gridlock_note;  // "; 2 gridlock episodes, 1300 s blocked (gridlocks)" or ""
@@ -49,7 +36,7 @@ std::vector<ShiftRun> shift_runs(const ResultStore& store, const ReportFilter& f
   SqlQuery query{fmt::format("SELECT r.run_id, r.policy, COALESCE(r.dispatcher, ''), COALESCE(r.shift_s, r.end_s), "
                              "r.end_s, r.total_energy_j, "
                              "(SELECT max(t.complete_s) FROM tasks t WHERE t.run_id = r.run_id), r.gridlocks, "
-                             "r.gridlock_s FROM runs r WHERE {}",
+                             "r.gridlock_s, r.scenario FROM runs r WHERE {}",
                              kIsShiftRun),
                  {}};
   append_run_filter(query, filter, "r");
@@ -57,13 +44,16 @@ std::vector<ShiftRun> shift_runs(const ResultStore& store, const ReportFilter& f
   const auto rows = store.query(query.sql, query.params);
   std::vector<ShiftRun> runs;
   for (const auto& row : rows) {
-    if (runs.size() == limits.max_shift_runs) {
+    // Runs named with --run are drawn however many they are: they were asked for.
+    if (filter.runs.empty() && runs.size() == limits.max_shift_runs) {
       fmt::print(stderr, "note: shift charts drawn for the first {} shift runs; {} more left out\n", runs.size(),
                  rows.size() - runs.size());
       break;
     }
     ShiftRun run;
     run.run_id = row[0];
+    run.policy = row[1];
+    run.scenario = row[9];
     run.label = row[2].empty() ? fmt::format("run {} ({})", row[0], row[1])
                                : fmt::format("run {} ({}, {})", row[0], row[1], row[2]);
     // Completions after the shift's end (AGVs finishing what they carry) get hours of their own.
@@ -108,7 +98,7 @@ Figure orders_per_hour(const ResultStore& store, const ShiftRun& run) {
     series.values[hour_of(to_number(row[0]), run.hours)] += 1.0;
   }
   chart.series.push_back(std::move(series));
-  return {fmt::format("shift_orders_per_hour_run{}.svg", run.run_id), render_step_chart(chart)};
+  return {run_figure_name("shift_orders_per_hour", run.run_id, run.policy, run.scenario), render_step_chart(chart)};
 }
 
 // Energy per hour from the tasks, not from the batteries: a task's energy_j
@@ -145,7 +135,7 @@ Figure energy_per_hour(const ResultStore& store, const ShiftRun& run) {
     if (!completed[k]) continue;  // a kind with no completed order would only crowd the legend
     chart.series.push_back({fmt::format("goods {}", to_string(kGoods[k])), kj[k], {}, std::string(chart_colour(k))});
   }
-  return {fmt::format("shift_energy_per_hour_run{}.svg", run.run_id), render_bar_chart(chart)};
+  return {run_figure_name("shift_energy_per_hour", run.run_id, run.policy, run.scenario), render_bar_chart(chart)};
 }
 
 std::optional<Figure> battery_levels(const ResultStore& store, const ShiftRun& run, const FigureLimits& limits) {
@@ -184,7 +174,7 @@ std::optional<Figure> battery_levels(const ResultStore& store, const ShiftRun& r
     mean.points.push_back({to_number(row[0]) / kSecondsPerHour, to_number(row[1]) * kPercent});
   }
   chart.series.push_back(std::move(mean));
-  return Figure{fmt::format("shift_battery_run{}.svg", run.run_id), render_line_chart(chart)};
+  return Figure{run_figure_name("shift_battery", run.run_id, run.policy, run.scenario), render_line_chart(chart)};
 }
 
 std::optional<Figure> utilisation(const ResultStore& store, const ShiftRun& run, const FigureLimits& limits) {
@@ -218,7 +208,7 @@ std::optional<Figure> utilisation(const ResultStore& store, const ShiftRun& run,
     if (fleet[s] <= 0.0) continue;
     BarSeries series;
     series.label = std::string(to_string(static_cast<AgvState>(s)));
-    series.colour = std::string(kStateColours[s]);
+    series.colour = std::string(agv_state_colour(static_cast<AgvState>(s)));
     for (const auto& bar : bars) {
       double total = 0.0;
       for (const double v : bar) total += v;
@@ -226,7 +216,7 @@ std::optional<Figure> utilisation(const ResultStore& store, const ShiftRun& run,
     }
     chart.series.push_back(std::move(series));
   }
-  return Figure{fmt::format("shift_utilisation_run{}.svg", run.run_id), render_bar_chart(chart)};
+  return Figure{run_figure_name("shift_utilisation", run.run_id, run.policy, run.scenario), render_bar_chart(chart)};
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cassert>
 
 namespace agvsim {
@@ -29,6 +30,15 @@ std::string attributes(const SvgStyle& s) {
 }
 
 }  // namespace
+
+double estimated_text_width_px(std::string_view text, double font_size_px) {
+  // DejaVu Sans averages about 0.55 em per character, bold capitals more;
+  // 0.62 em errs on the side of room.
+  constexpr double kEmPerCharacter = 0.62;
+  std::size_t characters = 0;
+  for (const char c : text) characters += (static_cast<unsigned char>(c) & 0xC0U) == 0x80U ? 0 : 1;
+  return static_cast<double>(characters) * kEmPerCharacter * font_size_px;
+}
 
 std::string xml_escape(std::string_view text) {
   std::string out;
@@ -72,16 +82,17 @@ SvgTextStyle text_style(double font_size_px, std::string_view fill, std::string_
 }
 
 SvgDocument::SvgDocument(double width_px, double height_px)
-    : width_px_(width_px), height_px_(height_px) {
-  head_ = fmt::format(
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" "
-      "viewBox=\"0 0 {0} {1}\" font-family=\"DejaVu Sans, Arial, sans-serif\">\n",
-      number(width_px_), number(height_px_));
-}
+    : width_px_(width_px), height_px_(height_px) {}
 
 void SvgDocument::title(std::string_view text) {
-  head_ += fmt::format("<title>{}</title>\n", xml_escape(text));
+  title_ += fmt::format("<title>{}</title>\n", xml_escape(text));
+}
+
+void SvgDocument::background(std::string_view colour) { background_ = colour; }
+
+void SvgDocument::grow_to(double width_px, double height_px) {
+  width_px_ = std::max(width_px_, width_px);
+  height_px_ = std::max(height_px_, height_px);
 }
 
 void SvgDocument::arrow_marker(std::string_view id, std::string_view colour, double size_px) {
@@ -154,8 +165,18 @@ void SvgDocument::text(double x_px, double y_px, std::string_view content,
 
 std::string SvgDocument::finish() {
   while (open_groups_ > 0) end_group();
-  std::string out = head_;
+  // The size is known only now: drawings may have grown it.
+  std::string out = fmt::format(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" "
+      "viewBox=\"0 0 {0} {1}\" font-family=\"DejaVu Sans, Arial, sans-serif\">\n",
+      number(width_px_), number(height_px_));
+  out += title_;
   if (!defs_.empty()) out += "<defs>\n" + defs_ + "</defs>\n";
+  if (!background_.empty()) {
+    out += fmt::format("<rect x=\"0\" y=\"0\" width=\"{}\" height=\"{}\" fill=\"{}\"/>\n", number(width_px_),
+                       number(height_px_), xml_escape(background_));
+  }
   out += body_;
   out += "</svg>\n";
   return out;

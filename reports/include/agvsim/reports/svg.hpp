@@ -10,6 +10,11 @@
 
 namespace agvsim {
 
+// A generous guess of the width of `text` at font_size_px in the documents'
+// sans-serif font, from its number of characters (there are no font metrics
+// at hand): for making room, e.g. a legend column wide enough for its entries.
+double estimated_text_width_px(std::string_view text, double font_size_px);
+
 // "<" -> "&lt;" and so on for &, <, >, " and '; other characters pass as they are.
 std::string xml_escape(std::string_view text);
 
@@ -53,6 +58,13 @@ class SvgDocument {
 
   // <title> of the document (tooltip, accessibility), written first.
   void title(std::string_view text);
+  // A rectangle of `colour` under everything, as large as the finished document.
+  void background(std::string_view colour);
+  // Makes the document at least this large (it never shrinks), for drawings
+  // that learn how much room their legend needs only once it is drawn.
+  void grow_to(double width_px, double height_px);
+  double width_px() const { return width_px_; }
+  double height_px() const { return height_px_; }
   // An arrowhead <marker> usable by SvgStyle::marker_mid, pointing along the path.
   void arrow_marker(std::string_view id, std::string_view colour, double size_px);
 
@@ -69,7 +81,8 @@ class SvgDocument {
   std::string finish();
 
  private:
-  std::string head_;  // <svg ...>, <title>, <defs>
+  std::string title_;  // <title> element, or empty
+  std::string background_;  // fill colour, or empty
   std::string defs_;
   std::string body_;
   int open_groups_ = 0;
