@@ -82,8 +82,8 @@ TEST_F(ComparisonFigureTest, OneChartPerScenarioWithErrorBarsOnlyWhereThereIsAnI
   ASSERT_TRUE(paper.ok()) << paper.problem;
   const auto texts = paper.root->texts();
   EXPECT_TRUE(contains(texts, "A"));
-  EXPECT_TRUE(contains(texts, "B (1 outcome, no interval)"));
-  EXPECT_TRUE(contains(texts, "C (1 run, no interval)"));
+  EXPECT_TRUE(contains(texts, "B (1 outcome)"));
+  EXPECT_TRUE(contains(texts, "C (1 run)"));
   EXPECT_TRUE(contains(texts, "energy per task (kJ)"));
   // One error bar (A): its whisker and two caps. It spans the CI above and below the mean.
   const auto whiskers = group(*paper.root, "error-bars").all("line");
@@ -111,7 +111,7 @@ TEST_F(ComparisonFigureTest, AnInterruptedBatchIsABarOfItsOwnInItsScenariosChart
   const auto chart = parse_xml(figures[0].second);
   ASSERT_TRUE(chart.ok()) << chart.problem;
   EXPECT_TRUE(contains(chart.root->texts(),
-                       "A (interrupted batch " + std::to_string(interrupted) + ") (1 run, no interval)"));
+                       "A (interrupted batch " + std::to_string(interrupted) + ") (1 run)"));
   EXPECT_EQ(group(*chart.root, "bars").all("rect").size(), 2U);
 }
 

@@ -29,7 +29,8 @@ constexpr std::size_t kShownKeyDigits = 8;
 constexpr std::string_view kColumns =
     "policy, scenario, dispatcher, coalesce(scenario_key, ''), batch_id, batch_status, "
     "energy_per_task_runs, energy_per_task_mean_j, energy_per_task_ci95_j, energy_outcomes, "
-    "energy_per_order_runs, energy_per_order_mean_j, energy_per_order_ci95_j, energy_per_order_outcomes";
+    "energy_per_order_runs, energy_per_order_mean_j, energy_per_order_ci95_j, energy_per_order_outcomes, "
+    "orders_per_hour_runs";
 
 struct PolicyBar {
   std::string policy;
@@ -39,6 +40,7 @@ struct PolicyBar {
   // Energy per task and per order: runs with a value, mean, CI, distinct outcomes.
   std::string task_runs, task_mean_j, task_ci95_j, task_outcomes;
   std::string order_runs, order_mean_j, order_ci95_j, order_outcomes;
+  std::string shift_runs;  // runs of a shift (orders_per_hour_runs)
 };
 
 struct ScenarioBars {
@@ -47,11 +49,11 @@ struct ScenarioBars {
   std::vector<PolicyBar> bars;
 };
 
-// A shift scenario: some group has a shift KPI (energy per order is NULL,
-// and its count 0, for runs without a shift).
+// A shift scenario: some group has runs of a shift (orders per hour is
+// defined for every shift run, NULL and not counted for the others).
 bool is_shift(const ScenarioBars& scenario) {
   return std::any_of(scenario.bars.begin(), scenario.bars.end(),
-                     [](const PolicyBar& b) { return !b.order_runs.empty() && b.order_runs != "0"; });
+                     [](const PolicyBar& b) { return !b.shift_runs.empty() && b.shift_runs != "0"; });
 }
 
 std::vector<ScenarioBars> scenarios_of(const ResultStore& store, const ReportFilter& filter) {
@@ -64,7 +66,7 @@ std::vector<ScenarioBars> scenarios_of(const ResultStore& store, const ReportFil
     auto it = std::find_if(scenarios.begin(), scenarios.end(),
                            [&](const ScenarioBars& s) { return s.key == r[3] && (!s.key.empty() || s.name == r[1]); });
     if (it == scenarios.end()) it = scenarios.insert(scenarios.end(), {r[1], r[3], {}});
-    it->bars.push_back({r[0], r[2], r[4], r[5], r[6], r[7], r[8], r[9], r[10], r[11], r[12], r[13]});
+    it->bars.push_back({r[0], r[2], r[4], r[5], r[6], r[7], r[8], r[9], r[10], r[11], r[12], r[13], r[14]});
   }
   return scenarios;
 }
@@ -88,7 +90,8 @@ std::string render_scenario(const ScenarioBars& scenario) {
   chart.title = fmt::format("Energy per {} by policy, {}", per_order ? "order" : "task",
                             scenario_label(scenario.name, scenario.key));
   chart.subtitle = fmt::format(
-      "mean over runs (seeds) of policy_comparison.{}; error bars: Student-t 95% CI half-width",
+      "mean over runs (seeds) of policy_comparison.{}; error bars: Student-t 95% CI half-width, none for "
+      "1 run or 1 outcome",
       per_order ? "energy_per_order_mean_j" : "energy_per_task_mean_j");
   chart.category_name = several_dispatchers ? "dispatcher: policy" : "policy";
   chart.y = {per_order ? "energy per order" : "energy per task", "kJ", true};
@@ -105,9 +108,9 @@ std::string render_scenario(const ScenarioBars& scenario) {
     if (runs == "0") {
       label += per_order ? " (no completed order)" : " (no completed task)";
     } else if (runs == "1") {
-      label += " (1 run, no interval)";
+      label += " (1 run)";
     } else if (outcomes == "1") {
-      label += " (1 outcome, no interval)";
+      label += " (1 outcome)";
       half_width = std::numeric_limits<double>::quiet_NaN();
     }
     chart.categories.push_back(std::move(label));

@@ -167,7 +167,9 @@ Table paired_comparison_table(const ResultStore& store, const ReportFilter& filt
               {}};
   const std::string sql = fmt::format("SELECT * FROM ({}) WHERE policy_a < policy_b", paired_comparison_sql(c.sql));
   const Rows rows = store.query(sql, c.params);
-  const bool with_shifts = any_shift(rows, kPairedShiftColumn);
+  // orders_per_hour_diff_pairs: every pair of shift runs has one (energy
+  // per order needs a completed order on both sides).
+  const bool with_shifts = any_shift(rows, kPairedShiftColumn + kColumnsPerSpread);
   if (with_shifts) add_spread_headers(table, kShownPairedDiffs);
   for (const auto& r : rows) {
     std::vector<std::string> row{
