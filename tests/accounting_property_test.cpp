@@ -28,7 +28,7 @@
 namespace agvsim {
 namespace {
 
-constexpr std::size_t kRuns = 240;
+constexpr std::size_t kRuns = 400;
 
 // The tolerance of every identity: 1e-6 relative, 1e-6 absolute near 0.
 bool close(double a, double b) {
@@ -180,6 +180,11 @@ void check_result(const Case& c, const RunResult& r) {
     if (t.complete_s) last_done_s = std::max(last_done_s, *t.complete_s);
   }
   if (r.tasks_completed > 0) EXPECT_TRUE(close(r.makespan_s, last_done_s)) << "makespan; " << where;
+  for (const ChargeRecord& k : r.charges) {
+    // A visit not over ends with the run: at the AGV's final charge, not at 0.
+    if (!k.end_s) EXPECT_DOUBLE_EQ(k.soc_end, r.agvs[k.agv].final_soc) << "charge of AGV " << k.agv << "; " << where;
+    if (!k.start_s) EXPECT_DOUBLE_EQ(k.soc_start, k.soc_end) << "charge of AGV " << k.agv << "; " << where;
+  }
 }
 
 // The same sums by SQL on the stored run: each query returns (what, lhs, rhs) rows.

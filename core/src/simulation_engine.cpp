@@ -217,6 +217,13 @@ RunResult SimulationEngine::run() {
     finish_pending(i);
     result_.total_energy_j += result_.agvs[i].energy_j;
     result_.agvs[i].final_soc = current_soc(i);
+    if (const auto open = agvs_[i].power.charge) {
+      // A visit not over: it ends with the run, at the charge reached by then
+      // (still queued: never plugged in, so it starts there too), not at 0.
+      ChargeRecord& c = result_.charges[*open];
+      c.soc_end = result_.agvs[i].final_soc;
+      if (!c.start_s) c.soc_start = c.soc_end;
+    }
   }
   for (std::size_t t = 0; t < tasks_.size(); ++t) {
     // Released and never given to an AGV: it has waited for one until the end.

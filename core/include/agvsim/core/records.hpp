@@ -62,8 +62,10 @@ struct TaskRecord {
   double distance_m = 0.0;
   double energy_j = 0.0;
   double wait_s = 0.0;  // blocked by other AGVs while serving this task
-  // Where the order's lead time (release -> complete) went; the parts sum to
-  // it for a completed order.
+  // Where the order's lead time (release -> complete) went: dispatch_wait +
+  // travel_empty + travel_loaded + wait + service + other sum to it for a
+  // completed order (door_wait is a share of wait_s, not a part of its own),
+  // and to end_s - release_s for one still open at the end.
   double dispatch_wait_s = 0.0;  // released, not yet given to an AGV
   double travel_empty_s = 0.0;   // driving and turning to the pickup
   double travel_loaded_s = 0.0;  // driving and turning with the goods
@@ -102,8 +104,8 @@ struct ChargeRecord {
   double requested_s = 0.0;  // the AGV asked for a charger
   std::optional<double> start_s;  // plugged in
   std::optional<double> end_s;    // charged to target
-  double soc_start = 0.0;
-  double soc_end = 0.0;
+  double soc_start = 0.0;  // when plugged in (never plugged in: at the end of the run)
+  double soc_end = 0.0;    // when charged to target, or at the end of the run
 };
 
 struct BreakdownRecord {
@@ -144,7 +146,7 @@ struct ConflictRecord {
   std::size_t blocker = 0;
   NodeIndex node = kNoNode;     // the node the AGV wanted to enter
   AisleIndex aisle = kNoAisle;  // the aisle it wanted to drive
-  double duration_s = 0.0;      // how long it waited because of it
+  double duration_s = 0.0;      // how long it waited because of it (an open wait: up to end_s)
 };
 
 struct DeadlockRecord {
@@ -172,13 +174,13 @@ struct GridlockRecord {
 
 struct RunResult {
   RunStatus status = RunStatus::completed;
-  double makespan_s = 0.0;   // last task completion
+  double makespan_s = 0.0;   // last task completion; 0 when none (the store writes NULL then)
   double end_s = 0.0;        // last event
   double total_energy_j = 0.0;
   double energy_lower_bound_j = 0.0;
   std::size_t tasks_completed = 0;
   std::array<std::size_t, kConflictKindCount> conflicts_by_kind{};
-  double wait_s = 0.0;
+  double wait_s = 0.0;  // sum of the conflicts' durations = sum of the AGVs' wait_s
   std::uint64_t events = 0;
   double wall_s = 0.0;
   std::vector<TaskRecord> tasks;
