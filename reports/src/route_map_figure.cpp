@@ -20,7 +20,6 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <set>
 
 namespace agvsim::figures {
 namespace {
@@ -43,7 +42,7 @@ constexpr std::string_view kDeadlockColour = "#000000";
 // fill has the same colour in every run's map, so two maps compare. Light
 // is empty, dark is full (a sequential scale, after ColorBrewer YlOrBr).
 struct StockClass {
-  double up_to_share;  // the class holds fills up to this share of capacity
+  double up_to_share;  // the class holds fills above the previous class's share, up to this one
   std::string_view colour;
   std::string_view label;
 };
@@ -52,7 +51,7 @@ constexpr std::array<StockClass, 6> kStockClasses = {{
     {0.25, "#fee391", "up to 25 % of capacity"},
     {0.5, "#fec44f", "25-50 %"},
     {0.75, "#fe9929", "50-75 %"},
-    {0.999999, "#d95f0e", "over 75 %, not full"},
+    {1.0, "#d95f0e", "over 75 %, not full"},  // a full slot is caught first
     {std::numeric_limits<double>::infinity(), "#b2182b", "full"},
 }};
 
@@ -98,6 +97,7 @@ RunMarks read_marks(const ResultStore& store, const std::string& run_id) {
 const StockClass& stock_class(std::int64_t fill, double capacity) {
   if (fill <= 0) return kStockClasses.front();
   const double share = capacity > 0.0 ? static_cast<double>(fill) / capacity : 1.0;
+  if (share >= 1.0) return kStockClasses.back();
   for (const auto& c : kStockClasses) {
     if (share <= c.up_to_share) return c;
   }
