@@ -1,22 +1,17 @@
 #include "agvsim/io/result_store.hpp"
 
-#include "agvsim/core/gridlock_time.hpp"
-#include "agvsim/core/lower_bound.hpp"
-#include "agvsim/core/shift_kpis.hpp"
-
 #include "result_schema.hpp"
 #include "row_writer.hpp"
+#include "run_rows.hpp"
 #include "shift_rows.hpp"
 #include "sqlite_handle.hpp"
+#include "store_tables.hpp"
+#include "table_reader.hpp"
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include <unistd.h>
 
-#include <algorithm>
-#include <array>
-#include <cassert>
 #include <optional>
 #include <string_view>
 
@@ -26,15 +21,6 @@ StoreError::StoreError(std::string file, const std::string& problem)
     : std::runtime_error(file.empty() ? problem : file + ": " + problem), file_(std::move(file)) {}
 
 namespace {
-
-std::string join_agvs(const std::vector<std::size_t>& agvs) {
-  std::string text;
-  for (const std::size_t agv : agvs) {
-    if (!text.empty()) text += ',';
-    text += fmt::format("{}", agv + 1);
-  }
-  return text;
-}
 
 // Optional text the caller leaves empty when it did not record it: NULL in
 // the store, as docs/sql.md promises for "not recorded".
@@ -49,47 +35,18 @@ struct ResultStore::Connection {
   explicit Connection(const std::string& path) : db(open_result_store(path)) {}
 
   sqlite::Database db;  // first: the statements below are finalised before it closes
-  TableInsert runs{db,
-                   "runs",
-                   {"policy", "scenario", "seed", "layout", "tasks_file", "energy_preset", "agvs", "tasks",
-                    "tasks_completed", "makespan_s", "end_s", "total_energy_j", "energy_lower_bound_j", "conflicts",
-                    "conflicts_vertex", "conflicts_head_on", "conflicts_following", "deadlocks", "wait_s", "events",
-                    "status", "wall_s", "dispatcher", "shift_s", "orders_refused", "orders_per_hour", "lead_p50_s",
-                    "lead_p90_s", "lead_p95_s", "lead_max_s", "lead_mean_s", "energy_per_order_j",
-                    "energy_per_hour_j", "late_orders", "max_charger_queue", "flat_batteries", "breakdowns",
-                    "gridlocks", "gridlock_s", "work_lower_bound_j", "energy_ratio", "scenario_key", "batch_id"}};
-  TableInsert run_params{db, "run_params", {"run_id", "key", "value"}};
-  TableInsert tasks{db,
-                    "tasks",
-                    {"run_id", "task_index", "task_id", "agv", "type", "load_name", "unload_name", "load", "unload",
-                     "payload_kg", "release_s", "start_s", "pickup_s", "complete_s", "distance_m", "energy_j",
-                     "wait_s", "due_s", "priority", "dispatch_wait_s", "travel_empty_s", "travel_loaded_s",
-                     "door_wait_s", "service_s", "other_s", "refused"}};
-  TableInsert agvs{db,
-                   "agvs",
-                   {"run_id", "agv", "home_node", "distance_m", "energy_j", "energy_to_load_j", "energy_loaded_j",
-                    "energy_returning_j", "energy_idle_j", "moving_s", "idle_s", "wait_s", "halt_s", "service_s",
-                    "tasks_done", "decisions", "invalid_moves", "refused_moves", "finished_s", "final_soc",
-                    "charges", "breakdowns", "broken_s"}};
-  TableInsert conflicts{
-      db, "conflicts", {"run_id", "conflict_index", "time_s", "kind", "agv", "blocker", "node", "aisle", "duration_s"}};
-  TableInsert deadlocks{
-      db, "deadlocks", {"run_id", "deadlock_index", "time_s", "agvs", "node", "resolved_s", "mover", "resolution"}};
-  TableInsert events{
-      db, "events", {"run_id", "seq", "time_s", "kind", "agv", "node", "to_node", "aisle", "value"}};
-  TableInsert training_runs{db,
-                            "training_runs",
-                            {"policy", "seed", "episodes", "epsilon", "layout", "tasks_file", "status", "actions",
-                             "reward_kind"}};
-  TableInsert training_episodes{db,
-                                "training_episodes",
-                                {"run", "episode", "reward", "energy_j", "makespan_s", "tasks_completed",
-                                 "conflicts", "collisions", "epsilon", "status", "wall_s"}};
-  TableInsert training_evaluations{db,
-                                   "training_evaluations",
-                                   {"run", "after_episodes", "tasks_completed", "energy_j", "makespan_s",
-                                    "conflicts", "collisions", "reward", "status", "wall_s", "best"}};
-  ShiftInserts shift{db};
+  TableWriter<decltype(kRunsTable)> runs{db, kRunsTable};
+  TableWriter<decltype(kRunParamsTable)> run_params{db, kRunParamsTable};
+  TableWriter<decltype(kTasksTable)> tasks{db, kTasksTable};
+  TableWriter<decltype(kAgvsTable)> agvs{db, kAgvsTable};
+  TableWriter<decltype(kConflictsTable)> conflicts{db, kConflictsTable};
+  TableWriter<decltype(kDeadlocksTable)> deadlocks{db, kDeadlocksTable};
+  TableWriter<decltype(kEventsTable)> events{db, kEventsTable};
+  TableWriter<decltype(kTrainingRunsTable)> training_runs{db, kTrainingRunsTable};
+  TableWriter<decltype(kTrainingEpisodesTable)> training_episodes{db, kTrainingEpisodesTable};
+  TableWriter<decltype(kTrainingEvaluationsTable)> training_evaluations{db, kTrainingEvaluationsTable};
+  TableWriter<decltype(kBatchesTable)> batches{db, kBatchesTable};
+  ShiftWriters shift{db};
 };
 
 ResultStore::ResultStore(const std::string& path) : connection_(std::make_unique<Connection>(path)) {}
@@ -109,122 +66,23 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
                                          "nothing of the run was written",
                                          result.tasks.size(), tasks.size()));
   }
-  // Due times in the order of the task records (an index outside the task
-  // list is refused below, when its tasks row is written).
-  std::vector<std::optional<double>> due_s;
-  due_s.reserve(result.tasks.size());
-  for (const TaskRecord& rec : result.tasks) {
-    due_s.push_back(rec.task < tasks.size() ? tasks[rec.task].due_s : std::nullopt);
-  }
-  const ShiftKpis kpis = shift_kpis(result, due_s);
-  // A run that did not finish is held against the bound of its work, or
-  // stored as not comparable (NULL): never a ratio below 1.
-  const LowerBoundComparison bound = compare_with_lower_bound(result, tasks.size(), info.work_done_lower_bound_j);
-
   sqlite::ImmediateTransaction transaction(c.db);
+  c.runs.insert(make_run_row(path(), info, result, layout, tasks));
+  const std::int64_t run_id = c.runs.last_row_id();
+  const RunRowsSource source{path(), layout, run_id};
 
-  const auto& by_kind = result.conflicts_by_kind;
-  RowWriter runs_row(c.runs, layout);
-  runs_row
-      .text(info.policy).text(info.scenario).count(info.seed).text(info.layout).text(info.tasks_file)
-      .text(info.energy_preset).count(result.agvs.size()).count(tasks.size()).count(result.tasks_completed)
-      .real(result.tasks_completed > 0 ? std::optional<double>(result.makespan_s) : std::nullopt).real(result.end_s).real(result.total_energy_j).real(result.energy_lower_bound_j)
-      .count(result.conflict_count())
-      .count(by_kind[static_cast<std::size_t>(ConflictKind::vertex)])
-      .count(by_kind[static_cast<std::size_t>(ConflictKind::head_on)])
-      .count(by_kind[static_cast<std::size_t>(ConflictKind::following)])
-      .count(result.deadlocks.size()).real(result.wait_s).count(result.events).text(to_string(result.status))
-      .real(result.wall_s).text(result.dispatcher).real(result.shift_s).count(result.orders_refused)
-      .real(kpis.orders_per_hour).real(kpis.lead_p50_s).real(kpis.lead_p90_s).real(kpis.lead_p95_s)
-      .real(kpis.lead_max_s).real(kpis.lead_mean_s).real(kpis.energy_per_order_j).real(kpis.energy_per_hour_j)
-      .count(kpis.late).count(kpis.max_charger_queue).count(kpis.flat_batteries).count(kpis.breakdowns)
-      .count(result.gridlocks.size()).real(gridlock_blocked_s(result));
-  // work_lower_bound_j and energy_ratio: NULL when not comparable.
-  if (bound.basis == BoundBasis::not_comparable) {
-    runs_row.null();
-  } else {
-    runs_row.real(bound.bound_j);
-  }
-  if (bound.ratio) {
-    runs_row.real(*bound.ratio);
-  } else {
-    runs_row.null();
-  }
-  runs_row.text(scenario_fingerprint(layout, tasks, info.energy_preset, info.scenario_settings, info.tasks_generator));
-  if (info.batch_id) {
-    runs_row.integer(*info.batch_id);
-  } else {
-    runs_row.null();
-  }
-  runs_row.insert();
-  const std::int64_t run_id = sqlite3_last_insert_rowid(c.db.get());
-
-  for (const auto& [key, value] : info.params) {
-    RowWriter(c.run_params, layout).integer(run_id).text(key).text(value).insert();
-  }
-  for (const auto& setting : info.scenario_settings) {
-    const bool given = std::any_of(info.params.begin(), info.params.end(),
-                                   [&setting](const auto& p) { return p.first == setting.first; });
-    if (!given) RowWriter(c.run_params, layout).integer(run_id).text(setting.first).text(setting.second).insert();
-  }
-
-  for (const TaskRecord& rec : result.tasks) {
-    if (rec.task >= tasks.size()) {
-      throw StoreError(path(), fmt::format("tasks.task_index: task record {} is outside the task list ({} tasks); "
-                                           "nothing of the run was written",
-                                           rec.task, tasks.size()));
-    }
-    const Task& task = tasks[rec.task];
-    RowWriter(c.tasks, layout)
-        .integer(run_id).count(rec.task).text(task.id).agv(rec.agv).text(to_string(task.type))
-        .text(task.load_name).text(task.unload_name).node(rec.load_node).node(rec.unload_node)
-        .real(task.payload_kg).real(rec.release_s).real(rec.start_s).real(rec.pickup_s).real(rec.complete_s)
-        .real(rec.distance_m).real(rec.energy_j).real(rec.wait_s).real(task.due_s).integer(task.priority)
-        .real(rec.dispatch_wait_s).real(rec.travel_empty_s).real(rec.travel_loaded_s).real(rec.door_wait_s)
-        .real(rec.service_s).real(rec.other_s)
-        .text_or_null(rec.refused)
-        .insert();
-  }
-
-  for (std::size_t i = 0; i < result.agvs.size(); ++i) {
-    const AgvRecord& rec = result.agvs[i];
-    const auto phase_j = [&rec](TaskPhase phase) { return rec.energy_by_phase_j[static_cast<std::size_t>(phase)]; };
-    RowWriter(c.agvs, layout)
-        .integer(run_id).agv(i).node(rec.home_node).real(rec.distance_m).real(rec.energy_j)
-        .real(phase_j(TaskPhase::to_load)).real(phase_j(TaskPhase::loaded)).real(phase_j(TaskPhase::returning))
-        .real(phase_j(TaskPhase::idle)).real(rec.moving_s).real(rec.idle_s).real(rec.wait_s).real(rec.halt_s)
-        .real(rec.service_s).count(rec.tasks_done).count(rec.decisions).count(rec.invalid_moves)
-        .count(rec.refused_moves).real(rec.finished_s).real(rec.final_soc).count(rec.charges)
-        .count(rec.breakdowns).real(rec.broken_s)
-        .insert();
-  }
-
+  for (const RunParamRow& row : make_run_param_rows(run_id, info)) c.run_params.insert(row);
+  for (const TaskRecord& rec : result.tasks) c.tasks.insert(make_task_row(source, rec, tasks));
+  for (std::size_t i = 0; i < result.agvs.size(); ++i) c.agvs.insert(make_agv_row(source, i, result.agvs[i]));
   for (std::size_t i = 0; i < result.conflicts.size(); ++i) {
-    const ConflictRecord& rec = result.conflicts[i];
-    RowWriter(c.conflicts, layout)
-        .integer(run_id).count(i).real(rec.time_s).text(to_string(rec.kind)).agv(rec.agv).agv(rec.blocker)
-        .node(rec.node).aisle(rec.aisle).real(rec.duration_s)
-        .insert();
+    c.conflicts.insert(make_conflict_row(source, i, result.conflicts[i]));
   }
-
   for (std::size_t i = 0; i < result.deadlocks.size(); ++i) {
-    const DeadlockRecord& rec = result.deadlocks[i];
-    RowWriter(c.deadlocks, layout)
-        .integer(run_id).count(i).real(rec.time_s).text(join_agvs(rec.agvs)).node(rec.node).real(rec.resolved_s)
-        .agv(rec.mover).text(rec.resolution)
-        .insert();
+    c.deadlocks.insert(make_deadlock_row(source, i, result.deadlocks[i]));
   }
-
-  write_shift_rows(c.shift, run_id, result, layout, tasks);
-
+  write_shift_rows(c.shift, path(), run_id, result, layout, tasks);
   if (events != nullptr) {
-    for (std::size_t i = 0; i < events->size(); ++i) {
-      const TraceEvent& e = (*events)[i];
-      RowWriter(c.events, layout)
-          .integer(run_id).count(i).real(e.time_s).text(to_string(e.kind)).agv(e.agv).node(e.node)
-          .node(e.to_node).aisle(e.aisle).real(e.value)
-          .insert();
-    }
+    for (std::size_t i = 0; i < events->size(); ++i) c.events.insert(make_event_row(source, i, (*events)[i]));
   }
 
   transaction.commit();
@@ -233,36 +91,67 @@ std::int64_t ResultStore::write_run(const RunInfo& info, const RunResult& result
 
 std::int64_t ResultStore::begin_training_run(const TrainingRunInfo& info) {
   Connection& c = *connection_;
+  const RowConversion to(kTrainingRunsTable, path());
+  using R = TrainingRunRow;
+  const TrainingRunRow row{
+      .policy = info.policy,
+      .seed = to.count(&R::seed, info.seed),
+      .episodes = to.count(&R::episodes, info.episodes),
+      .epsilon = info.epsilon,
+      .layout = info.layout,
+      .tasks_file = info.tasks_file,
+      .status = "running",
+      .actions = empty_as_null(info.actions),
+      .reward_kind = empty_as_null(info.reward_kind),
+  };
   sqlite::ImmediateTransaction transaction(c.db);
-  RowWriter(c.training_runs)
-      .text(info.policy).count(info.seed).count(info.episodes).real(info.epsilon).text(info.layout)
-      .text(info.tasks_file).text("running").text_or_null(empty_as_null(info.actions))
-      .text_or_null(empty_as_null(info.reward_kind))
-      .insert();
-  const std::int64_t id = sqlite3_last_insert_rowid(c.db.get());
+  c.training_runs.insert(row);
+  const std::int64_t id = c.training_runs.last_row_id();
   transaction.commit();
   return id;
 }
 
-void ResultStore::write_training_episode(std::int64_t training_run, const TrainingEpisodeRow& row) {
+void ResultStore::write_training_episode(std::int64_t training_run, const TrainingEpisodeRow& episode) {
   Connection& c = *connection_;
+  const RowConversion to(kTrainingEpisodesTable, path());
+  using R = StoredEpisodeRow;
+  const StoredEpisodeRow row{
+      .run = training_run,
+      .episode = to.count(&R::episode, episode.episode),
+      .reward = episode.reward,
+      .energy_j = episode.energy_j,
+      .makespan_s = episode.makespan_s,
+      .tasks_completed = to.count(&R::tasks_completed, episode.tasks_completed),
+      .conflicts = to.count(&R::conflicts, episode.conflicts),
+      .collisions = to.count(&R::collisions, episode.collisions),
+      .epsilon = episode.epsilon,
+      .status = episode.status,
+      .wall_s = episode.wall_s,
+  };
   sqlite::ImmediateTransaction transaction(c.db);
-  RowWriter(c.training_episodes)
-      .integer(training_run).count(row.episode).real(row.reward).real(row.energy_j).real(row.makespan_s)
-      .count(row.tasks_completed).count(row.conflicts).count(row.collisions).real(row.epsilon).text(row.status)
-      .real(row.wall_s)
-      .insert();
+  c.training_episodes.insert(row);
   transaction.commit();
 }
 
-void ResultStore::write_training_evaluation(std::int64_t training_run, const TrainingEvaluationRow& row) {
+void ResultStore::write_training_evaluation(std::int64_t training_run, const TrainingEvaluationRow& evaluation) {
   Connection& c = *connection_;
+  const RowConversion to(kTrainingEvaluationsTable, path());
+  using R = StoredEvaluationRow;
+  const StoredEvaluationRow row{
+      .run = training_run,
+      .after_episodes = to.count(&R::after_episodes, evaluation.after_episodes),
+      .tasks_completed = to.count(&R::tasks_completed, std::optional<std::uint64_t>(evaluation.tasks_completed)),
+      .energy_j = evaluation.energy_j,
+      .makespan_s = evaluation.makespan_s,
+      .conflicts = to.count(&R::conflicts, std::optional<std::uint64_t>(evaluation.conflicts)),
+      .collisions = to.count(&R::collisions, std::optional<std::uint64_t>(evaluation.collisions)),
+      .reward = evaluation.reward,
+      .status = evaluation.status,
+      .wall_s = evaluation.wall_s,
+      .best = evaluation.best ? 1 : 0,
+  };
   sqlite::ImmediateTransaction transaction(c.db);
-  RowWriter(c.training_evaluations)
-      .integer(training_run).count(row.after_episodes).count(row.tasks_completed).real(row.energy_j)
-      .real(row.makespan_s).count(row.conflicts).count(row.collisions).real(row.reward).text(row.status)
-      .real(row.wall_s).integer(row.best ? 1 : 0)
-      .insert();
+  c.training_evaluations.insert(row);
   transaction.commit();
 }
 
@@ -311,18 +200,17 @@ void ResultStore::finish_training_run(std::int64_t training_run, const std::stri
 
 std::int64_t ResultStore::begin_batch(const BatchInfo& info) {
   Connection& c = *connection_;
-  if (info.planned_runs > kIntegerMax) {
-    throw StoreError(path(), fmt::format("batches.planned_runs: {} is above 2^63 - 1", info.planned_runs));
-  }
+  const RowConversion to(kBatchesTable, path());
+  const BatchRow row{
+      .kind = info.kind,
+      .name = info.name,
+      .status = "running",
+      .planned_runs = to.count(&BatchRow::planned_runs, info.planned_runs),
+      .pid = static_cast<std::int64_t>(::getpid()),
+  };
   sqlite::ImmediateTransaction transaction(c.db);
-  sqlite::Statement insert(c.db, "INSERT INTO batches (kind, name, status, planned_runs, pid) "
-                                 "VALUES (?1, ?2, 'running', ?3, ?4)");
-  insert.bind_text(1, info.kind);
-  insert.bind_text(2, info.name);
-  insert.bind_integer(3, static_cast<std::int64_t>(info.planned_runs));
-  insert.bind_integer(4, static_cast<std::int64_t>(::getpid()));
-  insert.step("cannot write batches");
-  const std::int64_t id = sqlite3_last_insert_rowid(c.db.get());
+  c.batches.insert(row);
+  const std::int64_t id = c.batches.last_row_id();
   transaction.commit();
   return id;
 }
@@ -337,6 +225,63 @@ void ResultStore::finish_batch(std::int64_t batch_id, const std::string& status)
   update.step("cannot update batches");
   if (sqlite3_changes(c.db.get()) != 1) throw StoreError(path(), fmt::format("batches: no batch {}", batch_id));
   transaction.commit();
+}
+
+namespace {
+
+// A read transaction: every SELECT inside it sees the same state of the
+// file, so a run deleted meanwhile is never read half. Rolled back (nothing
+// to commit) when it ends.
+class ReadSnapshot {
+ public:
+  explicit ReadSnapshot(const sqlite::Database& db) : db_(db) { db_.execute("BEGIN", "cannot start reading"); }
+  ReadSnapshot(const ReadSnapshot&) = delete;
+  ReadSnapshot& operator=(const ReadSnapshot&) = delete;
+  ~ReadSnapshot() { sqlite3_exec(db_.get(), "ROLLBACK", nullptr, nullptr, nullptr); }
+
+ private:
+  const sqlite::Database& db_;
+};
+
+void require_run(const sqlite::Database& db, std::int64_t run_id) {
+  sqlite::Statement exists(db, "SELECT count(*) FROM runs WHERE run_id = ?1");
+  exists.bind_integer(1, run_id);
+  if (!exists.step("cannot read runs") || exists.column_integer(0) != 1) {
+    throw StoreError(db.path(), fmt::format("runs: no run {}", run_id));
+  }
+}
+
+}  // namespace
+
+StoredRun ResultStore::read_run(std::int64_t run_id) const {
+  const sqlite::Database& db = connection_->db;
+  const ReadSnapshot snapshot(db);
+  std::vector<RunRow> runs = read_rows(db, kRunsTable, run_id);
+  if (runs.empty()) throw StoreError(path(), fmt::format("runs: no run {}", run_id));
+  StoredRun run;
+  run.run = std::move(runs.front());
+  run.params = read_rows(db, kRunParamsTable, run_id);
+  run.tasks = read_rows(db, kTasksTable, run_id);
+  run.agvs = read_rows(db, kAgvsTable, run_id);
+  run.conflicts = read_rows(db, kConflictsTable, run_id);
+  run.deadlocks = read_rows(db, kDeadlocksTable, run_id);
+  run.agv_states = read_rows(db, kAgvStatesTable, run_id);
+  run.charges = read_rows(db, kChargesTable, run_id);
+  run.breakdowns = read_rows(db, kBreakdownsTable, run_id);
+  run.flat_batteries = read_rows(db, kFlatBatteriesTable, run_id);
+  run.battery_samples = read_rows(db, kBatterySamplesTable, run_id);
+  run.charger_queue = read_rows(db, kChargerQueueTable, run_id);
+  run.rack_fill = read_rows(db, kRackFillTable, run_id);
+  run.gridlocks = read_rows(db, kGridlocksTable, run_id);
+  run.gridlock_agvs = read_rows(db, kGridlockAgvsTable, run_id);
+  return run;
+}
+
+std::vector<EventRow> ResultStore::read_trace(std::int64_t run_id) const {
+  const sqlite::Database& db = connection_->db;
+  const ReadSnapshot snapshot(db);
+  require_run(db, run_id);
+  return read_rows(db, kEventsTable, run_id);
 }
 
 std::vector<std::vector<std::string>> ResultStore::query(const std::string& sql,

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "agvsim/io/scenario_identity.hpp"
+#include "agvsim/io/store_rows.hpp"
 
 #include "agvsim/core/records.hpp"
 #include "agvsim/core/task.hpp"
@@ -158,6 +159,14 @@ class ResultStore {
   std::int64_t begin_batch(const BatchInfo& info);
   // Sets the final status ("completed", "interrupted", "failed") and the end time.
   void finish_batch(std::int64_t batch_id, const std::string& status);
+
+  // Run `run_id` as stored: its runs row and the rows of every per-run table
+  // but the trace, each table in primary-key order (StoredRun), read in one
+  // snapshot. Throws StoreError for an unknown run.
+  StoredRun read_run(std::int64_t run_id) const;
+  // The trace events of run `run_id` in order (none when it was written
+  // without them). Throws StoreError for an unknown run.
+  std::vector<EventRow> read_trace(std::int64_t run_id) const;
 
   // PRAGMA user_version of the open file.
   std::int64_t schema_version() const;
