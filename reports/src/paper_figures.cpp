@@ -88,7 +88,7 @@ std::vector<Figure> greedy_evaluation_figure(const ResultStore& store, const Rep
   for (const auto& [learner, rows] : by_learner(store.query(runs.sql, runs.params))) {
     LineChart chart;
     chart.title = fmt::format("Tasks done in greedy evaluations, {} (next to Figure 4)", learner);
-    chart.subtitle = "training_evaluations.tasks_completed, no exploration, full scenario; ring: best";
+    chart.subtitle = "training_evaluations.tasks_completed, no exploration, full scenario (ring: best)";
     // After N episodes is where episode N (0-based) starts on Figure 4's x axis.
     chart.x = {"training episodes before the evaluation", "number", true};
     chart.y = {"tasks completed", "tasks", true};
