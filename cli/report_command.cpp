@@ -117,7 +117,13 @@ int run_report(const ReportArguments& args) {
   const ResultStore store(args.db);
   const std::vector<ReportSection> sections = report_sections(store, args.filter, args.sections);
   if (sections.empty()) {
-    fmt::print("no runs and no training runs in {} match the selection ({})\n", args.db, selection_text(args.filter));
+    if (args.sections.empty()) {
+      fmt::print("no runs and no training runs in {} match the selection ({})\n", args.db,
+                 selection_text(args.filter));
+    } else {
+      fmt::print("no rows in {} for {} with the selection ({})\n", args.db, fmt::join(args.sections, ", "),
+                 selection_text(args.filter));
+    }
     return kExitOk;
   }
   if (args.format == "csv") {

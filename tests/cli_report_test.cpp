@@ -203,6 +203,35 @@ TEST_F(CliReportTest, SectionPrintsOnlyTheTablesAskedForWithoutTheDocumentHeadin
   EXPECT_EQ(two.out.find("Paired differences"), std::string::npos);
 
   EXPECT_EQ(agvsim("report --db " + quoted(db) + " --section nonsense").exit_code, 2);
+
+  // No run had a shift: nothing to print, and the message names the section.
+  const auto none = agvsim("report --db " + quoted(db) + " --section shift_kpis");
+  EXPECT_EQ(none.exit_code, 0) << none.err;
+  EXPECT_NE(none.out.find("no rows in " + db + " for shift_kpis"), std::string::npos) << none.out;
+}
+
+TEST_F(CliReportTest, AnIntervalReadingOneOutcomeStaysAlignedWithTheNumbersOfItsColumn) {
+  const std::string db = path("results.db");
+  {
+    ResultStore store(db);
+    for (const std::uint64_t seed : {1U, 2U}) write_hand_run(store, hand_run("same", seed, 10000.0, 2));
+    write_hand_run(store, hand_run("varies", 1, 10000.0, 2));
+    write_hand_run(store, hand_run("varies", 2, 14000.0, 2));
+  }
+  const auto md = agvsim("report --db " + quoted(db) + " --format markdown --section policy_comparison");
+  ASSERT_EQ(md.exit_code, 0) << md.err;
+  EXPECT_NE(md.out.find("| 0.00 | 1 outcome |"), std::string::npos) << md.out;
+  // The rule's ninth column (energy_ci95_kj) is right-aligned like the energies beside it.
+  std::vector<std::string> rule;
+  for (const auto& line : lines_of(md.out)) {
+    if (line.rfind("| ---", 0) == 0) rule.push_back(line);
+  }
+  ASSERT_EQ(rule.size(), 1U) << md.out;
+  std::vector<std::string> cells;
+  std::istringstream in(rule[0].substr(1));
+  for (std::string cell; std::getline(in, cell, '|');) cells.push_back(cell);
+  ASSERT_GT(cells.size(), 8U);
+  EXPECT_EQ(cells[8], " ---: ") << rule[0];
 }
 
 TEST_F(CliReportTest, OutWritesOneComparisonChartPerScenario) {

@@ -36,10 +36,20 @@ bool is_number(std::string_view text) {
   return error == std::errc{} && end == text.data() + text.size();
 }
 
+// A number with a word after it ("1 outcome"): a note where a column of
+// numbers has no value to show, aligned with them.
+bool is_counted_note(std::string_view text) {
+  const std::size_t space = text.find(' ');
+  if (space == std::string_view::npos || space == 0 || space + 1 == text.size()) return false;
+  const std::string_view words = text.substr(space + 1);
+  const auto is_letter_or_space = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0 || c == ' '; };
+  return is_number(text.substr(0, space)) && std::all_of(words.begin(), words.end(), is_letter_or_space);
+}
+
 bool is_numeric_column(const Table& table, std::size_t column) {
   bool any = false;
   for (const auto& row : table.rows) {
-    if (row[column].empty()) continue;
+    if (row[column].empty() || is_counted_note(row[column])) continue;
     if (!is_number(row[column])) return false;
     any = true;
   }
