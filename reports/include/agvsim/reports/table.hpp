@@ -17,12 +17,14 @@ struct Table {
 // from the header's.
 
 // Title line, header, a rule of dashes, rows; two spaces between columns.
-// A column whose every non-empty cell is a number is right-aligned, others
-// left. Widths count UTF-8 code points, not bytes.
+// A column whose every non-empty cell is a number (or a counted note such
+// as "1 outcome" in place of one) is right-aligned, others left. Widths count UTF-8 code points, not bytes.
 std::string render_text(const Table& table);
 
-// "## title" (when set) and a pipe table; `|` in a cell is escaped and line
-// breaks become spaces, so a cell cannot break the table.
+// "## title" (when set) and a pipe table, aligned as render_text; `|` in a
+// cell is escaped and line breaks become spaces, so a cell cannot break the
+// table, and what GitHub would render as code, emphasis, HTML or a link is
+// escaped, so a cell shows its text as written.
 std::string render_markdown(const Table& table);
 
 // Header and rows, CRLF line ends; a field holding a comma, a double quote,
