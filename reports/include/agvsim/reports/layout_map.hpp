@@ -35,7 +35,9 @@ std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks 
 
 // More drawn on the map (routes, hot spots): `draw` runs after the nodes and
 // before their labels, with where a layout point lands and the top-left
-// corner of a column of `legend_width_px` right of the map's own legend.
+// corner of a column of `legend_width_px` right of the map's own legend. A
+// column taller than the map grows the picture (SvgDocument::grow_to), as the
+// map's own legend does.
 struct LayoutMapOverlay {
   double legend_width_px = 0.0;
   std::function<void(SvgDocument&, const std::function<SvgPoint(Point)>& at, SvgPoint legend_corner)> draw;
