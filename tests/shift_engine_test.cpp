@@ -259,6 +259,11 @@ TEST(ShiftEngine, BrokenAgvIsRepairedAtTheRepairNodeAndFinishesItsOrder) {
   EXPECT_GE(*b.repaired_s - b.time_s, 90.0);
   EXPECT_TRUE(run.result.tasks[0].complete_s);
   EXPECT_GT(run.result.tasks[0].other_s, 90.0 - 1e-9);
+  // Broken time is broken_s (the technician and the repair, at least), not halt_s.
+  const AgvRecord& agv = run.result.agvs[0];
+  EXPECT_GE(agv.broken_s, 90.0 - 1e-9);
+  EXPECT_NEAR(agv.broken_s, agv.state_s[static_cast<std::size_t>(AgvState::broken)], 1e-6);
+  EXPECT_NEAR(agv.halt_s, agv.state_s[static_cast<std::size_t>(AgvState::halted)], 1e-6);
 }
 
 TEST(ShiftEngine, ShiftEndsAtItsClockWithOrdersOpen) {
@@ -271,7 +276,12 @@ TEST(ShiftEngine, ShiftEndsAtItsClockWithOrdersOpen) {
   EXPECT_EQ(run.result.status, RunStatus::shift_end);
   EXPECT_DOUBLE_EQ(run.result.end_s, 100.0);
   EXPECT_LT(run.result.tasks_completed, 10U);
-  for (const AgvRecord& a : run.result.agvs) EXPECT_NEAR(sum(a.state_s), 100.0, 1e-6);
+  for (const AgvRecord& a : run.result.agvs) {
+    EXPECT_NEAR(sum(a.state_s), 100.0, 1e-6);
+    // A move under way at the shift's end counts up to it, in moving_s as in the states.
+    EXPECT_NEAR(a.moving_s, a.state_s[static_cast<std::size_t>(AgvState::moving)] +
+                                a.state_s[static_cast<std::size_t>(AgvState::loaded)], 1e-6);
+  }
 }
 
 TEST(ShiftEngine, FixedDispatchKeepsTheFileAssignment) {
