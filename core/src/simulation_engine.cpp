@@ -211,8 +211,14 @@ RunResult SimulationEngine::run() {
     // Everything up to end_s is booked, as agv_states count it: a move cut
     // off by the end up to where it got, open stationary spells (an open
     // wait with its conflict) up to end_s.
-    if (agvs_[i].status.activity == AgvActivity::moving) book_partial_move(i);
-    else end_stationary(i);
+    if (agvs_[i].status.activity == AgvActivity::moving) {
+      // The policy's last step is reported as before (without the part of
+      // the move cut off), so that training is not changed by the booking.
+      finish_pending(i);
+      book_partial_move(i);
+    } else {
+      end_stationary(i);
+    }
     close_state(i);
     finish_pending(i);
     result_.total_energy_j += result_.agvs[i].energy_j;
