@@ -167,8 +167,11 @@ void check_result(const Case& c, const RunResult& r) {
   }
   EXPECT_TRUE(close(conflicts_s, r.wait_s)) << "conflicts " << conflicts_s << " vs run wait " << r.wait_s << "; " << where;
   EXPECT_TRUE(close(fleet_wait_s, r.wait_s)) << "AGVs' wait " << fleet_wait_s << " vs run wait " << r.wait_s << "; " << where;
-  double last_done_s = 0.0;
+  double last_done_s = 0.0, tasks_wait_s = 0.0, tasks_m = 0.0, agvs_m = 0.0;
+  for (const AgvRecord& a : r.agvs) agvs_m += a.distance_m;
   for (const TaskRecord& t : r.tasks) {
+    tasks_wait_s += t.wait_s;
+    tasks_m += t.distance_m;
     const double parts_s = t.dispatch_wait_s + t.travel_empty_s + t.travel_loaded_s + t.wait_s + t.service_s + t.other_s;
     EXPECT_LE(t.door_wait_s, t.wait_s + 1e-9) << "task " << t.task << "; " << where;
     double expected_s = 0.0;  // refused, or not released before the end
@@ -180,6 +183,9 @@ void check_result(const Case& c, const RunResult& r) {
     if (t.complete_s) last_done_s = std::max(last_done_s, *t.complete_s);
   }
   if (r.tasks_completed > 0) EXPECT_TRUE(close(r.makespan_s, last_done_s)) << "makespan; " << where;
+  // Inequalities: AGVs also wait and drive without an order.
+  EXPECT_LE(tasks_wait_s, fleet_wait_s * (1 + 1e-9) + 1e-9) << where;
+  EXPECT_LE(tasks_m, agvs_m * (1 + 1e-9) + 1e-9) << where;
   for (const ChargeRecord& k : r.charges) {
     // A visit not over ends with the run: at the AGV's final charge, not at 0.
     if (!k.end_s) EXPECT_DOUBLE_EQ(k.soc_end, r.agvs[k.agv].final_soc) << "charge of AGV " << k.agv << "; " << where;
@@ -209,6 +215,9 @@ void check_store(const Case& c, const ResultStore& store, std::int64_t run_id) {
       "ON s.run_id = a.run_id AND s.agv = a.agv AND s.state = 'halted' WHERE a.run_id = ?1",
       "SELECT 'lead time of task ' || task_id, dispatch_wait_s + travel_empty_s + travel_loaded_s + wait_s + "
       "service_s + other_s, complete_s - release_s FROM tasks WHERE run_id = ?1 AND complete_s IS NOT NULL",
+      "SELECT 'time so far of open task ' || t.task_id, t.dispatch_wait_s + t.travel_empty_s + t.travel_loaded_s + "
+      "t.wait_s + t.service_s + t.other_s, r.end_s - t.release_s FROM tasks t JOIN runs r USING (run_id) "
+      "WHERE run_id = ?1 AND t.complete_s IS NULL AND t.refused IS NULL AND t.release_s <= r.end_s",
       "SELECT 'conflicts vs runs.wait_s', coalesce((SELECT sum(duration_s) FROM conflicts c WHERE c.run_id = "
       "r.run_id), 0), r.wait_s FROM runs r WHERE r.run_id = ?1",
       "SELECT 'AGVs wait vs runs.wait_s', (SELECT sum(wait_s) FROM agvs a WHERE a.run_id = r.run_id), r.wait_s "
