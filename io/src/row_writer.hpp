@@ -59,8 +59,9 @@ class TableWriter {
   void insert(const Row& row) {
     statement_.reset();  // a failed earlier row may have left it mid-step
     int index = 0;
-    table_->for_each_column([this, &row, &index](const auto& column) {
-      if (is_written(column.role)) bind(++index, column.name, row.*column.member);
+    TableWriter& writer = *this;  // not [this]: clang 14 calls that capture unused in a generic lambda
+    table_->for_each_column([&writer, &row, &index](const auto& column) {
+      if (is_written(column.role)) writer.bind(++index, column.name, row.*column.member);
     });
     statement_.step(insert_failure_);
     statement_.reset();
