@@ -7,9 +7,11 @@
 
 #include "../io/src/store_tables.hpp"
 #include "io_test_files.hpp"
+#include "support/old_store_schemas.hpp"
 #include "support/shift_run.hpp"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <algorithm>
 #include <set>
@@ -43,9 +45,8 @@ Rows described_schema(const Table& table) {
   return columns;
 }
 
-TEST(StoreRecords, EveryDescribedTableHasExactlyTheSchemasColumnsTypesNotNullsAndKeys) {
-  ScratchFolder scratch;
-  const ResultStore store(scratch.path("results.db"));
+// Every described table of the store: the schema PRAGMA table_info reports is the description's.
+void expect_described_schema(const ResultStore& store) {
   std::set<std::string> described;
   for_each_store_table([&store, &described](const auto& table) {
     const std::string name(table.name);
@@ -62,6 +63,18 @@ TEST(StoreRecords, EveryDescribedTableHasExactlyTheSchemasColumnsTypesNotNullsAn
   }
 }
 
+TEST(StoreRecords, EveryDescribedTableHasExactlyTheSchemasColumnsTypesNotNullsAndKeys) {
+  ScratchFolder scratch;
+  expect_described_schema(ResultStore(scratch.path("results.db")));
+}
+
+void execute_raw(const std::string& path, const std::string& sql) {
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(raw);
+  sqlite3_close(raw);
+}
+
 // Compares two row lists column by column through the description, so a
 // difference names its table, row and column.
 template <class Table>
@@ -74,6 +87,47 @@ void expect_rows(const Table& table, const std::vector<typename Table::Row>& act
           << table.name << " row " << i << " column " << column.name;
     });
   }
+}
+
+// A file version 1 wrote, with a run that finished no task, migrated on
+// open: the same schema as a new store, and its run reads with the NULLs
+// docs/sql.md promises for what was not recorded then.
+TEST(StoreRecords, AMigratedVersionOneFileHasTheDescribedSchemaAndReadsWithNullsForWhatWasNotRecorded) {
+  ScratchFolder scratch;
+  const std::string path = scratch.path("old.db");
+  execute_raw(path, std::string(test::kStoreSchemaV1) +
+                        "INSERT INTO runs (policy, scenario, seed, layout, tasks_file, energy_preset, agvs, tasks, "
+                        "tasks_completed, makespan_s, end_s, total_energy_j, energy_lower_bound_j, conflicts, "
+                        "conflicts_vertex, conflicts_head_on, conflicts_following, deadlocks, wait_s, events, status, "
+                        "wall_s) VALUES ('shortest', 'single', 1, 'l', 't', 'paper', 1, 1, 0, 0.0, 50.5, 1000.0, "
+                        "800.0, 0, 0, 0, 0, 0, 0.0, 12, 'stalled', 0.1);"
+                        "INSERT INTO tasks (run_id, task_index, task_id, agv, type, load_name, unload_name, load, "
+                        "unload, payload_kg, release_s, start_s, pickup_s, complete_s, distance_m, energy_j, wait_s) "
+                        "VALUES (1, 0, 'T1', 1, 'delivered', 'R1', 'D1', 'R1', NULL, NULL, 0.0, 1.0, NULL, NULL, 3.0, "
+                        "100.0, 0.0);"
+                        "PRAGMA user_version = 1;");
+  const ResultStore store(path);
+  expect_described_schema(store);
+
+  const StoredRun run = store.read_run(1);
+  EXPECT_EQ(run.run.status, "stalled");
+  EXPECT_EQ(run.run.makespan_s, std::nullopt);  // no task finished: NULL since version 7, not 0
+  EXPECT_EQ(run.run.dispatcher, std::nullopt);
+  EXPECT_EQ(run.run.shift_s, std::nullopt);
+  EXPECT_EQ(run.run.orders_refused, 0);
+  EXPECT_EQ(run.run.orders_per_hour, 0.0);
+  EXPECT_EQ(run.run.lead_mean_s, std::nullopt);
+  EXPECT_EQ(run.run.work_lower_bound_j, std::nullopt);  // cut short before version 5: not comparable
+  EXPECT_EQ(run.run.energy_ratio, std::nullopt);
+  EXPECT_EQ(run.run.scenario_key, std::nullopt);
+  EXPECT_EQ(run.run.batch_id, std::nullopt);
+  const std::int64_t run_id = 1;
+  expect_rows(kTasksTable, run.tasks,
+              {{run_id, 0, "T1", 1, "delivered", "R1", "D1", "R1", std::nullopt, std::nullopt, 0.0, 1.0,
+                std::nullopt, std::nullopt, 3.0, 100.0, 0.0, std::nullopt, 0, std::nullopt, std::nullopt,
+                std::nullopt, std::nullopt, std::nullopt, std::nullopt, std::nullopt}});
+  EXPECT_TRUE(run.agv_states.empty());
+  EXPECT_TRUE(store.read_trace(1).empty());
 }
 
 // The one-hour shift with every per-run table filled, NULLs included:
