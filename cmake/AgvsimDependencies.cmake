@@ -23,6 +23,10 @@ agvsim_require(fmt_FOUND "fmt" libfmt-dev)
 find_package(CLI11 2 QUIET)
 agvsim_require(CLI11_FOUND "CLI11" libcli11-dev)
 
+# VDA LIF layouts are JSON (io/src/lif_*.cpp).
+find_package(nlohmann_json 3 QUIET)
+agvsim_require(nlohmann_json_FOUND "nlohmann-json 3" nlohmann-json3-dev)
+
 if(AGVSIM_BUILD_TESTS)
   find_package(GTest QUIET)
   agvsim_require(GTest_FOUND "GoogleTest" libgtest-dev)

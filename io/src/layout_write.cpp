@@ -3,6 +3,7 @@
 #include "agvsim/io/csv.hpp"
 #include "agvsim/io/input_error.hpp"
 #include "agvsim/io/layout_io.hpp"
+#include "agvsim/io/lif_io.hpp"
 
 #include <fmt/format.h>
 
@@ -97,6 +98,13 @@ Layout load_layout(const std::string& path, const LayoutLimits& limits, LayoutSo
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) return load_layout_folder(path, limits, lines);
   if (std::filesystem::path(path).extension() == ".map") return load_movingai_map(path, limits, lines);
+  if (is_lif_path(path)) {  // VDA LIF: its only layout and robot type (agvsim layout import chooses)
+    LifImportOptions options;
+    options.limits = limits;
+    auto imported = import_lif_file(path, options);
+    if (lines != nullptr) *lines = std::move(imported.lines);
+    return std::move(imported.layout);
+  }
   const bool exists = std::filesystem::exists(path, ec);
   throw InputError(path, 0,
                    exists ? "not a layout folder or .map file"
