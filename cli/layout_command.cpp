@@ -1,8 +1,11 @@
 // `agvsim layout validate PATH [--tasks FILE] [--agvs N] [--strict]`,
 // `agvsim layout render PATH -o map.svg [--tasks FILE]` and
-// `agvsim layout generate --agvs N -o DIR` (a grid warehouse sized for N AGVs).
+// `agvsim layout generate --agvs N -o DIR` (a grid warehouse sized for N AGVs),
+// `agvsim layout import FILE.lif.json -o DIR` and `agvsim layout export DIR
+// --format lif -o FILE` (VDA LIF, layout_exchange.cpp).
 #include "atomic_write.hpp"
 #include "command.hpp"
+#include "layout_exchange.hpp"
 #include "layout_findings.hpp"
 
 #include "agvsim/graph/connectivity.hpp"
@@ -277,6 +280,8 @@ void add_layout_commands(CLI::App& app, CommandActions& actions) {
   generate_command->add_option("-o,--output", generated->output_folder, "Layout folder to write")
       ->required();
   actions.push_back({generate_command, [generated] { return generate(*generated); }});
+
+  add_layout_exchange_commands(*layout, actions);
 }
 
 }  // namespace agvsim::cli

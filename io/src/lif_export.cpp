@@ -16,7 +16,8 @@
 namespace agvsim {
 namespace {
 
-using lif::Json;
+// Members in the order the specification lists them, for readers of the file.
+using Json = nlohmann::ordered_json;
 
 std::string robot_type_id() { return fmt::format("{}.{}", kLifRobotManufacturer, kLifRobotSeries); }
 
