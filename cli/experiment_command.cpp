@@ -222,13 +222,18 @@ void print_table(const std::vector<PolicyRows>& rows, std::optional<std::size_t>
 }
 
 // A - B on equal seeds, for the runs where both completed every task (a
-// run cut short spends less energy for less work: not comparable): every
-// learner against every planner, and the learners among themselves.
+// run cut short spends less energy for less work: not comparable).
 void print_paired(const std::vector<PolicyVariant>& variants, const std::vector<PolicyRows>& rows) {
   std::vector<std::string> lines;
   for (std::size_t i = 0; i < variants.size(); ++i) {
     for (std::size_t k = i + 1; k < variants.size(); ++k) {
-      if (!variants[i].learner) continue;  // planners against planners: the report has them
+      // The paper's comparisons: every learner against every planner,
+      // Q-learning against MADDPG and MADDPG against each eps-MADDPG (the
+      // report's paired table has every other pair).
+      const bool learner_vs_planner = variants[i].learner && !variants[k].learner;
+      const bool paper_pair = (variants[i].policy == "qlearning" && variants[k].policy == "maddpg") ||
+                              (variants[i].policy == "maddpg" && variants[k].policy == "eps-maddpg");
+      if (!learner_vs_planner && !paper_pair) continue;
       const PolicyRows& a = rows[i];
       const PolicyRows& b = rows[k];
       std::vector<double> diff;

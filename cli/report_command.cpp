@@ -30,6 +30,7 @@ struct ReportArguments {
   std::string format = "table";
   std::string out;
   std::vector<std::string> sections;  // --section: only these tables, in report order; empty: all
+  std::vector<std::string> columns;   // --columns: only these columns of each table shown; empty: all
   FigureOptions figures;
 };
 
@@ -115,7 +116,15 @@ int run_report(const ReportArguments& args) {
     return kExitInvalidInput;
   }
   const ResultStore store(args.db);
-  const std::vector<ReportSection> sections = report_sections(store, args.filter, args.sections);
+  std::vector<ReportSection> sections = report_sections(store, args.filter, args.sections);
+  if (!args.columns.empty()) {
+    try {
+      for (ReportSection& section : sections) section.table = select_columns(section.table, args.columns);
+    } catch (const std::invalid_argument& e) {
+      fmt::print(stderr, "agvsim: --columns: {}\n", e.what());
+      return kExitUsage;
+    }
+  }
   if (sections.empty()) {
     if (args.sections.empty()) {
       fmt::print("no runs and no training runs in {} match the selection ({})\n", args.db,
@@ -161,6 +170,10 @@ void add_report_command(CLI::App& app, CommandActions& actions) {
                   "Only this table (repeat for several; shown in report order): policy_comparison, "
                   "paired_comparison, shift_kpis, training_runs")
       ->check(CLI::IsMember({"policy_comparison", "paired_comparison", "shift_kpis", "training_runs"}));
+  cmd->add_option("--columns", args->columns,
+                  "Only these columns, in this order, of every table shown (comma-separated header names, e.g. "
+                  "policy,runs,energy_kj,energy_ci95_kj; with --section for one table)")
+      ->delimiter(',');
   cmd->footer("Exit codes: 0 done (also for an empty selection), 1 missing or unreadable store, 2 usage.");
   actions.push_back({cmd, [args] { return run_report(*args); }});
 }

@@ -47,3 +47,9 @@ foreach(expectation IN LISTS scenario_expectations)
            COMMAND agvsim check-scenarios "${PROJECT_SOURCE_DIR}/data/scenarios" --scenario ${scenario_name})
   set_tests_properties(check_scenario.${scenario_name} PROPERTIES LABELS scenarios TIMEOUT 600)
 endforeach()
+
+# The README's results tables are the main job's report (tests/scripts/readme_results.sh).
+add_test(NAME readme_results
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/scripts/readme_results.sh" $<TARGET_FILE:agvsim>
+                 "${PROJECT_SOURCE_DIR}/README.md")
+set_tests_properties(readme_results PROPERTIES LABELS readme TIMEOUT 900)

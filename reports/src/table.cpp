@@ -160,4 +160,32 @@ std::string render_csv(const Table& table) {
   return out;
 }
 
+Table select_columns(const Table& table, const std::vector<std::string>& names) {
+  std::vector<std::size_t> picked;
+  std::string unknown;
+  for (const std::string& name : names) {
+    const auto it = std::find(table.header.begin(), table.header.end(), name);
+    if (it == table.header.end()) {
+      unknown += (unknown.empty() ? "" : ", ") + name;
+    } else {
+      picked.push_back(static_cast<std::size_t>(it - table.header.begin()));
+    }
+  }
+  if (!unknown.empty()) {
+    std::string known;
+    for (const std::string& h : table.header) known += (known.empty() ? "" : ", ") + h;
+    throw std::invalid_argument(fmt::format("{} has no column {} (it has: {})",
+                                            table.title.empty() ? std::string("the table") : table.title, unknown,
+                                            known));
+  }
+  Table out;
+  out.title = table.title;
+  for (const std::size_t c : picked) out.header.push_back(table.header[c]);
+  for (const auto& row : table.rows) {
+    std::vector<std::string>& cells = out.rows.emplace_back();
+    for (const std::size_t c : picked) cells.push_back(row.at(c));
+  }
+  return out;
+}
+
 }  // namespace agvsim

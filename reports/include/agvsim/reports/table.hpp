@@ -13,6 +13,10 @@ struct Table {
   std::vector<std::vector<std::string>> rows;  // each exactly as wide as header
 };
 
+// The table with only the named columns, in the order named. Throws
+// std::invalid_argument naming the columns it does not have and those it has.
+Table select_columns(const Table& table, const std::vector<std::string>& names);
+
 // The renderers throw std::invalid_argument for a row whose width differs
 // from the header's.
 
