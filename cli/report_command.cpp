@@ -66,6 +66,9 @@ std::string selection_text(const ReportFilter& filter) {
   if (!filter.scenarios.empty()) {
     text += fmt::format("{}scenarios {}", text.empty() ? "" : "; ", fmt::join(filter.scenarios, ", "));
   }
+  if (!filter.layouts.empty()) {
+    text += fmt::format("{}layouts {}", text.empty() ? "" : "; ", fmt::join(filter.layouts, ", "));
+  }
   return text.empty() ? "every run" : text;
 }
 
@@ -157,6 +160,9 @@ void add_report_command(CLI::App& app, CommandActions& actions) {
   cmd->add_option("--scenario", args->filter.scenarios,
                   "Only runs of this scenario: its name (runs.scenario) or fingerprint (the 8 digits the "
                   "report shows after the name); repeat for several");
+  cmd->add_option("--layout", args->filter.layouts,
+                  "Only runs on this layout: as the runs were given it (runs.layout) or its last path parts "
+                  "(paper, data/paper); repeat for several");
   cmd->add_option("--format", args->format, "Output format")
       ->check(CLI::IsMember({"table", "markdown", "csv"}))
       ->capture_default_str();

@@ -252,3 +252,34 @@ TEST_F(CliReportTest, UnknownFormatIsAUsageError) {
 
 }  // namespace
 }  // namespace agvsim
+
+namespace agvsim {
+namespace {
+
+TEST_F(CliReportTest, ColumnsKeepsTheNamedColumnsInTheirOrderAndRefusesUnknownOnes) {
+  const std::string db = small_store();
+  const auto run = agvsim("report --db " + quoted(db) +
+                          " --section policy_comparison --columns energy_kj,policy,runs --format csv");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("energy_kj,policy,runs\r\n12.00,A,2\r\n"), std::string::npos) << run.out;
+  const auto wrong = agvsim("report --db " + quoted(db) + " --section policy_comparison --columns policy,speed");
+  EXPECT_EQ(wrong.exit_code, 2);
+  EXPECT_NE(wrong.err.find("has no column speed (it has: policy, scenario,"), std::string::npos) << wrong.err;
+}
+
+TEST_F(CliReportTest, LayoutKeepsRunsOfThatLayoutByItsPathOrItsLastParts) {
+  const std::string db = small_store();
+  const std::string layout = ResultStore(db).query("SELECT DISTINCT layout FROM runs").at(0).at(0);
+  const std::string last = layout.substr(layout.find_last_of('/') + 1);
+  for (const std::string& given : {layout, last}) {
+    const auto run = agvsim("report --db " + quoted(db) + " --layout " + quoted(given));
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_EQ(table_lines(run.out, kPolicyTitle).size(), 4U) << given << "\n" << run.out;
+  }
+  const auto none = agvsim("report --db " + quoted(db) + " --layout elsewhere");
+  ASSERT_EQ(none.exit_code, 0) << none.err;
+  EXPECT_NE(none.out.find("match the selection (layouts elsewhere)"), std::string::npos) << none.out;
+}
+
+}  // namespace
+}  // namespace agvsim

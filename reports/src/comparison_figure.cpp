@@ -57,7 +57,7 @@ bool is_shift(const ScenarioBars& scenario) {
 }
 
 std::vector<ScenarioBars> scenarios_of(const ResultStore& store, const ReportFilter& filter) {
-  const RunCondition c = run_condition(filter, "");
+  const SqlFilter c = run_filter(filter, "");
   std::vector<ScenarioBars> scenarios;
   for (const auto& r : store.query(fmt::format("SELECT {} FROM ({})", kColumns, policy_comparison_sql(c.sql)),
                                    c.params)) {

@@ -123,7 +123,7 @@ std::string scenario_label(const std::string& name, const std::string& key, cons
 }
 
 Table policy_comparison_table(const ResultStore& store, const ReportFilter& filter) {
-  const RunCondition c = run_condition(filter, "");
+  const SqlFilter c = run_filter(filter, "");
   Table table{"Policies compared (mean, sample sd, 95% CI half-width over runs)",
               {"policy", "scenario", "dispatcher", "runs", "seeds", "tasks", "energy_kj", "energy_sd_kj",
                "energy_ci95_kj", "kj_per_task", "kj_per_task_sd", "kj_per_task_ci95", "makespan_s", "lead_s",
@@ -159,7 +159,7 @@ Table policy_comparison_table(const ResultStore& store, const ReportFilter& filt
 }
 
 Table paired_comparison_table(const ResultStore& store, const ReportFilter& filter) {
-  const RunCondition c = run_condition(filter, "");
+  const SqlFilter c = run_filter(filter, "");
   Table table{"Paired differences a - b on equal seeds (mean, sd, 95% CI half-width)",
               {"scenario", "dispatcher", "policy_a", "policy_b", "pairs", "energy_diff_kj", "energy_diff_sd_kj",
                "energy_diff_ci95_kj", "tasks_diff", "tasks_diff_sd", "tasks_diff_ci95", "unfinished_pairs",
@@ -183,7 +183,7 @@ Table paired_comparison_table(const ResultStore& store, const ReportFilter& filt
 }
 
 Table shift_kpis_table(const ResultStore& store, const ReportFilter& filter) {
-  const RunCondition c = run_condition(filter, "r.");
+  const SqlFilter c = run_filter(filter, "r.");
   Table table{"Shift KPIs per run",
               {"run", "policy", "dispatcher", "orders", "completed", "refused", "late", "orders_per_hour",
                "lead_p50_s", "lead_p95_s", "lead_max_s", "kj_per_order", "kj_per_hour"},
@@ -201,23 +201,7 @@ Table shift_kpis_table(const ResultStore& store, const ReportFilter& filter) {
 }
 
 Table training_summary_table(const ResultStore& store, const ReportFilter& filter) {
-  // training_curves has no runs columns: a condition of its own.
-  RunCondition c;
-  const auto add = [&c](const std::string& condition, const std::vector<std::string>& values) {
-    c.sql += " AND " + condition;
-    c.params.insert(c.params.end(), values.begin(), values.end());
-  };
-  if (!filter.policies.empty()) {
-    add(fmt::format("policy IN {}", placeholders(filter.policies.size())), filter.policies);
-  }
-  if (!filter.runs.empty()) {
-    std::vector<std::string> ids;
-    for (const std::int64_t id : filter.runs) ids.push_back(fmt::format("{}", id));
-    add(fmt::format("training_run IN (SELECT CAST(value AS INTEGER) FROM run_params "
-                      "WHERE key = 'training_run' AND run_id IN {})",
-                      placeholders(filter.runs.size())),
-        ids);
-  }
+  const SqlFilter c = training_filter(filter, "policy", "training_run");
   Table table{"Training runs (reward: mean of the first and of the last 10 episodes)",
               {"training_run", "policy", "seed", "epsilon", "episodes", "reward_first10", "reward_last10",
                "last_energy_kj", "last_tasks", "status"},

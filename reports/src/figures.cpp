@@ -19,21 +19,6 @@ namespace agvsim {
 namespace figures {
 namespace {
 
-void append_in_list(SqlQuery& query, const std::string& column, const std::vector<std::string>& values) {
-  query.sql += fmt::format(" AND {} IN (", column);
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    query.sql += i == 0 ? "?" : ", ?";
-    query.params.push_back(values[i]);
-  }
-  query.sql += ")";
-}
-
-std::vector<std::string> run_ids_as_text(const ReportFilter& filter) {
-  std::vector<std::string> ids;
-  for (const auto id : filter.runs) ids.push_back(fmt::format("{}", id));
-  return ids;
-}
-
 // One colour per AgvState, in enum order: driving in blues, work in green,
 // trouble in warm colours, rest in greys (Okabe-Ito plus two greys).
 constexpr std::array<std::string_view, kAgvStateCount> kStateColours = {
@@ -114,23 +99,15 @@ std::string run_figure_name(std::string_view kind, const FigureRun& run) {
 std::string_view agv_state_colour(AgvState state) { return kStateColours.at(static_cast<std::size_t>(state)); }
 
 void append_run_filter(SqlQuery& query, const ReportFilter& filter, const std::string& runs_alias) {
-  if (!filter.policies.empty()) append_in_list(query, runs_alias + ".policy", filter.policies);
-  // Bound as text, the ids are compared as integers: run_id is INTEGER.
-  if (!filter.runs.empty()) append_in_list(query, "CAST(" + runs_alias + ".run_id AS TEXT)", run_ids_as_text(filter));
-  if (!filter.scenarios.empty()) {
-    query.sql += " AND " + scenario_condition(filter.scenarios.size(), runs_alias + ".");
-    for (int k = 0; k < 3; ++k) query.params.insert(query.params.end(), filter.scenarios.begin(), filter.scenarios.end());
-  }
+  const SqlFilter f = run_filter(filter, runs_alias + ".");
+  query.sql += " AND " + f.sql;
+  query.params.insert(query.params.end(), f.params.begin(), f.params.end());
 }
 
 void append_training_filter(SqlQuery& query, const ReportFilter& filter, const std::string& training_alias) {
-  if (!filter.policies.empty()) append_in_list(query, training_alias + ".policy", filter.policies);
-  if (!filter.runs.empty()) {
-    query.sql += fmt::format(
-        " AND CAST({}.id AS TEXT) IN (SELECT p.value FROM run_params p WHERE p.key = 'training_run'", training_alias);
-    append_in_list(query, "CAST(p.run_id AS TEXT)", run_ids_as_text(filter));
-    query.sql += ")";
-  }
+  const SqlFilter f = training_filter(filter, training_alias + ".policy", training_alias + ".id");
+  query.sql += " AND " + f.sql;
+  query.params.insert(query.params.end(), f.params.begin(), f.params.end());
 }
 
 double to_number(const std::string& text) {
