@@ -100,11 +100,11 @@ TEST_F(LayoutFolderTest, ColumnsMayComeInAnyOrderAndOptionalOnesMayBeLeftOut) {
   EXPECT_EQ(layout.aisle(0).lanes, 1);
 }
 
-TEST_F(LayoutFolderTest, WithoutLayoutCsvTheOutlineIsTheBoundingBox) {
+TEST_F(LayoutFolderTest, WithoutLayoutCsvTheOutlineIsTheBoundingBoxWithItsMargin) {
   const Layout layout = load_layout_folder(write_layout());
   EXPECT_FALSE(layout.has_explicit_outline());
-  EXPECT_EQ(layout.outline().width_m, 3.0);
-  EXPECT_EQ(layout.outline().height_m, 4.0);
+  EXPECT_EQ(layout.outline(), (Outline{3.0 + 2.0 * kOutlineMargin_m, 4.0 + 2.0 * kOutlineMargin_m,
+                                       -kOutlineMargin_m, -kOutlineMargin_m}));
 }
 
 TEST_F(LayoutFolderTest, RefusesADuplicateNodeId) {
@@ -220,9 +220,14 @@ TEST_F(LayoutFolderTest, RefusesANodeOutsideTheOutline) {
                              "node 'B' at (3, 4) is outside the outline 3 m x 3 m"));
 }
 
-TEST_F(LayoutFolderTest, RefusesANegativeCoordinateWithoutAnOutline) {
+TEST_F(LayoutFolderTest, AcceptsANegativeCoordinateWithoutAnOutline) {
+  EXPECT_TRUE(problems(std::string(kNodes) + "N,waypoint,-1,0,\n").empty());
+}
+
+TEST_F(LayoutFolderTest, RefusesANegativeCoordinateOutsideAnOutlineFromTheOrigin) {
+  dir_.write("layout.csv", "width_m,height_m\n5,5\n");
   EXPECT_TRUE(has_diagnostic(problems(std::string(kNodes) + "N,waypoint,-1,0,\n"),
-                             at("nodes.csv", 5), "is outside the outline"));
+                             at("nodes.csv", 5), "is outside the outline 5 m x 5 m from (0, 0) to (5, 5)"));
 }
 
 TEST_F(LayoutFolderTest, RefusesABadOutline) {
@@ -312,8 +317,7 @@ void expect_same_layout(const Layout& a, const Layout& b) {
     EXPECT_EQ(a.obstacles()[i].height_m, b.obstacles()[i].height_m);
   }
   EXPECT_EQ(a.has_explicit_outline(), b.has_explicit_outline());
-  EXPECT_EQ(a.outline().width_m, b.outline().width_m);
-  EXPECT_EQ(a.outline().height_m, b.outline().height_m);
+  EXPECT_EQ(a.outline(), b.outline());
 }
 
 TEST(LayoutRoundTrip, WrittenFolderLoadsBackTheSame) {

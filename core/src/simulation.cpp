@@ -71,11 +71,19 @@ std::vector<NodeIndex> home_nodes_for(const Layout& layout, const std::vector<Ta
 }
 
 std::size_t fleet_size_for(const std::vector<Task>& tasks) {
-  std::size_t n = tasks.size();
+  // A file that names the AGV of every task (12 tasks on AGVs 1-6) means
+  // that fleet; one that leaves some open puts task i on AGV i, so needs one
+  // AGV per task, and more when a task names a higher one.
+  std::size_t highest_named = 0;
+  bool every_task_named = true;
   for (const Task& t : tasks) {
-    if (t.agv) n = std::max(n, *t.agv + 1);
+    if (t.agv) {
+      highest_named = std::max(highest_named, *t.agv + 1);
+    } else {
+      every_task_named = false;
+    }
   }
-  return n;
+  return every_task_named ? highest_named : std::max(tasks.size(), highest_named);
 }
 
 }  // namespace agvsim

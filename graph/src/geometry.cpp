@@ -39,8 +39,8 @@ bool segment_crosses_interior(Point a, Point b, const Obstacle& r) {
 }
 
 bool inside_outline(Point p, Outline o) {
-  return p.x_m >= -kEpsilon_m && p.y_m >= -kEpsilon_m && p.x_m <= o.width_m + kEpsilon_m &&
-         p.y_m <= o.height_m + kEpsilon_m;
+  return p.x_m >= o.min_x_m - kEpsilon_m && p.y_m >= o.min_y_m - kEpsilon_m &&
+         p.x_m <= o.max_x_m() + kEpsilon_m && p.y_m <= o.max_y_m() + kEpsilon_m;
 }
 
 double heading_rad(Point a, Point b) { return std::atan2(b.y_m - a.y_m, b.x_m - a.x_m); }

@@ -69,15 +69,22 @@ void Layout::set_outline(Outline outline) { outline_ = outline; }
 
 Outline Layout::outline() const {
   if (outline_) return *outline_;
+  if (nodes_.empty() && obstacles_.empty()) return {};
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double min_x = kInf, min_y = kInf, max_x = -kInf, max_y = -kInf;
+  const auto cover = [&](double x0, double y0, double x1, double y1) {
+    min_x = std::min(min_x, x0);
+    min_y = std::min(min_y, y0);
+    max_x = std::max(max_x, x1);
+    max_y = std::max(max_y, y1);
+  };
+  for (const auto& n : nodes_) cover(n.position.x_m, n.position.y_m, n.position.x_m, n.position.y_m);
+  for (const auto& o : obstacles_) cover(o.x_m, o.y_m, o.x_m + o.width_m, o.y_m + o.height_m);
   Outline box;
-  for (const auto& n : nodes_) {
-    box.width_m = std::max(box.width_m, n.position.x_m);
-    box.height_m = std::max(box.height_m, n.position.y_m);
-  }
-  for (const auto& o : obstacles_) {
-    box.width_m = std::max(box.width_m, o.x_m + o.width_m);
-    box.height_m = std::max(box.height_m, o.y_m + o.height_m);
-  }
+  box.min_x_m = min_x - kOutlineMargin_m;
+  box.min_y_m = min_y - kOutlineMargin_m;
+  box.width_m = (max_x - min_x) + 2.0 * kOutlineMargin_m;
+  box.height_m = (max_y - min_y) + 2.0 * kOutlineMargin_m;
   return box;
 }
 

@@ -2,6 +2,7 @@
 // Comma-Separated Values (CSV) Files", 2005), widened to what people write:
 // LF or CRLF (or a lone CR) line ends, a UTF-8 byte-order mark, blank lines,
 // and spaces around unquoted fields. A quoted field keeps its text verbatim.
+// Text that is not UTF-8 (UTF-16, Latin-1) is refused with one line saying so.
 #include "agvsim/io/csv.hpp"
 
 #include "agvsim/io/input_error.hpp"
@@ -148,6 +149,8 @@ std::vector<CsvRow> parse_csv(std::string_view text, const std::string& file_nam
     throw InputError(file_name, 0,
                      fmt::format("file is larger than the limit of {} bytes", limits.max_bytes));
   }
+  // Before splitting: UTF-16 split as UTF-8 gives one garbled line per row.
+  check_utf8_text(text, file_name);
   return CsvSplitter(text, file_name, limits).split();
 }
 

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <unordered_map>
@@ -43,6 +44,10 @@ struct LayoutDraft {
   // Every id written in nodes.csv, accepted or not, so an edge to a rejected
   // node is not reported a second time as "unknown node".
   std::unordered_set<std::string> named_ids;
+  // False when nodes.csv could not be read or its header is wrong: then no
+  // node id is known and edges.csv's endpoints are not checked at all
+  // (one note says so) instead of each being reported as unknown.
+  bool node_rows_read = false;
 };
 
 std::string file_in(const std::string& folder, const char* name) {
@@ -80,8 +85,38 @@ std::vector<std::string> split_aliases(std::string_view text, CsvRecord& record)
   return aliases;
 }
 
+// A coordinate column, refused beyond kMaxCoordinate_m (1e200 m is a typo,
+// and the renderer's and the router's arithmetic must stay finite).
+std::optional<double> coordinate(CsvRecord& record, std::string_view column, Presence presence) {
+  const auto value = record.real(column, presence);
+  if (value && std::abs(*value) > kMaxCoordinate_m) {
+    record.report(fmt::format("{} {} is farther than {:g} m from the origin, agvsim's limit for coordinates "
+                              "(kMaxCoordinate_m): is it in metres?", column, *value, kMaxCoordinate_m));
+    return std::nullopt;
+  }
+  return value;
+}
+
+// A size column: positive, and its far edge (from + size) within the limit too.
+std::optional<double> extent(CsvRecord& record, std::string_view column, std::optional<double> from_m) {
+  const auto value = record.real(column, Presence::required);
+  if (!value) return value;
+  if (*value <= 0.0) {
+    record.report(fmt::format("{} must be positive, got {}", column, *value));
+    return std::nullopt;
+  }
+  if (from_m && std::abs(*from_m + *value) > kMaxCoordinate_m) {
+    record.report(fmt::format("{} {} reaches {} m from the origin, beyond agvsim's limit of {:g} m for "
+                              "coordinates (kMaxCoordinate_m): is it in metres?", column, *value,
+                              *from_m + *value, kMaxCoordinate_m));
+    return std::nullopt;
+  }
+  return value;
+}
+
 void read_outline(LayoutDraft& draft, DiagnosticSink& sink, const CsvLimits& limits) {
-  auto table = read_csv_table(draft.outline_file, {{"width_m", "height_m"}, {}}, sink, limits);
+  auto table = read_csv_table(draft.outline_file, {{"width_m", "height_m"}, {"min_x_m", "min_y_m"}}, sink,
+                              limits);
   if (!table || !table->header_ok()) return;
   if (table->size() == 0) {
     sink.add(draft.outline_file, table->header_line(), "expected one row with width_m,height_m");
@@ -91,13 +126,12 @@ void read_outline(LayoutDraft& draft, DiagnosticSink& sink, const CsvLimits& lim
     sink.add(draft.outline_file, table->line(1), "only one row is allowed (the outline)");
   }
   CsvRecord record(*table, 0, sink);
-  const auto width = record.real("width_m", Presence::required);
-  const auto height = record.real("height_m", Presence::required);
-  if (width && *width <= 0.0) record.report(fmt::format("width_m must be positive, got {}", *width));
-  if (height && *height <= 0.0) {
-    record.report(fmt::format("height_m must be positive, got {}", *height));
-  }
-  if (record.ok()) draft.outline = Outline{*width, *height};
+  // Files from before the origin columns mean a floor from (0, 0).
+  const auto min_x = coordinate(record, "min_x_m", Presence::optional).value_or(0.0);
+  const auto min_y = coordinate(record, "min_y_m", Presence::optional).value_or(0.0);
+  const auto width = extent(record, "width_m", min_x);
+  const auto height = extent(record, "height_m", min_y);
+  if (record.ok()) draft.outline = Outline{*width, *height, min_x, min_y};
 }
 
 void read_obstacles(LayoutDraft& draft, DiagnosticSink& sink, const CsvLimits& limits) {
@@ -110,14 +144,10 @@ void read_obstacles(LayoutDraft& draft, DiagnosticSink& sink, const CsvLimits& l
     CsvRecord record(*table, r, sink);
     const auto id = record.word("id", Presence::required);
     const auto kind = record.word("kind", Presence::required);
-    const auto x = record.real("x_m", Presence::required);
-    const auto y = record.real("y_m", Presence::required);
-    const auto width = record.real("width_m", Presence::required);
-    const auto height = record.real("height_m", Presence::required);
-    if (width && *width <= 0.0) record.report(fmt::format("width_m must be positive, got {}", *width));
-    if (height && *height <= 0.0) {
-      record.report(fmt::format("height_m must be positive, got {}", *height));
-    }
+    const auto x = coordinate(record, "x_m", Presence::required);
+    const auto y = coordinate(record, "y_m", Presence::required);
+    const auto width = extent(record, "width_m", x);
+    const auto height = extent(record, "height_m", y);
     if (id) {
       const auto [it, inserted] = first_line.emplace(std::string(*id), record.line());
       if (!inserted) {
@@ -134,6 +164,7 @@ void read_nodes(LayoutDraft& draft, DiagnosticSink& sink, const LayoutLimits& li
   auto table = read_csv_table(draft.nodes_file, {{"id", "kind", "x_m", "y_m"}, {"aliases"}}, sink,
                               limits.csv);
   if (!table || !table->header_ok()) return;
+  draft.node_rows_read = true;
   if (table->size() > limits.max_nodes) {
     sink.add(draft.nodes_file, 0,
              fmt::format("{} nodes, more than the limit of {}", table->size(), limits.max_nodes));
@@ -144,8 +175,8 @@ void read_nodes(LayoutDraft& draft, DiagnosticSink& sink, const LayoutLimits& li
     CsvRecord record(*table, r, sink);
     const auto id = record.word("id", Presence::required);
     const auto kind_text = record.word("kind", Presence::required);
-    const auto x = record.real("x_m", Presence::required);
-    const auto y = record.real("y_m", Presence::required);
+    const auto x = coordinate(record, "x_m", Presence::required);
+    const auto y = coordinate(record, "y_m", Presence::required);
     auto aliases = split_aliases(record.text("aliases"), record);
     std::optional<NodeKind> kind;
     if (kind_text) {
@@ -226,11 +257,19 @@ void read_edges(LayoutDraft& draft, DiagnosticSink& sink, const LayoutLimits& li
              fmt::format("{} edges, more than the limit of {}", table->size(), limits.max_aisles));
     return;
   }
+  if (!draft.node_rows_read && table->size() > 0) {
+    sink.add(draft.edges_file, table->header_line(),
+             fmt::format("from and to (and length_m against the distance) were not checked: {} could not be "
+                         "read (see above)", draft.nodes_file));
+  }
   for (std::size_t r = 0; r < table->size(); ++r) {
     CsvRecord record(*table, r, sink);
     Aisle aisle;
-    const auto from = endpoint(draft, record, "from");
-    const auto to = endpoint(draft, record, "to");
+    std::optional<NodeIndex> from, to;
+    if (draft.node_rows_read) {
+      from = endpoint(draft, record, "from");
+      to = endpoint(draft, record, "to");
+    }
     if (!record.empty("from") && record.text("from") == record.text("to")) {
       record.report(fmt::format("self-loop: from and to are both '{}'", record.text("from")));
     } else if (from && to) {
@@ -268,15 +307,17 @@ std::string point_text(Point p) { return fmt::format("({}, {})", p.x_m, p.y_m); 
 // are draft.nodes[i] and draft.aisles[j].
 void check_geometry(const Layout& layout, const LayoutDraft& draft, DiagnosticSink& sink) {
   const Outline outline = layout.outline();
+  // Only an explicit outline can leave a node out: the default one holds them all.
   const std::string outline_source =
-      draft.outline ? "from " + draft.outline_file : std::string("the bounding box from the origin");
+      draft.outline ? "from " + draft.outline_file : std::string("the bounding box");
   for (NodeIndex n = 0; n < layout.node_count(); ++n) {
     const Node& node = layout.node(n);
     if (!inside_outline(node.position, outline)) {
       sink.add(draft.nodes_file, draft.nodes[n].line,
-               fmt::format("node '{}' at {} is outside the outline {} m x {} m ({})", node.id,
+               fmt::format("node '{}' at {} is outside the outline {} m x {} m from {} to {} ({})", node.id,
                            point_text(node.position), outline.width_m, outline.height_m,
-                           outline_source));
+                           point_text({outline.min_x_m, outline.min_y_m}),
+                           point_text({outline.max_x_m(), outline.max_y_m()}), outline_source));
     }
     for (const auto& obstacle : layout.obstacles()) {
       if (strictly_inside(node.position, obstacle)) {

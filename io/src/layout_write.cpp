@@ -82,8 +82,8 @@ void write_layout_folder(const Layout& layout, const std::string& folder) {
   const auto outline_path = dir / "layout.csv";
   if (layout.has_explicit_outline()) {
     const Outline outline = layout.outline();
-    write_file(outline_path, fmt::format("width_m,height_m\n{},{}\n", outline.width_m,
-                                         outline.height_m));
+    write_file(outline_path, fmt::format("width_m,height_m,min_x_m,min_y_m\n{},{},{},{}\n", outline.width_m,
+                                         outline.height_m, outline.min_x_m, outline.min_y_m));
   } else {
     std::filesystem::remove(outline_path, ec);
     if (ec) throw InputError(outline_path.string(), 0, "cannot remove the old outline file");

@@ -1,6 +1,7 @@
 #include "agvsim/reports/layout_map.hpp"
 
 #include "agvsim/reports/svg.hpp"
+#include "layout_map_parts.hpp"
 
 #include <fmt/format.h>
 
@@ -8,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 #include <string_view>
 #include <vector>
@@ -15,82 +17,7 @@
 namespace agvsim {
 namespace {
 
-// Colour-blind-safe-ish palette (Tableau 10), one per NodeKind in enum order.
-constexpr std::array<std::string_view, kNodeKindCount> kNodeColours = {
-    "#9e9e9e",  // waypoint
-    "#1f77b4",  // rack
-    "#ff7f0e",  // halt
-    "#9467bd",  // park
-    "#2ca02c",  // door
-    "#e6b800",  // charger
-    "#d62728",  // repair
-};
-constexpr std::string_view kLoadColour = "#d81b60";
-constexpr std::string_view kUnloadColour = "#1a237e";
-constexpr std::string_view kNarrowAisleColour = "#8a8a8a";
-constexpr std::string_view kWideAisleColour = "#90c2ee";
-constexpr std::string_view kOneWayColour = "#1565c0";
-
-struct ObstacleLook {
-  std::string_view fill;
-  std::string_view stroke;
-};
-
-ObstacleLook obstacle_look(std::string_view kind) {
-  if (kind == "rack") return {"#e8d2b0", "#a07850"};
-  if (kind == "office") return {"#dfe6ea", "#6b7f8a"};
-  return {"#b0b0b0", "#555555"};
-}
-
-struct MapFrame {
-  double px_per_m;
-  double origin_x_px;
-  double origin_y_px;
-  double height_m;
-  SvgPoint at(Point p) const {
-    return {origin_x_px + p.x_m * px_per_m, origin_y_px + (height_m - p.y_m) * px_per_m};
-  }
-};
-
-// Task ids at each endpoint node, loads and unloads apart.
-struct TaskMarks {
-  std::map<NodeIndex, std::vector<std::string>> loads;
-  std::map<NodeIndex, std::vector<std::string>> unloads;
-};
-
-TaskMarks collect_task_marks(std::span<const Task> tasks) {
-  TaskMarks marks;
-  for (const auto& task : tasks) {
-    for (const auto n : task.load_nodes) marks.loads[n].push_back(task.id);
-    for (const auto n : task.unload_nodes) marks.unloads[n].push_back(task.id);
-  }
-  return marks;
-}
-
-// "T07" for one task, "T07,T08" for two, "T01-T12" for a run of numeric ids,
-// "12 tasks" otherwise: a ring label must stay short.
-std::string task_label(const std::vector<std::string>& ids) {
-  constexpr std::size_t kListedIds = 2;
-  if (ids.size() <= kListedIds) {
-    std::string out;
-    for (const auto& id : ids) out += (out.empty() ? "T" : ",T") + id;
-    return out;
-  }
-  std::vector<long> numbers;
-  for (const auto& id : ids) {
-    if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos || id.size() > 9) break;
-    numbers.push_back(std::stol(id));
-  }
-  if (numbers.size() == ids.size()) {
-    std::vector<std::size_t> order(ids.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return numbers[a] < numbers[b]; });
-    bool run = true;
-    for (std::size_t i = 1; i < order.size(); ++i) run = run && numbers[order[i]] == numbers[order[i - 1]] + 1;
-    if (run) return fmt::format("T{}-T{}", ids[order.front()], ids[order.back()]);
-  }
-  return fmt::format("{} tasks", ids.size());
-}
+using namespace layout_map_detail;
 
 // Where a node's id goes: away from its aisles, so it covers neither the
 // aisle nor a neighbour. Spur ends (parks, doors, chargers) get it beyond the
@@ -124,62 +51,116 @@ LabelPlace label_place(const Layout& layout, NodeIndex n, double r_px, double fo
   return sum_dx > kSideways ? left : right;
 }
 
-void draw_outline_and_ticks(SvgDocument& svg, const MapFrame& frame, Outline outline,
-                            const LayoutMapOptions& options) {
-  const auto top_left = frame.at({0.0, outline.height_m});
-  svg.rect(top_left.x_px, top_left.y_px, outline.width_m * frame.px_per_m,
-           outline.height_m * frame.px_per_m, fill_style("#ffffff", "#222222", 2.0));
-  const auto tick_text = text_style(9.0, "#666666", "middle");
-  const auto tick = stroke_style("#666666", 1.0);
-  if (options.tick_spacing_m <= 0.0) return;
-  for (double x = 0.0; x <= outline.width_m + 1e-9; x += options.tick_spacing_m) {
-    const auto p = frame.at({x, 0.0});
-    svg.line(p, {p.x_px, p.y_px + 5.0}, tick);
-    svg.text(p.x_px, p.y_px + 15.0, fmt::format("{:g}", x), tick_text);
+double node_radius_px(const LayoutMapOptions& options) { return options.node_radius_m * options.px_per_m; }
+
+// Ring radii of a task endpoint: unload rings outside load rings (a door can be both).
+double load_ring_px(const LayoutMapOptions& options) { return node_radius_px(options) + 2.0; }
+double unload_ring_px(const LayoutMapOptions& options) { return node_radius_px(options) + 4.0; }
+
+// Node ids, placed for `frame` (empty beyond max_labelled_nodes); an id
+// beside a task endpoint stands clear of its rings.
+std::vector<PlacedText> node_labels(const Layout& layout, const MapFrame& frame, const TaskMarks& marks,
+                                    const LayoutMapOptions& options) {
+  std::vector<PlacedText> out;
+  if (layout.node_count() > options.max_labelled_nodes) return out;
+  auto label = text_style(options.label_font_px, "#333333");
+  label.halo = "#ffffff";
+  for (NodeIndex n = 0; n < layout.node_count(); ++n) {
+    const auto& node = layout.node(n);
+    if (node.kind == NodeKind::waypoint && !options.label_waypoints) continue;
+    const auto p = frame.at(node.position);
+    const double r = marks.unloads.contains(n) ? unload_ring_px(options) + 1.0
+                     : marks.loads.contains(n) ? load_ring_px(options) + 1.0
+                                               : node_radius_px(options) + 1.5;
+    if (node.kind == NodeKind::rack && !node.aliases.empty()) {
+      // A rack node between two faces (B05 with alias C05): one code per side.
+      label.anchor = "end";
+      out.push_back({p.x_px - r - 1.0, p.y_px + label.font_size_px / 3.0, node.id, label});
+      label.anchor = "start";
+      out.push_back({p.x_px + r + 1.0, p.y_px + label.font_size_px / 3.0, node.aliases.front(), label});
+      continue;
+    }
+    const auto place = label_place(layout, n, r, label.font_size_px);
+    label.anchor = place.anchor;
+    out.push_back({p.x_px + place.dx_px, p.y_px + place.dy_px, node.id, label});
   }
-  SvgTextStyle left_text = tick_text;
-  left_text.anchor = "end";
-  for (double y = 0.0; y <= outline.height_m + 1e-9; y += options.tick_spacing_m) {
-    const auto p = frame.at({0.0, y});
-    svg.line(p, {p.x_px - 5.0, p.y_px}, tick);
-    svg.text(p.x_px - 7.0, p.y_px + 3.0, fmt::format("{:g}", y), left_text);
-  }
-  const auto corner = frame.at({outline.width_m, 0.0});
-  constexpr std::string_view kUnitNote = "x, y in metres (north up)";
-  SvgTextStyle unit = tick_text;
-  // Under the map's right corner; a map narrower than the note starts it at
-  // the left corner instead, so that it does not run off the picture.
-  const bool fits = estimated_text_width_px(kUnitNote, unit.font_size_px) <= outline.width_m * frame.px_per_m;
-  unit.anchor = fits ? "end" : "start";
-  svg.text(fits ? corner.x_px : frame.at({0.0, 0.0}).x_px, corner.y_px + 27.0, kUnitNote, unit);
+  return out;
 }
+
+struct TaskRing {
+  SvgPoint centre;
+  double r_px = 0.0;
+  std::string_view colour;
+};
+
+struct TaskMarkShapes {
+  std::vector<TaskRing> rings;
+  std::vector<PlacedText> labels;
+};
+
+// Labels sit diagonally up-left (loads) and down-left (unloads), clear of
+// the neighbours above and below; one that would cover its node's own id
+// (an id centred above a spur end) moves further left.
+TaskMarkShapes task_mark_shapes(const Layout& layout, const MapFrame& frame, const TaskMarks& marks,
+                                const LayoutMapOptions& options, const std::vector<PlacedText>& node_ids) {
+  TaskMarkShapes out;
+  const double font = options.label_font_px + 1.0;
+  auto add = [&](const std::map<NodeIndex, std::vector<std::string>>& by_node, double ring_px,
+                 std::string_view colour, double label_dy_px) {
+    for (const auto& [n, ids] : by_node) {
+      const auto p = frame.at(layout.node(n).position);
+      out.rings.push_back({p, ring_px, colour});
+      auto style = text_style(font, colour, "end", "bold");
+      style.halo = "#ffffff";
+      PlacedText label{p.x_px - ring_px * 0.7, p.y_px + label_dy_px, task_label(ids), style};
+      for (const auto& id : node_ids) {
+        const auto mine = label.box(), theirs = id.box();
+        if (mine.overlaps(theirs)) label.x_px -= mine.right_px - theirs.left_px + 1.0;
+      }
+      out.labels.push_back(std::move(label));
+    }
+  };
+  add(marks.loads, load_ring_px(options), kLoadColour, -load_ring_px(options) * 0.7);
+  add(marks.unloads, unload_ring_px(options), kUnloadColour, unload_ring_px(options) * 0.7 + font * 0.7);
+  return out;
+}
+
+// An obstacle's id inside it, along its long side; none when it would not fit
+// (a small rack at a small scale): the legend still names its kind.
+std::optional<PlacedText> obstacle_label(const Obstacle& o, const MapFrame& frame) {
+  const auto look = obstacle_look(o.kind);
+  const auto top_left = frame.at({o.x_m, o.y_m + o.height_m});
+  const double w = o.width_m * frame.px_per_m, h = o.height_m * frame.px_per_m;
+  const bool tall = h > w;
+  const double font = std::clamp(std::min(w, h) * 0.4, 9.0, 11.0);
+  if (font + 2.0 > std::min(w, h) || estimated_text_width_px(o.id, font) + 4.0 > std::max(w, h)) return std::nullopt;
+  const double cx = top_left.x_px + w / 2.0, cy = top_left.y_px + h / 2.0;
+  auto label = text_style(font, look.stroke, "middle");
+  if (!tall) return PlacedText{cx, cy + font / 3.0, o.id, label};
+  label.rotate_deg = -90.0;
+  return PlacedText{cx + font / 3.0, cy, o.id, label};
+}
+
+void draw_text(SvgDocument& svg, const PlacedText& t) { svg.text(t.x_px, t.y_px, t.text, t.style); }
 
 void draw_obstacles(SvgDocument& svg, const Layout& layout, const MapFrame& frame) {
   svg.begin_group({}, "obstacles");
   for (const auto& o : layout.obstacles()) {
     const auto look = obstacle_look(o.kind);
     const auto top_left = frame.at({o.x_m, o.y_m + o.height_m});
-    const double w = o.width_m * frame.px_per_m, h = o.height_m * frame.px_per_m;
-    svg.rect(top_left.x_px, top_left.y_px, w, h,
+    svg.rect(top_left.x_px, top_left.y_px, o.width_m * frame.px_per_m, o.height_m * frame.px_per_m,
              fill_style(look.fill, look.stroke, 1.0));
-    // Long thin racks read better with the id running along them.
-    const bool tall = h > w;
-    const double font = std::clamp(std::min(w, h) * 0.4, 5.0, 11.0);
-    const double cx = top_left.x_px + w / 2.0, cy = top_left.y_px + h / 2.0;
-    auto label = text_style(font, look.stroke, "middle");
-    if (tall) {
-      label.rotate_deg = -90.0;
-      svg.text(cx + font / 3.0, cy, o.id, label);
-    } else {
-      svg.text(cx, cy + font / 3.0, o.id, label);
-    }
+    if (const auto label = obstacle_label(o, frame)) draw_text(svg, *label);
   }
   svg.end_group();
 }
 
+double narrow_aisle_px(double px_per_m) { return std::max(1.0, 0.12 * px_per_m); }
+double wide_aisle_px(double px_per_m) { return std::max(2.0, 0.7 * px_per_m); }
+
 void draw_aisles(SvgDocument& svg, const Layout& layout, const MapFrame& frame) {
-  const double narrow_px = std::max(1.0, 0.12 * frame.px_per_m);
-  const double wide_px = std::max(2.0, 0.7 * frame.px_per_m);
+  const double narrow_px = narrow_aisle_px(frame.px_per_m);
+  const double wide_px = wide_aisle_px(frame.px_per_m);
   svg.begin_group({}, "aisles");
   // Wide first so that narrow and one-way strokes stay visible on top.
   for (const bool wide : {true, false}) {
@@ -199,131 +180,130 @@ void draw_aisles(SvgDocument& svg, const Layout& layout, const MapFrame& frame) 
             a, SvgPoint{(a.x_px + b.x_px) / 2.0, (a.y_px + b.y_px) / 2.0}, b};
         svg.polyline(points, arrow);
       }
+      if (std::isfinite(aisle.max_speed_mps)) {
+        auto limited = stroke_style(kSpeedLimitColour, std::max(1.0, narrow_px * 0.8));
+        limited.dash_array = kSpeedLimitDash;
+        svg.line(a, b, limited);
+      }
     }
   }
   svg.end_group();
 }
 
-void draw_nodes(SvgDocument& svg, const Layout& layout, const MapFrame& frame,
-                const LayoutMapOptions& options) {
-  const double r = options.node_radius_m * frame.px_per_m;
+// The limit of each speed-limited aisle beside its middle, on whichever side
+// covers no node, label or arrow; an aisle with no such room keeps only its
+// dashes (the value is in edges.csv).
+std::vector<PlacedText> speed_labels(const Layout& layout, const MapFrame& frame, const LayoutMapOptions& options,
+                                     std::vector<PixelBox> taken) {
+  std::vector<PlacedText> out;
+  const double r = node_radius_px(options) + 1.0;
+  for (const auto& node : layout.nodes()) {
+    const auto p = frame.at(node.position);
+    taken.push_back({p.x_px - r, p.y_px - r, p.x_px + r, p.y_px + r});
+  }
+  const double arrow_px = std::max(6.0, 0.6 * options.px_per_m);
+  const double clearance_px = std::max(wide_aisle_px(options.px_per_m), arrow_px) / 2.0 + 2.0;
+  auto style = text_style(options.label_font_px, kSpeedLimitColour, "middle");
+  style.halo = "#ffffff";
+  for (const auto& aisle : layout.aisles()) {
+    if (!std::isfinite(aisle.max_speed_mps)) continue;
+    const auto a = frame.at(layout.node(aisle.from).position);
+    const auto b = frame.at(layout.node(aisle.to).position);
+    const double length_px = std::hypot(b.x_px - a.x_px, b.y_px - a.y_px);
+    if (length_px <= 0.0) continue;
+    // Unit normal of the aisle on screen.
+    const double nx = -(b.y_px - a.y_px) / length_px, ny = (b.x_px - a.x_px) / length_px;
+    const std::string text = fmt::format("{:g}", aisle.max_speed_mps);
+    const double half_w = estimated_text_width_px(text, style.font_size_px) / 2.0;
+    const double half_h = style.font_size_px / 2.0;
+    // Far enough along the normal that the text's box clears the aisle's stroke and arrow.
+    const double reach = clearance_px + std::abs(nx) * half_w + std::abs(ny) * half_h;
+    // The middle first (where the one-way arrow is, cleared), then nearer the ends.
+    bool placed = false;
+    for (const double along : {0.5, 0.3, 0.7, 0.2, 0.8}) {
+      for (const double side : {1.0, -1.0}) {
+        const double cx = a.x_px + along * (b.x_px - a.x_px) + side * nx * reach;
+        const double cy = a.y_px + along * (b.y_px - a.y_px) + side * ny * reach;
+        PlacedText t{cx, cy + style.font_size_px / 3.0, text, style};
+        const auto box = t.box();
+        if (std::any_of(taken.begin(), taken.end(), [&](const PixelBox& other) { return box.overlaps(other); })) {
+          continue;
+        }
+        taken.push_back(box);
+        out.push_back(std::move(t));
+        placed = true;
+        break;
+      }
+      if (placed) break;
+    }
+  }
+  return out;
+}
+
+void draw_nodes(SvgDocument& svg, const Layout& layout, const MapFrame& frame, const LayoutMapOptions& options) {
+  const double r = node_radius_px(options);
   svg.begin_group(stroke_style("#ffffff", 0.6), "nodes");
   for (const auto& node : layout.nodes()) {
     const auto p = frame.at(node.position);
-    svg.circle(p.x_px, p.y_px, r,
-               fill_style(kNodeColours.at(static_cast<std::size_t>(node.kind))));
+    svg.circle(p.x_px, p.y_px, r, fill_style(kNodeColours.at(static_cast<std::size_t>(node.kind))));
   }
   svg.end_group();
 }
 
-void draw_node_labels(SvgDocument& svg, const Layout& layout, const MapFrame& frame,
-                      const LayoutMapOptions& options) {
-  if (layout.node_count() > options.max_labelled_nodes) return;
-  const double r = options.node_radius_m * frame.px_per_m + 1.5;
-  auto label = text_style(options.label_font_m * frame.px_per_m, "#333333");
-  label.halo = "#ffffff";
-  svg.begin_group({}, "labels");
-  for (NodeIndex n = 0; n < layout.node_count(); ++n) {
-    const auto& node = layout.node(n);
-    if (node.kind == NodeKind::waypoint && !options.label_waypoints) continue;
-    const auto p = frame.at(node.position);
-    if (node.kind == NodeKind::rack && !node.aliases.empty()) {
-      // A rack node between two faces (B05 with alias C05): one code per side.
-      label.anchor = "end";
-      svg.text(p.x_px - r - 1.0, p.y_px + label.font_size_px / 3.0, node.id, label);
-      label.anchor = "start";
-      svg.text(p.x_px + r + 1.0, p.y_px + label.font_size_px / 3.0, node.aliases.front(), label);
-      continue;
-    }
-    const auto place = label_place(layout, n, r, label.font_size_px);
-    label.anchor = place.anchor;
-    svg.text(p.x_px + place.dx_px, p.y_px + place.dy_px, node.id, label);
-  }
+void draw_texts(SvgDocument& svg, const std::vector<PlacedText>& texts, std::string_view group) {
+  if (texts.empty()) return;
+  svg.begin_group({}, group);
+  for (const auto& t : texts) draw_text(svg, t);
   svg.end_group();
 }
 
-void draw_task_marks(SvgDocument& svg, const Layout& layout, const MapFrame& frame,
-                     const TaskMarks& marks, const LayoutMapOptions& options) {
-  if (marks.loads.empty() && marks.unloads.empty()) return;
-  const double r = options.node_radius_m * frame.px_per_m;
+void draw_task_rings(SvgDocument& svg, const TaskMarkShapes& shapes) {
+  if (shapes.rings.empty()) return;
   svg.begin_group(fill_style("none", {}, 1.6), "tasks");
-  const double font = std::max(6.0, options.label_font_m * frame.px_per_m * 1.15);
-  auto draw = [&](const std::map<NodeIndex, std::vector<std::string>>& by_node, double ring_px,
-                  std::string_view colour, double label_dy_px) {
-    for (const auto& [n, ids] : by_node) {
-      const auto p = frame.at(layout.node(n).position);
-      svg.circle(p.x_px, p.y_px, ring_px, stroke_style(colour, 0.0));
-      auto label = text_style(font, colour, "end", "bold");
-      label.halo = "#ffffff";
-      svg.text(p.x_px - ring_px * 0.7, p.y_px + label_dy_px, task_label(ids), label);
-    }
-  };
-  // Unload rings outside load rings: a door can be both.
-  // Labels sit diagonally up-left (loads) and down-left (unloads), clear of
-  // the node id beside the node and of the neighbours above and below.
-  draw(marks.loads, r + 2.0, kLoadColour, -(r + 2.0) * 0.7);
-  draw(marks.unloads, r + 4.0, kUnloadColour, (r + 4.0) * 0.7 + font * 0.7);
+  for (const auto& ring : shapes.rings) svg.circle(ring.centre.x_px, ring.centre.y_px, ring.r_px, stroke_style(ring.colour, 0.0));
+  for (const auto& t : shapes.labels) draw_text(svg, t);
   svg.end_group();
 }
 
-// Returns the baseline of its last row.
-double draw_legend(SvgDocument& svg, const Layout& layout, double x_px, double y_px, bool with_tasks) {
-  const auto heading = text_style(12.0, "#222222", "start", "bold");
-  const auto entry = text_style(11.0, "#222222");
-  constexpr double kRow = 17.0;
-  svg.begin_group({}, "legend");
-  svg.text(x_px, y_px, "Nodes", heading);
-  y_px += kRow;
-  for (int k = 0; k < kNodeKindCount; ++k) {
-    const auto kind = static_cast<NodeKind>(k);
-    const auto count = layout.nodes_of_kind(kind).size();
-    if (count == 0) continue;
-    svg.circle(x_px + 6.0, y_px - 4.0, 5.0, fill_style(kNodeColours.at(static_cast<std::size_t>(k))));
-    svg.text(x_px + 18.0, y_px, fmt::format("{} ({})", to_string(kind), count), entry);
-    y_px += kRow;
-  }
-  y_px += kRow / 2.0;
-  svg.text(x_px, y_px, "Aisles", heading);
-  y_px += kRow;
-  const auto swatch = [&](const SvgStyle& style, std::string_view name) {
-    const std::array<SvgPoint, 3> points = {SvgPoint{x_px, y_px - 4.0}, SvgPoint{x_px + 7.0, y_px - 4.0},
-                                            SvgPoint{x_px + 14.0, y_px - 4.0}};
-    svg.polyline(points, style);
-    svg.text(x_px + 18.0, y_px, name, entry);
-    y_px += kRow;
+// How far everything drawn on the map reaches around the outline's rectangle,
+// in pixels of a frame whose outline corner is at (0, 0): labels of nodes at
+// the border, task ids, obstacles beyond an explicit outline.
+PixelBox map_reach(const Layout& layout, const MapFrame& frame, const TaskMarks& marks,
+                   const LayoutMapOptions& options, const Outline& outline) {
+  PixelBox reach{0.0, 0.0, outline.width_m * frame.px_per_m, outline.height_m * frame.px_per_m};
+  const auto cover = [&](const PixelBox& box) {
+    reach.left_px = std::min(reach.left_px, box.left_px);
+    reach.top_px = std::min(reach.top_px, box.top_px);
+    reach.right_px = std::max(reach.right_px, box.right_px);
+    reach.bottom_px = std::max(reach.bottom_px, box.bottom_px);
   };
-  swatch(stroke_style(kNarrowAisleColour, 1.5), "narrow (1 lane)");
-  swatch(stroke_style(kWideAisleColour, 6.0), "wide (2+ lanes)");
-  auto one_way = stroke_style(kOneWayColour, 1.5);
-  one_way.marker_mid = "one-way";
-  swatch(one_way, "one-way");
-  std::set<std::string> kinds;
-  for (const auto& o : layout.obstacles()) kinds.insert(o.kind);
-  if (!kinds.empty()) {
-    y_px += kRow / 2.0;
-    svg.text(x_px, y_px, "Obstacles", heading);
-    y_px += kRow;
-    for (const auto& kind : kinds) {
-      const auto look = obstacle_look(kind);
-      svg.rect(x_px, y_px - 10.0, 14.0, 10.0,
-               fill_style(look.fill, look.stroke, 1.0));
-      svg.text(x_px + 18.0, y_px, kind, entry);
-      y_px += kRow;
-    }
+  const double ring_px = node_radius_px(options) + 5.0;
+  for (const auto& node : layout.nodes()) {
+    const auto p = frame.at(node.position);
+    cover({p.x_px - ring_px, p.y_px - ring_px, p.x_px + ring_px, p.y_px + ring_px});
   }
-  if (with_tasks) {
-    y_px += kRow / 2.0;
-    svg.text(x_px, y_px, "Tasks", heading);
-    y_px += kRow;
-    svg.circle(x_px + 6.0, y_px - 4.0, 6.0, fill_style("none", kLoadColour, 1.6));
-    svg.text(x_px + 18.0, y_px, "load (T = task id)", entry);
-    y_px += kRow;
-    svg.circle(x_px + 6.0, y_px - 4.0, 6.0, fill_style("none", kUnloadColour, 1.6));
-    svg.text(x_px + 18.0, y_px, "unload", entry);
-    y_px += kRow;
+  for (const auto& o : layout.obstacles()) {
+    const auto top_left = frame.at({o.x_m, o.y_m + o.height_m});
+    cover({top_left.x_px, top_left.y_px, top_left.x_px + o.width_m * frame.px_per_m,
+           top_left.y_px + o.height_m * frame.px_per_m});
   }
-  svg.end_group();
-  return y_px - kRow;
+  const auto ids = node_labels(layout, frame, marks, options);
+  for (const auto& t : ids) cover(t.box());
+  for (const auto& t : task_mark_shapes(layout, frame, marks, options, ids).labels) cover(t.box());
+  return reach;
+}
+
+bool has_speed_limits(const Layout& layout) {
+  return std::any_of(layout.aisles().begin(), layout.aisles().end(),
+                     [](const Aisle& a) { return std::isfinite(a.max_speed_mps); });
+}
+
+std::string outline_summary(const Outline& outline) {
+  std::string text = fmt::format("{:g} x {:g} m", outline.width_m, outline.height_m);
+  if (outline.min_x_m != 0.0 || outline.min_y_m != 0.0) {
+    text += fmt::format(" from ({:g}, {:g})", outline.min_x_m, outline.min_y_m);
+  }
+  return text;
 }
 
 }  // namespace
@@ -336,12 +316,23 @@ std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks,
 std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks,
                               const LayoutMapOptions& options, const LayoutMapOverlay& overlay) {
   const auto outline = layout.outline();
+  const auto marks = collect_task_marks(tasks);
   const double map_w = outline.width_m * options.px_per_m;
   const double map_h = outline.height_m * options.px_per_m;
-  const MapFrame frame{options.px_per_m, options.margin_px,
-                       options.header_px + options.margin_px / 2.0, outline.height_m};
-  const double width = 2.0 * options.margin_px + map_w + options.legend_width_px + overlay.legend_width_px;
-  const double height = options.header_px + 1.5 * options.margin_px + map_h;
+  Ticks ticks = choose_ticks(outline, options.px_per_m, options.tick_spacing_m);
+  // Place everything once with the outline's corner at (0, 0) to learn how
+  // much room it needs around the map, then for real: the frame is a shift.
+  const MapFrame unshifted{options.px_per_m, 0.0, 0.0, outline.min_x_m, outline.max_y_m()};
+  const PixelBox reach = map_reach(layout, unshifted, marks, options, outline);
+  ticks.left_gap_px = std::max(ticks.left_gap_px, 4.0 - reach.left_px);
+  ticks.below_gap_px = std::max(ticks.below_gap_px, reach.bottom_px - map_h + 4.0 + kTickFont_px);
+  const double left_px = std::max({options.margin_px, ticks.widest_label_px + ticks.left_gap_px + 4.0});
+  const double top_px = options.header_px + std::max(options.margin_px / 2.0, 4.0 - reach.top_px);
+  const MapFrame frame{options.px_per_m, left_px, top_px, outline.min_x_m, outline.max_y_m()};
+  const double map_right_px = left_px + std::max(map_w, reach.right_px);
+  const double legend_x_px = map_right_px + 24.0;
+  const double width = map_right_px + options.margin_px + options.legend_width_px + overlay.legend_width_px;
+  const double height = top_px + map_h + std::max(options.margin_px, ticks.below_gap_px + 16.0);
 
   SvgDocument svg(std::ceil(width), std::ceil(height));
   const std::string title = options.title.empty() ? "agvsim layout" : options.title;
@@ -354,29 +345,39 @@ std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks,
   std::size_t racks = 0;
   for (const auto& o : layout.obstacles()) racks += o.kind == "rack" ? 1 : 0;
   const std::string summary = fmt::format(
-      "{:g} x {:g} m, {} nodes, {} aisles, {} racks{}; 1 m = {:g} px", outline.width_m, outline.height_m,
-      layout.node_count(), layout.aisle_count(), racks,
-      tasks.empty() ? std::string() : fmt::format(", {} tasks", tasks.size()), options.px_per_m);
+      "{}, {} nodes, {} aisles, {} racks{}; 1 m = {:g} px", outline_summary(outline), layout.node_count(),
+      layout.aisle_count(), racks, tasks.empty() ? std::string() : fmt::format(", {} tasks", tasks.size()),
+      options.px_per_m);
   svg.text(options.margin_px, 38.0, summary, text_style(kSummaryFont_px, "#555555"));
   // A small warehouse must not cut its own title off.
   svg.grow_to(std::ceil(2.0 * options.margin_px + std::max(estimated_text_width_px(title, kTitleFont_px),
                                                            estimated_text_width_px(summary, kSummaryFont_px))),
               0.0);
 
-  draw_outline_and_ticks(svg, frame, outline, options);
+  const double ticks_bottom_px = draw_outline_and_ticks(svg, frame, outline, ticks);
   draw_obstacles(svg, layout, frame);
   draw_aisles(svg, layout, frame);
+  const auto labels = node_labels(layout, frame, marks, options);
+  const auto task_shapes = task_mark_shapes(layout, frame, marks, options, labels);
+  std::vector<PixelBox> taken;
+  for (const auto& t : labels) taken.push_back(t.box());
+  for (const auto& t : task_shapes.labels) taken.push_back(t.box());
+  for (const auto& o : layout.obstacles()) {
+    if (const auto label = obstacle_label(o, frame)) taken.push_back(label->box());
+  }
+  // Under the nodes and labels, so that neither is ever covered by a limit.
+  draw_texts(svg, speed_labels(layout, frame, options, std::move(taken)), "speed-limits");
   draw_nodes(svg, layout, frame, options);
-  draw_task_marks(svg, layout, frame, collect_task_marks(tasks), options);
+  draw_task_rings(svg, task_shapes);
   if (overlay.draw) {
     overlay.draw(svg, [&frame](Point p) { return frame.at(p); },
-                 {options.margin_px + map_w + 24.0 + options.legend_width_px, frame.origin_y_px + 4.0});
+                 {legend_x_px + options.legend_width_px, frame.origin_y_px + 4.0});
   }
-  draw_node_labels(svg, layout, frame, options);
-  const double legend_bottom_px =
-      draw_legend(svg, layout, options.margin_px + map_w + 24.0, frame.origin_y_px + 4.0, !tasks.empty());
+  draw_texts(svg, labels, "labels");
+  const double legend_bottom_px = draw_legend(svg, layout, {legend_x_px, frame.origin_y_px - 8.0},
+                                              {!tasks.empty(), has_speed_limits(layout)});
   // The legend of a small warehouse is taller than its map: the picture grows to hold it.
-  svg.grow_to(0.0, std::ceil(legend_bottom_px + options.margin_px / 2.0));
+  svg.grow_to(0.0, std::ceil(std::max(legend_bottom_px, ticks_bottom_px) + options.margin_px / 2.0));
   return svg.finish();
 }
 

@@ -137,7 +137,8 @@ std::vector<NodeIndex> default_home_nodes(const Layout& layout, std::size_t coun
 // The homes the engine uses: default_home_nodes, or on a layout without any
 // park spot (a MovingAI map) each AGV's first load node; throws when neither works.
 std::vector<NodeIndex> home_nodes_for(const Layout& layout, const std::vector<Task>& tasks, std::size_t count);
-// Number of AGVs a task list needs with fixed dispatch.
+// Number of AGVs a task list needs with fixed dispatch: the highest AGV named
+// when every task names one, else one per task (or the highest named, if more).
 std::size_t fleet_size_for(const std::vector<Task>& tasks);
 
 }  // namespace agvsim

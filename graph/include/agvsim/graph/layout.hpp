@@ -70,9 +70,25 @@ struct Obstacle {
   double height_m = 0.0;
 };
 
+// Plant coordinates can be anywhere (openTCS's demo plant runs from -24 m to
+// 31 m), but not absurdly far: the readers refuse a coordinate or size beyond
+// this many metres, so that sums of them stay exact to well under a millimetre
+// and a map's pixel arithmetic stays finite. 1000 km is far more than any floor.
+inline constexpr double kMaxCoordinate_m = 1e6;
+// Room around the nodes and obstacles when a layout gives no outline, so that
+// nodes on the bounding box's border are not drawn on the outline's edge.
+inline constexpr double kOutlineMargin_m = 1.0;
+
+// The floor: the rectangle from (min_x_m, min_y_m) to (min_x_m + width_m,
+// min_y_m + height_m). Files written before outlines had an origin mean (0, 0).
 struct Outline {
   double width_m = 0.0;
   double height_m = 0.0;
+  double min_x_m = 0.0;
+  double min_y_m = 0.0;
+  double max_x_m() const { return min_x_m + width_m; }
+  double max_y_m() const { return min_y_m + height_m; }
+  friend bool operator==(const Outline&, const Outline&) = default;
 };
 
 // Bundled properties of the Boost graph.
@@ -110,7 +126,8 @@ class Layout {
   const std::vector<Aisle>& aisles() const { return aisles_; }
   const std::vector<Obstacle>& obstacles() const { return obstacles_; }
 
-  // The explicit outline, or the bounding box of nodes and obstacles from the origin.
+  // The explicit outline, or the bounding box of nodes and obstacles grown by
+  // kOutlineMargin_m on every side (an empty layout: 0 x 0 at the origin).
   Outline outline() const;
   bool has_explicit_outline() const { return outline_.has_value(); }
 

@@ -1,6 +1,8 @@
 // A map of a layout as SVG: outline, obstacles by kind, aisles (narrow, wide,
-// one-way), nodes coloured by kind with their ids, task endpoints, a legend.
-// North is up: layout y grows north, SVG y grows down, so y is flipped.
+// one-way, speed limits), nodes coloured by kind with their ids, task
+// endpoints, a legend. North is up: layout y grows north, SVG y grows down, so
+// y is flipped. The outline may lie anywhere (negative coordinates too); the
+// picture's margins grow so that no label or legend entry is cut off.
 #pragma once
 
 #include "agvsim/core/task.hpp"
@@ -20,8 +22,13 @@ struct LayoutMapOptions {
   double header_px = 44.0;         // title and summary line above the map
   double legend_width_px = 200.0;  // column right of the map
   double node_radius_m = 0.35;
-  double label_font_m = 0.42;      // node ids; slot pitch 1.5 m leaves room for one line
-  double tick_spacing_m = 10.0;    // metre ticks along the outline
+  // Texts are in screen pixels whatever the scale, so that they stay readable;
+  // 9 px fits one line in the paper's 1.5 m slot pitch at the default scale.
+  double label_font_px = 9.0;      // node ids (task ids one px larger, bold)
+  // Metre ticks along the outline: this spacing when it gives two or more
+  // ticks that do not crowd; else a round 1, 2 or 5 x 10^k metres chosen from
+  // the extent (at most 20 per side, so any size of layout draws quickly).
+  double tick_spacing_m = 10.0;
   bool label_waypoints = false;    // junction ids are mostly noise on a map
   // Larger layouts (MovingAI grids) get no node labels: they would only be ink.
   std::size_t max_labelled_nodes = 5000;

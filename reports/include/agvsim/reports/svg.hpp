@@ -15,7 +15,10 @@ namespace agvsim {
 // at hand): for making room, e.g. a legend column wide enough for its entries.
 double estimated_text_width_px(std::string_view text, double font_size_px);
 
-// "<" -> "&lt;" and so on for &, <, >, " and '; other characters pass as they are.
+// "<" -> "&lt;" and so on for &, <, >, " and '; a control character XML 1.0
+// does not allow (all below 0x20 but tab, LF, CR) becomes its Unicode control
+// picture (0x01 -> U+2401), a byte that is not UTF-8 becomes U+FFFD; other
+// characters pass as they are. So any id gives well-formed XML.
 std::string xml_escape(std::string_view text);
 
 struct SvgPoint {
