@@ -8,13 +8,16 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(AGVSIM_NATIVE "Optimise for the building machine (-march=native)" OFF)
-option(AGVSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(AGVSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
-option(AGVSIM_BUILD_EXAMPLES "Build the example programs" ON)
+# Tests, benchmarks and examples only when agvsim is the project being built,
+# not when another project adds it (add_subdirectory, FetchContent).
+option(AGVSIM_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(AGVSIM_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(AGVSIM_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
 option(AGVSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AGVSIM_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
 include(AgvsimDependencies)
 include(AgvsimWarnings)
 
@@ -33,6 +36,17 @@ add_subdirectory(runner)
 add_subdirectory(reports)
 add_subdirectory(cli)
 add_subdirectory(data)
+
+# find_package(agvsim) for other programs: the libraries as agvsim::graph,
+# agvsim::core, agvsim::policies, agvsim::io, agvsim::runner, agvsim::reports.
+include(CMakePackageConfigHelpers)
+set(agvsim_cmake_dir "${CMAKE_INSTALL_LIBDIR}/cmake/agvsim")
+install(EXPORT agvsimTargets NAMESPACE agvsim:: DESTINATION "${agvsim_cmake_dir}")
+configure_package_config_file(cmake/agvsimConfig.cmake.in "${PROJECT_BINARY_DIR}/agvsimConfig.cmake"
+                              INSTALL_DESTINATION "${agvsim_cmake_dir}")
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/agvsimConfigVersion.cmake" COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/agvsimConfig.cmake" "${PROJECT_BINARY_DIR}/agvsimConfigVersion.cmake"
+        DESTINATION "${agvsim_cmake_dir}")
 
 if(AGVSIM_BUILD_EXAMPLES)
   add_subdirectory(examples)

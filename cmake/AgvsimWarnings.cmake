@@ -42,16 +42,27 @@ if(AGVSIM_SANITIZE OR AGVSIM_FUZZ)
   target_link_libraries(agvsim_options INTERFACE agvsim_sanitize)
 endif()
 
+# Installed and exported with the libraries: a static library's private
+# links are part of what a consumer links (cmake/agvsimConfig.cmake.in).
+foreach(flags IN ITEMS warnings options sanitize)
+  set_target_properties(agvsim_${flags} PROPERTIES EXPORT_NAME ${flags})
+  install(TARGETS agvsim_${flags} EXPORT agvsimTargets)
+endforeach()
+
 # Creates library agvsim::<name> from <folder>/src/*.cpp with public headers
-# under <folder>/include/agvsim/<name>/.
+# under <folder>/include/agvsim/<name>/, installed (cmake --install) with
+# its headers and exported as agvsim::<name> for find_package(agvsim).
 function(agvsim_library name)
   cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
   add_library(agvsim_${name} ${sources})
   add_library(agvsim::${name} ALIAS agvsim_${name})
+  set_target_properties(agvsim_${name} PROPERTIES EXPORT_NAME ${name})
   target_include_directories(agvsim_${name} PUBLIC
-    "${CMAKE_CURRENT_SOURCE_DIR}/include")
+    "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>" "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
   target_link_libraries(agvsim_${name}
     PUBLIC ${ARG_DEPS}
     PRIVATE agvsim::warnings agvsim::options ${ARG_PRIVATE_DEPS})
+  install(TARGETS agvsim_${name} EXPORT agvsimTargets)
+  install(DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/include/" TYPE INCLUDE)
 endfunction()

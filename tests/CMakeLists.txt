@@ -53,3 +53,9 @@ add_test(NAME readme_results
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/scripts/readme_results.sh" $<TARGET_FILE:agvsim>
                  "${PROJECT_SOURCE_DIR}/README.md")
 set_tests_properties(readme_results PROPERTIES LABELS readme TIMEOUT 900)
+
+# find_package(agvsim) from an installed tree builds the examples (tests/scripts/install_consumer.sh).
+add_test(NAME install_consumer
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/scripts/install_consumer.sh" "${PROJECT_BINARY_DIR}"
+                 "${PROJECT_SOURCE_DIR}")
+set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 900)
