@@ -201,9 +201,11 @@ std::optional<double> edge_length_m(Reading& reading, const Json& property, cons
     }
   }
   if (straight_m <= 0.0) {
-    reading.check.error(at, fmt::format("nodes '{}' and '{}' are both at ({:g}, {:g}) and the edge has no "
-                                        "trajectory: its length is unknown",
-                                        from.id, to.id, from.position.x_m, from.position.y_m));
+    // A turn on the spot (a rotation station's two nodes at one place):
+    // agvsim's aisles have a length, and its AGVs turn without one.
+    reading.check.warning(at, fmt::format("nodes '{}' and '{}' are both at ({:g}, {:g}) and the edge has no "
+                                          "trajectory: an edge of no length (a turn on the spot) is left out",
+                                          from.id, to.id, from.position.x_m, from.position.y_m));
     return std::nullopt;
   }
   return straight_m;
@@ -350,6 +352,14 @@ void read_edges(Reading& reading) {
       if (start_it == reading.node_by_id.end() || end_it == reading.node_by_id.end() || property == nullptr) continue;
       const NodeDraft& from = reading.nodes[start_it->second];
       const NodeDraft& to = reading.nodes[end_it->second];
+      // The property is checked whatever becomes of the edge.
+      const auto speed = check.number(*property, property_at, reading.format.maximum_speed(), false);
+      if (speed && !(*speed > 0.0)) {
+        check.error(pointer_child(property_at, reading.format.maximum_speed()),
+                    fmt::format("must be positive, got {:g} (an edge nobody may drive is no edge)", *speed));
+      }
+      (void)read_actions(reading, *property, property_at);
+      draft.lanes = read_lanes(reading, *property, property_at);
       if (!is_chosen(reading, to.layout)) {
         check.warning(pointer_child(draft.pointer, "endNodeId"),
                       fmt::format("edge '{}' leads to node '{}' of layout '{}', which is not imported: left out",
@@ -375,13 +385,7 @@ void read_edges(Reading& reading) {
           continue;
         }
       }
-      const auto speed = check.number(*property, property_at, reading.format.maximum_speed(), false);
-      if (speed && !(*speed > 0.0)) {
-        check.error(pointer_child(property_at, reading.format.maximum_speed()),
-                    fmt::format("must be positive, got {:g} (an edge nobody may drive is no edge)", *speed));
-      }
       const auto length = edge_length_m(reading, *property, property_at, from, to);
-      draft.lanes = read_lanes(reading, *property, property_at);
       if (!length || (speed && !(*speed > 0.0))) continue;
       draft.from = reading.imported_index[start_it->second];
       draft.to = reading.imported_index[end_it->second];
