@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -247,14 +248,22 @@ struct Tally {
   void add(const std::string& what) { ++seen[what]; }
 };
 
-// A store in a temporary file, removed afterwards.
+// A store in a temporary file, closed and removed (with its WAL files) afterwards.
 struct TempStore {
   std::filesystem::path path;
-  ResultStore store;
+  std::optional<ResultStore> open;
+  ResultStore& store;
   explicit TempStore(const std::string& name)
       : path(std::filesystem::temp_directory_path() / fmt::format("agvsim_{}_{}.sqlite", name, ::getpid())),
-        store((std::filesystem::remove(path), path.string())) {}
-  ~TempStore() { std::filesystem::remove(path); }
+        open((remove_files(), std::optional<ResultStore>(std::in_place, path.string()))),
+        store(*open) {}
+  ~TempStore() {
+    open.reset();
+    remove_files();
+  }
+  void remove_files() const {
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
+  }
 };
 
 // Runs the case, checks the result, stores it and checks the stored run.
