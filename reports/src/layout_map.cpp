@@ -19,16 +19,19 @@ namespace {
 
 using namespace layout_map_detail;
 
-// Where a node's id goes: away from its aisles, so it covers neither the
-// aisle nor a neighbour. Spur ends (parks, doors, chargers) get it beyond the
-// spur when it points north; others beside, on the side without a branch.
+// Where a node's id may go, best first: away from its aisles, so it covers
+// neither the aisle nor a neighbour. Spur ends north of their aisle (a park
+// row) get it centred above, or turned to run upwards when the neighbours'
+// ids leave no room; others beside, on the side without a branch, else on
+// the other side, above or below.
 struct LabelPlace {
   double dx_px;
   double dy_px;
   std::string_view anchor;
+  double rotate_deg = 0.0;
 };
 
-LabelPlace label_place(const Layout& layout, NodeIndex n, double r_px, double font_px) {
+std::vector<LabelPlace> label_places(const Layout& layout, NodeIndex n, double r_px, double font_px) {
   std::set<NodeIndex> neighbours;
   for (const auto& arc : layout.arcs_from(n)) neighbours.insert(arc.to);
   for (const auto& arc : layout.arcs_into(n)) neighbours.insert(arc.to);
@@ -42,13 +45,13 @@ LabelPlace label_place(const Layout& layout, NodeIndex n, double r_px, double fo
   }
   const LabelPlace right{r_px + 1.0, font_px / 3.0, "start"};
   const LabelPlace left{-r_px - 1.0, font_px / 3.0, "end"};
+  const LabelPlace above{0.0, -r_px - 2.0, "middle"};
+  const LabelPlace below{0.0, r_px + font_px, "middle"};
+  const LabelPlace upwards{font_px / 3.0, -r_px - 2.0, "start", -90.0};
   constexpr double kSideways = 0.3;  // a side branch tilts the sum by about 1
-  if (neighbours.size() == 1 && sum_dy < -std::abs(sum_dx)) {
-    // Spur end north of its aisle (a park row): the id sits centred above it,
-    // where neighbouring spurs leave room.
-    return LabelPlace{0.0, -r_px - 2.0, "middle"};
-  }
-  return sum_dx > kSideways ? left : right;
+  if (neighbours.size() == 1 && sum_dy < -std::abs(sum_dx)) return {above, upwards, right, left};
+  if (sum_dx > kSideways) return {left, right, above, below};
+  return {right, left, above, below};
 }
 
 double node_radius_px(const LayoutMapOptions& options) { return options.node_radius_m * options.px_per_m; }
@@ -65,24 +68,50 @@ std::vector<PlacedText> node_labels(const Layout& layout, const MapFrame& frame,
   if (layout.node_count() > options.max_labelled_nodes) return out;
   auto label = text_style(options.label_font_px, "#333333");
   label.halo = "#ffffff";
+  const auto labelled = [&](const Node& node) { return node.kind != NodeKind::waypoint || options.label_waypoints; };
+  const auto clearance_px = [&](NodeIndex n) {
+    return marks.unloads.contains(n) ? unload_ring_px(options) + 1.0
+           : marks.loads.contains(n) ? load_ring_px(options) + 1.0
+                                     : node_radius_px(options) + 1.5;
+  };
+  // Every node and the fixed two-sided ids first, then each other id in the
+  // first of its places that covers none of them and no id placed before.
+  BoxIndex taken;
+  const double r_node = node_radius_px(options);
+  for (const auto& node : layout.nodes()) {
+    const auto p = frame.at(node.position);
+    taken.add({p.x_px - r_node, p.y_px - r_node, p.x_px + r_node, p.y_px + r_node});
+  }
   for (NodeIndex n = 0; n < layout.node_count(); ++n) {
     const auto& node = layout.node(n);
-    if (node.kind == NodeKind::waypoint && !options.label_waypoints) continue;
+    if (!labelled(node) || node.kind != NodeKind::rack || node.aliases.empty()) continue;
+    // A rack node between two faces (B05 with alias C05): one code per side.
     const auto p = frame.at(node.position);
-    const double r = marks.unloads.contains(n) ? unload_ring_px(options) + 1.0
-                     : marks.loads.contains(n) ? load_ring_px(options) + 1.0
-                                               : node_radius_px(options) + 1.5;
-    if (node.kind == NodeKind::rack && !node.aliases.empty()) {
-      // A rack node between two faces (B05 with alias C05): one code per side.
-      label.anchor = "end";
-      out.push_back({p.x_px - r - 1.0, p.y_px + label.font_size_px / 3.0, node.id, label});
-      label.anchor = "start";
-      out.push_back({p.x_px + r + 1.0, p.y_px + label.font_size_px / 3.0, node.aliases.front(), label});
-      continue;
+    const double r = clearance_px(n);
+    label.anchor = "end";
+    out.push_back({p.x_px - r - 1.0, p.y_px + label.font_size_px / 3.0, node.id, label});
+    taken.add(out.back().box());
+    label.anchor = "start";
+    out.push_back({p.x_px + r + 1.0, p.y_px + label.font_size_px / 3.0, node.aliases.front(), label});
+    taken.add(out.back().box());
+  }
+  for (NodeIndex n = 0; n < layout.node_count(); ++n) {
+    const auto& node = layout.node(n);
+    if (!labelled(node) || (node.kind == NodeKind::rack && !node.aliases.empty())) continue;
+    const auto p = frame.at(node.position);
+    std::optional<PlacedText> chosen;
+    for (const auto& place : label_places(layout, n, clearance_px(n), label.font_size_px)) {
+      label.anchor = place.anchor;
+      label.rotate_deg = place.rotate_deg;
+      PlacedText candidate{p.x_px + place.dx_px, p.y_px + place.dy_px, node.id, label};
+      if (!chosen) chosen = candidate;  // crowded everywhere: the best place, drawn on top
+      if (!taken.overlaps(candidate.box())) {
+        chosen = std::move(candidate);
+        break;
+      }
     }
-    const auto place = label_place(layout, n, r, label.font_size_px);
-    label.anchor = place.anchor;
-    out.push_back({p.x_px + place.dx_px, p.y_px + place.dy_px, node.id, label});
+    taken.add(chosen->box());
+    out.push_back(std::move(*chosen));
   }
   return out;
 }
@@ -194,12 +223,12 @@ void draw_aisles(SvgDocument& svg, const Layout& layout, const MapFrame& frame) 
 // covers no node, label or arrow; an aisle with no such room keeps only its
 // dashes (the value is in edges.csv).
 std::vector<PlacedText> speed_labels(const Layout& layout, const MapFrame& frame, const LayoutMapOptions& options,
-                                     std::vector<PixelBox> taken) {
+                                     BoxIndex taken) {
   std::vector<PlacedText> out;
   const double r = node_radius_px(options) + 1.0;
   for (const auto& node : layout.nodes()) {
     const auto p = frame.at(node.position);
-    taken.push_back({p.x_px - r, p.y_px - r, p.x_px + r, p.y_px + r});
+    taken.add({p.x_px - r, p.y_px - r, p.x_px + r, p.y_px + r});
   }
   const double arrow_px = std::max(6.0, 0.6 * options.px_per_m);
   const double clearance_px = std::max(wide_aisle_px(options.px_per_m), arrow_px) / 2.0 + 2.0;
@@ -226,10 +255,8 @@ std::vector<PlacedText> speed_labels(const Layout& layout, const MapFrame& frame
         const double cy = a.y_px + along * (b.y_px - a.y_px) + side * ny * reach;
         PlacedText t{cx, cy + style.font_size_px / 3.0, text, style};
         const auto box = t.box();
-        if (std::any_of(taken.begin(), taken.end(), [&](const PixelBox& other) { return box.overlaps(other); })) {
-          continue;
-        }
-        taken.push_back(box);
+        if (taken.overlaps(box)) continue;
+        taken.add(box);
         out.push_back(std::move(t));
         placed = true;
         break;
@@ -293,19 +320,6 @@ PixelBox map_reach(const Layout& layout, const MapFrame& frame, const TaskMarks&
   return reach;
 }
 
-bool has_speed_limits(const Layout& layout) {
-  return std::any_of(layout.aisles().begin(), layout.aisles().end(),
-                     [](const Aisle& a) { return std::isfinite(a.max_speed_mps); });
-}
-
-std::string outline_summary(const Outline& outline) {
-  std::string text = fmt::format("{:g} x {:g} m", outline.width_m, outline.height_m);
-  if (outline.min_x_m != 0.0 || outline.min_y_m != 0.0) {
-    text += fmt::format(" from ({:g}, {:g})", outline.min_x_m, outline.min_y_m);
-  }
-  return text;
-}
-
 }  // namespace
 
 std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks,
@@ -359,11 +373,11 @@ std::string render_layout_svg(const Layout& layout, std::span<const Task> tasks,
   draw_aisles(svg, layout, frame);
   const auto labels = node_labels(layout, frame, marks, options);
   const auto task_shapes = task_mark_shapes(layout, frame, marks, options, labels);
-  std::vector<PixelBox> taken;
-  for (const auto& t : labels) taken.push_back(t.box());
-  for (const auto& t : task_shapes.labels) taken.push_back(t.box());
+  BoxIndex taken;
+  for (const auto& t : labels) taken.add(t.box());
+  for (const auto& t : task_shapes.labels) taken.add(t.box());
   for (const auto& o : layout.obstacles()) {
-    if (const auto label = obstacle_label(o, frame)) taken.push_back(label->box());
+    if (const auto label = obstacle_label(o, frame)) taken.add(label->box());
   }
   // Under the nodes and labels, so that neither is ever covered by a limit.
   draw_texts(svg, speed_labels(layout, frame, options, std::move(taken)), "speed-limits");

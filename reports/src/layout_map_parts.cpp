@@ -69,6 +69,58 @@ std::string task_label(const std::vector<std::string>& ids) {
   return fmt::format("{} tasks", ids.size());
 }
 
+template <typename Visit>
+void BoxIndex::for_each_cell(const PixelBox& box, Visit visit) {
+  // Far-out boxes (a layout at the edge of kMaxCoordinate_m at a large
+  // scale) are clamped into a band of cells: slower, never wrong. Texts are
+  // far smaller than the 64 cells a box may span.
+  const auto cell = [](double px) {
+    constexpr double kLimit = 1e6;
+    const double index = std::floor(px / kCell_px);
+    return static_cast<std::int64_t>(index < -kLimit ? -kLimit : index > kLimit ? kLimit : index);
+  };
+  const std::int64_t x0 = cell(box.left_px), x1 = cell(box.right_px);
+  const std::int64_t y0 = cell(box.top_px), y1 = cell(box.bottom_px);
+  for (std::int64_t x = x0; x <= x1 && x <= x0 + 64; ++x) {
+    for (std::int64_t y = y0; y <= y1 && y <= y0 + 64; ++y) visit(x * 4'000'037 + y);
+  }
+}
+
+void BoxIndex::add(const PixelBox& box) {
+  const std::size_t index = boxes_.size();
+  boxes_.push_back(box);
+  for_each_cell(box, [&](std::int64_t key) { cells_[key].push_back(index); });
+}
+
+bool BoxIndex::overlaps(const PixelBox& box) const {
+  bool found = false;
+  for_each_cell(box, [&](std::int64_t key) {
+    if (found) return;
+    const auto it = cells_.find(key);
+    if (it == cells_.end()) return;
+    for (const std::size_t i : it->second) {
+      if (boxes_[i].overlaps(box)) {
+        found = true;
+        return;
+      }
+    }
+  });
+  return found;
+}
+
+bool has_speed_limits(const Layout& layout) {
+  return std::any_of(layout.aisles().begin(), layout.aisles().end(),
+                     [](const Aisle& a) { return std::isfinite(a.max_speed_mps); });
+}
+
+std::string outline_summary(const Outline& outline) {
+  std::string text = fmt::format("{:g} x {:g} m", outline.width_m, outline.height_m);
+  if (outline.min_x_m != 0.0 || outline.min_y_m != 0.0) {
+    text += fmt::format(" from ({:g}, {:g})", outline.min_x_m, outline.min_y_m);
+  }
+  return text;
+}
+
 ObstacleLook obstacle_look(std::string_view kind) {
   if (kind == "rack") return {"#e8d2b0", "#a07850"};
   if (kind == "office") return {"#dfe6ea", "#6b7f8a"};

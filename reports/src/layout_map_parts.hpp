@@ -8,10 +8,12 @@
 #include "agvsim/reports/svg.hpp"
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <span>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 namespace agvsim::layout_map_detail {
@@ -65,6 +67,21 @@ struct PixelBox {
   }
 };
 
+// Boxes already taken on the picture, found by a grid of cells so that
+// thousands of labels are placed in linear time.
+class BoxIndex {
+ public:
+  void add(const PixelBox& box);
+  bool overlaps(const PixelBox& box) const;
+
+ private:
+  static constexpr double kCell_px = 48.0;
+  template <typename Visit>
+  static void for_each_cell(const PixelBox& box, Visit visit);
+  std::vector<PixelBox> boxes_;
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> cells_;  // cell key -> indices into boxes_
+};
+
 // A text to draw, already placed.
 struct PlacedText {
   double x_px = 0.0;
@@ -97,10 +114,14 @@ Ticks choose_ticks(const Outline& outline, double px_per_m, double preferred_ste
 // Draws the outline, its ticks and the note on units; returns the bottom of what it drew.
 double draw_outline_and_ticks(SvgDocument& svg, const MapFrame& frame, const Outline& outline, const Ticks& ticks);
 
+// "82 x 66 m", or "18 x 18 m from (-9, -9)" for an outline not at the origin.
+std::string outline_summary(const Outline& outline);
+
 struct LegendContent {
   bool tasks = false;
   bool speed_limits = false;
 };
+bool has_speed_limits(const Layout& layout);
 // Returns the bottom of its last row.
 double draw_legend(SvgDocument& svg, const Layout& layout, SvgPoint corner, LegendContent content);
 
