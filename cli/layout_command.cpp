@@ -1,8 +1,8 @@
 // `agvsim layout validate PATH [--tasks FILE] [--agvs N] [--strict]`,
 // `agvsim layout render PATH -o map.svg [--tasks FILE]` and
 // `agvsim layout generate --agvs N -o DIR` (a grid warehouse sized for N AGVs),
-// `agvsim layout import FILE.lif.json -o DIR` and `agvsim layout export DIR
-// --format lif -o FILE` (VDA LIF, layout_exchange.cpp).
+// `agvsim layout import FILE.lif.json|MODEL.xml -o DIR` and `agvsim layout export DIR
+// --format lif|opentcs -o FILE` (VDA LIF and openTCS plant models, layout_exchange.cpp).
 #include "atomic_write.hpp"
 #include "command.hpp"
 #include "layout_exchange.hpp"

@@ -5,10 +5,12 @@
 #include "layout_exchange.hpp"
 
 #include "atomic_write.hpp"
+#include "opentcs_exchange.hpp"
 
 #include "agvsim/io/input_error.hpp"
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/lif_io.hpp"
+#include "agvsim/io/opentcs_io.hpp"
 
 #include <fmt/format.h>
 
@@ -30,6 +32,7 @@ struct ExportArguments {
   std::string layout_path;
   std::string format;
   std::string lif_version = "1.0.0";
+  std::string opentcs_version = "7.0.0";
   std::string output_path;
 };
 
@@ -45,6 +48,9 @@ std::string kinds_summary(const Layout& layout) {
 }
 
 int import_layout(const ImportArguments& arguments) {
+  if (is_opentcs_path(arguments.lif_path)) {
+    return import_opentcs_layout(arguments.lif_path, arguments.output_folder, arguments.options.kinds_file);
+  }
   const auto imported = import_lif_file(arguments.lif_path, arguments.options);
   for (const auto& warning : imported.warnings) {
     fmt::print(stderr, "{}\n", format_diagnostic({warning.file, warning.line, "warning: " + warning.message}));
@@ -66,6 +72,9 @@ int import_layout(const ImportArguments& arguments) {
 }
 
 int export_layout(const ExportArguments& arguments) {
+  if (arguments.format == "opentcs") {
+    return export_opentcs_layout(arguments.layout_path, arguments.opentcs_version, arguments.output_path);
+  }
   const auto layout = load_layout(arguments.layout_path);
   LifExportOptions options;
   options.version = arguments.lif_version == "2.0.0" ? LifVersion::v2_0_0 : LifVersion::v1_0_0;
@@ -94,11 +103,11 @@ int export_layout(const ExportArguments& arguments) {
 void add_layout_exchange_commands(CLI::App& layout, CommandActions& actions) {
   auto imported = std::make_shared<ImportArguments>();
   auto* import_command =
-      layout.add_subcommand("import", "Read a VDA LIF file (1.0.0 or 2.0.0) and write it as a layout folder");
-  import_command->add_option("FILE", imported->lif_path, "LIF file (*.lif.json)")->required();
+      layout.add_subcommand("import", "Read a VDA LIF file (1.0.0 or 2.0.0) or an openTCS plant model (6.0.0 or 7.0.0) and write it as a layout folder");
+  import_command->add_option("FILE", imported->lif_path, "LIF file (*.lif.json) or openTCS plant model (*.xml)")->required();
   import_command->add_option("-o,--output", imported->output_folder, "Layout folder to write")->required();
   import_command->add_option("--kinds", imported->options.kinds_file,
-                             "CSV node,station,action,kind: node kinds the LIF actions do not tell");
+                             "LIF: CSV node,station,action,kind; openTCS: CSV point,location,type,kind: node kinds the file does not tell");
   import_command->add_option("--layout-id", imported->options.layout_id,
                              "layoutId (or layoutLevelId) to import (default: the file's only layout)");
   import_command->add_option("--robot-type", imported->options.robot_type,
@@ -110,9 +119,12 @@ void add_layout_exchange_commands(CLI::App& layout, CommandActions& actions) {
   auto* export_command = layout.add_subcommand("export", "Write a layout in another tool's format");
   export_command->add_option("PATH", exported->layout_path, "Layout folder, MovingAI .map or LIF file")->required();
   // Further formats join "lif" here, each with its own options.
-  export_command->add_option("--format", exported->format, "Format to write: lif (VDA LIF)")
+  export_command->add_option("--format", exported->format, "Format to write: lif (VDA LIF) or opentcs (openTCS plant model)")
       ->required()
-      ->check(CLI::IsMember({"lif"}));
+      ->check(CLI::IsMember({"lif", "opentcs"}));
+  export_command->add_option("--opentcs-version", exported->opentcs_version, "openTCS model version to write")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"6.0.0", "7.0.0"}));
   export_command->add_option("--lif-version", exported->lif_version, "LIF version to write")
       ->capture_default_str()
       ->check(CLI::IsMember({"1.0.0", "2.0.0"}));

@@ -27,6 +27,11 @@ agvsim_require(CLI11_FOUND "CLI11" libcli11-dev)
 find_package(nlohmann_json 3 QUIET)
 agvsim_require(nlohmann_json_FOUND "nlohmann-json 3" nlohmann-json3-dev)
 
+# openTCS plant models are XML (io/src/opentcs_*.cpp); pugixml keeps each
+# element's byte offset, so errors can name the model's line.
+find_package(pugixml QUIET)
+agvsim_require(pugixml_FOUND "pugixml" libpugixml-dev)
+
 if(AGVSIM_BUILD_TESTS)
   find_package(GTest QUIET)
   agvsim_require(GTest_FOUND "GoogleTest" libgtest-dev)

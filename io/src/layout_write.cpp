@@ -4,6 +4,7 @@
 #include "agvsim/io/input_error.hpp"
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/lif_io.hpp"
+#include "agvsim/io/opentcs_io.hpp"
 
 #include <fmt/format.h>
 
@@ -102,6 +103,13 @@ Layout load_layout(const std::string& path, const LayoutLimits& limits, LayoutSo
     LifImportOptions options;
     options.limits = limits;
     auto imported = import_lif_file(path, options);
+    if (lines != nullptr) *lines = std::move(imported.lines);
+    return std::move(imported.layout);
+  }
+  if (is_opentcs_path(path)) {  // openTCS plant model: kinds from its locations (agvsim layout import --kinds)
+    OpenTcsImportOptions options;
+    options.limits = limits;
+    auto imported = import_opentcs_file(path, options);
     if (lines != nullptr) *lines = std::move(imported.lines);
     return std::move(imported.layout);
   }
