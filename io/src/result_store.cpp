@@ -9,9 +9,12 @@
 #include "table_reader.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <iterator>
 #include <optional>
 #include <string_view>
 
@@ -284,37 +287,95 @@ std::vector<EventRow> ResultStore::read_trace(std::int64_t run_id) const {
   return read_rows(db, kEventsTable, run_id);
 }
 
-std::vector<std::vector<std::string>> ResultStore::query(const std::string& sql,
-                                                         const std::vector<std::string>& params) const {
-  const sqlite::Database& db = connection_->db;
+namespace {
+
+// Runs one read-only statement for query() and query_table(), `function`
+// naming the caller in the refusals, and hands each row to `on_row`.
+template <typename OnRow>
+void run_read_only(const sqlite::Database& db, std::string_view function, const std::string& sql,
+                   const std::vector<std::string>& params, OnRow&& on_row) {
   sqlite::Statement statement(db, sql);
   if (!statement.is_read_only()) {
-    throw StoreError(path(), fmt::format("query() only reads; refused '{}'", sql));
+    throw StoreError(db.path(), fmt::format("{} only reads; refused '{}'", function, sql));
   }
   if (params.size() != static_cast<std::size_t>(statement.parameter_count())) {
-    throw StoreError(path(), fmt::format("'{}' takes {} parameter(s) but {} were given", sql,
-                                         statement.parameter_count(), params.size()));
+    throw StoreError(db.path(), fmt::format("'{}' takes {} parameter(s) but {} were given", sql,
+                                            statement.parameter_count(), params.size()));
   }
   for (std::size_t i = 0; i < params.size(); ++i) statement.bind_text(static_cast<int>(i) + 1, params[i]);
-
-  std::vector<std::vector<std::string>> rows;
-  while (statement.step(fmt::format("cannot run '{}'", sql))) {
-    std::vector<std::string>& row = rows.emplace_back();
-    for (int column = 0; column < statement.column_count(); ++column) {
-      switch (statement.column_type(column)) {
-        case SQLITE_NULL: row.emplace_back(); break;
-        case SQLITE_INTEGER: row.push_back(fmt::format("{}", statement.column_integer(column))); break;
-        case SQLITE_FLOAT: row.push_back(fmt::format("{}", statement.column_real(column))); break;
-        default: row.push_back(statement.column_text(column)); break;
-      }
-    }
-  }
+  while (statement.step(fmt::format("cannot run '{}'", sql))) on_row(statement);
   // BEGIN counts as read-only to SQLite, but an open transaction would block every later write_run.
   if (sqlite3_get_autocommit(db.get()) == 0) {
     db.execute("ROLLBACK", "cannot roll back");
-    throw StoreError(path(), fmt::format("query() may not open a transaction; refused '{}'", sql));
+    throw StoreError(db.path(), fmt::format("{} may not open a transaction; refused '{}'", function, sql));
   }
+}
+
+// A cell as text: NULL as std::nullopt, REAL in the shortest form that reads back exactly.
+std::optional<std::string> cell_text(const sqlite::Statement& statement, int column) {
+  switch (statement.column_type(column)) {
+    case SQLITE_NULL: return std::nullopt;
+    case SQLITE_INTEGER: return fmt::format("{}", statement.column_integer(column));
+    case SQLITE_FLOAT: return fmt::format("{}", statement.column_real(column));
+    default: return statement.column_text(column);
+  }
+}
+
+// The names SQLite gives the statement's result columns: the AS alias, else
+// the column's name. sqlite::Statement keeps its handle to itself, so the
+// names come from a second compile of a text it has already accepted.
+std::vector<std::string> result_column_names(const sqlite::Database& db, const std::string& sql) {
+  sqlite3_stmt* raw = nullptr;
+  if (sqlite3_prepare_v2(db.get(), sql.c_str(), -1, &raw, nullptr) != SQLITE_OK) {
+    sqlite3_finalize(raw);
+    db.fail(fmt::format("cannot prepare '{}'", sql));
+  }
+  std::vector<std::string> names;
+  for (int column = 0; column < sqlite3_column_count(raw); ++column) {
+    const char* name = sqlite3_column_name(raw, column);
+    names.emplace_back(name == nullptr ? "" : name);
+  }
+  sqlite3_finalize(raw);
+  return names;
+}
+
+}  // namespace
+
+std::vector<std::vector<std::string>> ResultStore::query(const std::string& sql,
+                                                         const std::vector<std::string>& params) const {
+  std::vector<std::vector<std::string>> rows;
+  run_read_only(connection_->db, "query()", sql, params, [&rows](const sqlite::Statement& statement) {
+    std::vector<std::string>& row = rows.emplace_back();
+    for (int column = 0; column < statement.column_count(); ++column) {
+      row.push_back(cell_text(statement, column).value_or(""));
+    }
+  });
   return rows;
+}
+
+QueryResult ResultStore::query_table(const std::string& sql, const std::vector<std::string>& params) const {
+  QueryResult result;
+  result.file = path();
+  result.sql = sql;
+  run_read_only(connection_->db, "query_table()", sql, params, [&result](const sqlite::Statement& statement) {
+    std::vector<QueryResult::Cell>& row = result.rows.emplace_back();
+    for (int column = 0; column < statement.column_count(); ++column) row.push_back(cell_text(statement, column));
+  });
+  result.columns = result_column_names(connection_->db, sql);
+  return result;
+}
+
+std::size_t QueryResult::column(std::string_view name) const {
+  const auto found = std::find(columns.begin(), columns.end(), name);
+  if (found == columns.end()) {
+    throw StoreError(file, fmt::format("no column '{}' in the result of '{}' (its columns: {})", name, sql,
+                                       fmt::join(columns, ", ")));
+  }
+  // Two columns of one name (a join's SELECT *) would make the answer a guess.
+  if (std::find(std::next(found), columns.end(), name) != columns.end()) {
+    throw StoreError(file, fmt::format("two columns named '{}' in the result of '{}'", name, sql));
+  }
+  return static_cast<std::size_t>(found - columns.begin());
 }
 
 }  // namespace agvsim

@@ -8,10 +8,12 @@
 #include "agvsim/reports/comparison_report.hpp"
 
 #include "figure_parts.hpp"
+#include "query_cells.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -25,22 +27,19 @@ namespace {
 constexpr double kJoulesPerKilojoule = 1e3;
 constexpr std::size_t kShownKeyDigits = 8;
 
-// The columns of policy_comparison the chart needs, in this order.
-constexpr std::string_view kColumns =
-    "policy, scenario, dispatcher, coalesce(scenario_key, ''), batch_id, batch_status, "
-    "energy_per_task_runs, energy_per_task_mean_j, energy_per_task_ci95_j, energy_outcomes, "
-    "energy_per_order_runs, energy_per_order_mean_j, energy_per_order_ci95_j, energy_per_order_outcomes, "
-    "orders_per_hour_runs";
-
 struct PolicyBar {
   std::string policy;
   std::string dispatcher;
-  std::string batch_id;
-  std::string batch_status;
+  Cell batch_id;  // a batch that did not complete; NULL for pooled runs
+  Cell batch_status;
   // Energy per task and per order: runs with a value, mean, CI, distinct outcomes.
-  std::string task_runs, task_mean_j, task_ci95_j, task_outcomes;
-  std::string order_runs, order_mean_j, order_ci95_j, order_outcomes;
-  std::string shift_runs;  // runs of a shift (orders_per_hour_runs)
+  std::int64_t task_runs = 0;
+  Cell task_mean_j, task_ci95_j;
+  std::int64_t task_outcomes = 0;
+  std::int64_t order_runs = 0;
+  Cell order_mean_j, order_ci95_j;
+  std::int64_t order_outcomes = 0;
+  std::int64_t shift_runs = 0;  // runs of a shift (orders_per_hour_runs)
 };
 
 struct ScenarioBars {
@@ -52,28 +51,33 @@ struct ScenarioBars {
 // A shift scenario: some group has runs of a shift (orders per hour is
 // defined for every shift run, NULL and not counted for the others).
 bool is_shift(const ScenarioBars& scenario) {
-  return std::any_of(scenario.bars.begin(), scenario.bars.end(),
-                     [](const PolicyBar& b) { return !b.shift_runs.empty() && b.shift_runs != "0"; });
+  return std::any_of(scenario.bars.begin(), scenario.bars.end(), [](const PolicyBar& b) { return b.shift_runs > 0; });
 }
 
 std::vector<ScenarioBars> scenarios_of(const ResultStore& store, const ReportFilter& filter) {
   const SqlFilter c = run_filter(filter, "");
+  const QueryResult result = store.query_table(policy_comparison_sql(c.sql), c.params);
   std::vector<ScenarioBars> scenarios;
-  for (const auto& r : store.query(fmt::format("SELECT {} FROM ({})", kColumns, policy_comparison_sql(c.sql)),
-                                   c.params)) {
+  for (const NamedRow& r : named_rows(result)) {
+    const std::string name = cell_text(r["scenario"]);
+    const std::string key = cell_text(r["scenario_key"]);
     // Grouped by the scenario itself: an interrupted batch's bars stand in
     // its scenario's chart, labelled, beside the pooled ones.
     auto it = std::find_if(scenarios.begin(), scenarios.end(),
-                           [&](const ScenarioBars& s) { return s.key == r[3] && (!s.key.empty() || s.name == r[1]); });
-    if (it == scenarios.end()) it = scenarios.insert(scenarios.end(), {r[1], r[3], {}});
-    it->bars.push_back({r[0], r[2], r[4], r[5], r[6], r[7], r[8], r[9], r[10], r[11], r[12], r[13], r[14]});
+                           [&](const ScenarioBars& s) { return s.key == key && (!s.key.empty() || s.name == name); });
+    if (it == scenarios.end()) it = scenarios.insert(scenarios.end(), {name, key, {}});
+    it->bars.push_back({cell_text(r["policy"]), cell_text(r["dispatcher"]), r["batch_id"], r["batch_status"],
+                        cell_integer(r["energy_per_task_runs"]), r["energy_per_task_mean_j"],
+                        r["energy_per_task_ci95_j"], cell_integer(r["energy_outcomes"]),
+                        cell_integer(r["energy_per_order_runs"]), r["energy_per_order_mean_j"],
+                        r["energy_per_order_ci95_j"], cell_integer(r["energy_per_order_outcomes"]),
+                        cell_integer(r["orders_per_hour_runs"])});
   }
   return scenarios;
 }
 
-double kilojoules(const std::string& joules) {
-  return joules.empty() ? std::numeric_limits<double>::quiet_NaN() : figures::to_number(joules) / kJoulesPerKilojoule;
-}
+// NULL (no value) is NaN: no bar, no error bar.
+double kilojoules(const Cell& joules) { return cell_number(joules) / kJoulesPerKilojoule; }
 
 std::string chart_file_name(const ScenarioBars& scenario) {
   if (scenario.key.empty()) return fmt::format("comparison_{}.svg", figures::file_name_part(scenario.name));
@@ -98,18 +102,18 @@ std::string render_scenario(const ScenarioBars& scenario) {
   BarSeries series;
   series.label = chart.y.name;
   for (const PolicyBar& bar : scenario.bars) {
-    const std::string& runs = per_order ? bar.order_runs : bar.task_runs;
-    const std::string& outcomes = per_order ? bar.order_outcomes : bar.task_outcomes;
+    const std::int64_t runs = per_order ? bar.order_runs : bar.task_runs;
+    const std::int64_t outcomes = per_order ? bar.order_outcomes : bar.task_outcomes;
     std::string label = several_dispatchers ? fmt::format("{}: {}", bar.dispatcher, bar.policy) : bar.policy;
-    if (!bar.batch_id.empty()) label += fmt::format(" ({} batch {})", bar.batch_status, bar.batch_id);
+    if (bar.batch_id) label += fmt::format(" ({} batch {})", cell_text(bar.batch_status), *bar.batch_id);
     // No interval to draw: the label says why, so a missing bar is never
     // read as a tight one.
     double half_width = kilojoules(per_order ? bar.order_ci95_j : bar.task_ci95_j);
-    if (runs == "0") {
+    if (runs == 0) {
       label += per_order ? " (no completed order)" : " (no completed task)";
-    } else if (runs == "1") {
+    } else if (runs == 1) {
       label += " (1 run)";
-    } else if (outcomes == "1") {
+    } else if (outcomes == 1) {
       label += " (1 outcome)";
       half_width = std::numeric_limits<double>::quiet_NaN();
     }

@@ -4,12 +4,13 @@
 
 #include "agvsim/io/report_views.hpp"
 
+#include "query_cells.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
 #include <cstddef>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,54 +18,27 @@
 namespace agvsim {
 namespace {
 
-using Rows = std::vector<std::vector<std::string>>;
-
-// "(?, ?, ?)" for n values.
-std::string placeholders(std::size_t n) {
-  std::string text = "(";
-  for (std::size_t i = 0; i < n; ++i) text += i == 0 ? "?" : ", ?";
-  return text + ")";
-}
-
-// `value` (SQL text of a number) times `scale` with `decimals` decimals; "" stays "".
-std::string fixed(const std::string& value, int decimals, double scale = 1.0) {
-  if (value.empty()) return {};
-  double number = 0.0;
-  try {
-    number = std::stod(value);
-  } catch (const std::logic_error&) {
-    return value;  // not a number: shown as the store has it
-  }
-  return fmt::format("{:.{}f}", number * scale, decimals);
+// `value` times `scale` with `decimals` decimals; NULL is an empty cell.
+std::string fixed(const Cell& value, int decimals, double scale = 1.0) {
+  if (!value) return {};
+  return fmt::format("{:.{}f}", cell_number(value) * scale, decimals);
 }
 
 constexpr double kPerKilo = 1e-3;
 
 // An interval over runs that all came out the same says nothing about the
 // seeds (a deterministic policy on fixed tasks): the cell says so instead.
-std::string interval(const std::string& half_width, const std::string& outcomes, const std::string& runs,
-                     int decimals, double scale) {
-  if (outcomes == "1" && runs != "1") return "1 outcome";
+std::string interval(const Cell& half_width, const Cell& outcomes, const Cell& runs, int decimals, double scale) {
+  if (cell_integer(outcomes) == 1 && cell_integer(runs) != 1) return "1 outcome";
   return fixed(half_width, decimals, scale);
 }
 
-// Positions of the columns policy_comparison_sql() adds after the 26 it
-// had before the shift KPIs: per KPI its runs, mean, sd, ci95, outcomes.
-constexpr std::size_t kPolicyKeyColumn = 24;
-constexpr std::size_t kPolicyEnergyOutcomesColumn = 25;
-constexpr std::size_t kPolicyShiftColumn = 26;  // orders_per_hour_runs
-constexpr std::size_t kColumnsPerSpread = 5;
-constexpr std::size_t kShiftKpis = 6;
-constexpr std::size_t kPolicyBatchColumn = kPolicyShiftColumn + kShiftKpis * kColumnsPerSpread;  // batch_id
-
-// The same for paired_comparison: after its 14 columns, two differences.
-constexpr std::size_t kPairedKeyColumn = 12;
-constexpr std::size_t kPairedShiftColumn = 14;  // energy_per_order_diff_pairs
-constexpr std::size_t kPairedShiftDiffs = 2;
-constexpr std::size_t kPairedBatchColumn = kPairedShiftColumn + kPairedShiftDiffs * kColumnsPerSpread;
-
-// How a shift KPI is shown: header stem, unit suffix, decimals, scale.
+// A spread the view reports as <stem>_<count>, <stem>_mean<unit>,
+// <stem>_sd<unit>, <stem>_ci95<unit>, <stem>_outcomes (docs/sql.md), and how
+// the table shows it: header stem and unit, decimals, scale.
 struct ShownSpread {
+  std::string_view view_stem;
+  std::string_view view_unit;
   std::string_view name;
   std::string_view unit;
   int decimals;
@@ -73,15 +47,15 @@ struct ShownSpread {
 
 constexpr double kPercent = 100.0;
 
-// In the order of the view's columns.
-constexpr std::array<ShownSpread, kShiftKpis> kShownShiftKpis{{{"orders_per_hour", "", 1, 1.0},
-                                                               {"lead_p50", "_s", 1, 1.0},
-                                                               {"lead_p95", "_s", 1, 1.0},
-                                                               {"kj_per_order", "", 3, kPerKilo},
-                                                               {"utilisation", "_pct", 1, kPercent},
-                                                               {"blocked", "_pct", 1, kPercent}}};
-constexpr std::array<ShownSpread, kPairedShiftDiffs> kShownPairedDiffs{
-    {{"kj_per_order_diff", "", 3, kPerKilo}, {"orders_per_hour_diff", "", 2, 1.0}}};
+constexpr std::array<ShownSpread, 6> kShownShiftKpis{{{"orders_per_hour", "", "orders_per_hour", "", 1, 1.0},
+                                                      {"lead_p50", "_s", "lead_p50", "_s", 1, 1.0},
+                                                      {"lead_p95", "_s", "lead_p95", "_s", 1, 1.0},
+                                                      {"energy_per_order", "_j", "kj_per_order", "", 3, kPerKilo},
+                                                      {"utilisation", "", "utilisation", "_pct", 1, kPercent},
+                                                      {"blocked_share", "", "blocked", "_pct", 1, kPercent}}};
+constexpr std::array<ShownSpread, 2> kShownPairedDiffs{
+    {{"energy_per_order_diff", "_j", "kj_per_order_diff", "", 3, kPerKilo},
+     {"orders_per_hour_diff", "", "orders_per_hour_diff", "", 2, 1.0}}};
 
 // Headers "<name><unit>", "<name>_sd<unit>", "<name>_ci95<unit>".
 template <std::size_t N>
@@ -93,23 +67,32 @@ void add_spread_headers(Table& table, const std::array<ShownSpread, N>& shown) {
   }
 }
 
-// Mean, sd and interval cells of the spreads starting at column `first` of `r`.
+// Mean, sd and interval cells of the spreads; `count` names the view's n
+// ("runs" in policy_comparison, "pairs" in paired_comparison).
 template <std::size_t N>
-void add_spread_cells(std::vector<std::string>& row, const std::vector<std::string>& r, std::size_t first,
+void add_spread_cells(std::vector<std::string>& row, const NamedRow& r, std::string_view count,
                       const std::array<ShownSpread, N>& shown) {
-  for (std::size_t k = 0; k < N; ++k) {
-    const std::size_t at = first + k * kColumnsPerSpread;  // n, mean, sd, ci95, outcomes
-    const ShownSpread& s = shown[k];
-    row.push_back(fixed(r[at + 1], s.decimals, s.scale));
-    row.push_back(fixed(r[at + 2], s.decimals, s.scale));
-    row.push_back(interval(r[at + 3], r[at + 4], r[at], s.decimals, s.scale));
+  for (const ShownSpread& s : shown) {
+    const auto column = [&](std::string_view part, std::string_view unit) -> const Cell& {
+      return r[fmt::format("{}_{}{}", s.view_stem, part, unit)];
+    };
+    row.push_back(fixed(column("mean", s.view_unit), s.decimals, s.scale));
+    row.push_back(fixed(column("sd", s.view_unit), s.decimals, s.scale));
+    row.push_back(interval(column("ci95", s.view_unit), column("outcomes", ""), column(count, ""), s.decimals,
+                           s.scale));
   }
 }
 
 // Whether any row is of a shift scenario: a shift KPI over at least one run.
-bool any_shift(const Rows& rows, std::size_t shift_count_column) {
+bool any_shift(const std::vector<NamedRow>& rows, std::string_view shift_count_column) {
   return std::any_of(rows.begin(), rows.end(),
-                     [&](const auto& r) { return !r[shift_count_column].empty() && r[shift_count_column] != "0"; });
+                     [&](const NamedRow& r) { return cell_integer(r[shift_count_column]) > 0; });
+}
+
+// The group's label: name, key and, for a batch that did not complete, the batch.
+std::string group_label(const NamedRow& r) {
+  return scenario_label(cell_text(r["scenario"]), cell_text(r["scenario_key"]), cell_text(r["batch_id"]),
+                        cell_text(r["batch_status"]));
 }
 
 }  // namespace
@@ -130,29 +113,46 @@ Table policy_comparison_table(const ResultStore& store, const ReportFilter& filt
                "vertex", "head_on", "following", "deadlocks", "energy_per_lb", "unfinished", "gridlocked",
                "gridlocks", "gridlock_s", "energy_outcomes"},
               {}};
-  const Rows rows = store.query(policy_comparison_sql(c.sql), c.params);
+  const QueryResult result = store.query_table(policy_comparison_sql(c.sql), c.params);
+  const std::vector<NamedRow> rows = named_rows(result);
   // Shift KPIs only when a shift scenario is shown: a table of single waves
   // stays as it was, and a mixed one leaves them empty (NULL) for the waves.
-  const bool with_shifts = any_shift(rows, kPolicyShiftColumn);
+  const bool with_shifts = any_shift(rows, "orders_per_hour_runs");
   if (with_shifts) add_spread_headers(table, kShownShiftKpis);
-  for (const auto& r : rows) {
-    // Columns as policy_comparison_sql() selects them. The means take in
-    // runs cut short (a gridlock, a time limit): unfinished, gridlocked,
-    // gridlocks and gridlock_s say how many, so they are never averaged in
-    // unseen. energy_per_lb is over the comparable runs only (docs/sql.md).
-    // energy_outcomes: distinct energies among the runs; with one, the
-    // intervals read "1 outcome" (the per-task one too: same runs).
-    const std::string& outcomes = r[kPolicyEnergyOutcomesColumn];
-    std::vector<std::string> row{r[0],
-                                 scenario_label(r[1], r[kPolicyKeyColumn], r[kPolicyBatchColumn],
-                                                r[kPolicyBatchColumn + 1]),
-                                 r[2], r[3], r[4], fixed(r[5], 1), fixed(r[6], 2, kPerKilo),
-                                 fixed(r[7], 2, kPerKilo), interval(r[8], outcomes, r[3], 2, kPerKilo),
-                                 fixed(r[10], 3, kPerKilo), fixed(r[11], 3, kPerKilo),
-                                 interval(r[12], outcomes, r[9], 3, kPerKilo), fixed(r[13], 1), fixed(r[14], 1),
-                                 fixed(r[15], 1), fixed(r[16], 1), fixed(r[17], 1), fixed(r[18], 1), fixed(r[19], 3),
-                                 r[20], r[21], fixed(r[22], 1), fixed(r[23], 1), outcomes};
-    if (with_shifts) add_spread_cells(row, r, kPolicyShiftColumn, kShownShiftKpis);
+  for (const NamedRow& r : rows) {
+    // The means take in runs cut short (a gridlock, a time limit):
+    // unfinished, gridlocked, gridlocks and gridlock_s say how many, so they
+    // are never averaged in unseen. energy_per_lb is over the comparable
+    // runs only (docs/sql.md). energy_outcomes: distinct energies among the
+    // runs; with one, the intervals read "1 outcome" (the per-task one too:
+    // same runs).
+    const Cell& outcomes = r["energy_outcomes"];
+    std::vector<std::string> row{cell_text(r["policy"]),
+                                 group_label(r),
+                                 cell_text(r["dispatcher"]),
+                                 cell_text(r["runs"]),
+                                 cell_text(r["seeds"]),
+                                 fixed(r["tasks_completed_mean"], 1),
+                                 fixed(r["energy_mean_j"], 2, kPerKilo),
+                                 fixed(r["energy_sd_j"], 2, kPerKilo),
+                                 interval(r["energy_ci95_j"], outcomes, r["runs"], 2, kPerKilo),
+                                 fixed(r["energy_per_task_mean_j"], 3, kPerKilo),
+                                 fixed(r["energy_per_task_sd_j"], 3, kPerKilo),
+                                 interval(r["energy_per_task_ci95_j"], outcomes, r["energy_per_task_runs"], 3,
+                                          kPerKilo),
+                                 fixed(r["makespan_mean_s"], 1),
+                                 fixed(r["lead_mean_s"], 1),
+                                 fixed(r["conflicts_vertex_mean"], 1),
+                                 fixed(r["conflicts_head_on_mean"], 1),
+                                 fixed(r["conflicts_following_mean"], 1),
+                                 fixed(r["deadlocks_mean"], 1),
+                                 fixed(r["energy_ratio_mean"], 3),
+                                 cell_text(r["unfinished_runs"]),
+                                 cell_text(r["gridlocked_runs"]),
+                                 fixed(r["gridlocks_mean"], 1),
+                                 fixed(r["gridlock_s_mean"], 1),
+                                 cell_text(outcomes)};
+    if (with_shifts) add_spread_cells(row, r, "runs", kShownShiftKpis);
     table.rows.push_back(std::move(row));
   }
   return table;
@@ -166,17 +166,28 @@ Table paired_comparison_table(const ResultStore& store, const ReportFilter& filt
                "energy_diff_outcomes"},
               {}};
   const std::string sql = fmt::format("SELECT * FROM ({}) WHERE policy_a < policy_b", paired_comparison_sql(c.sql));
-  const Rows rows = store.query(sql, c.params);
+  const QueryResult result = store.query_table(sql, c.params);
+  const std::vector<NamedRow> rows = named_rows(result);
   // orders_per_hour_diff_pairs: every pair of shift runs has one (energy
   // per order needs a completed order on both sides).
-  const bool with_shifts = any_shift(rows, kPairedShiftColumn + kColumnsPerSpread);
+  const bool with_shifts = any_shift(rows, "orders_per_hour_diff_pairs");
   if (with_shifts) add_spread_headers(table, kShownPairedDiffs);
-  for (const auto& r : rows) {
-    std::vector<std::string> row{
-        scenario_label(r[0], r[kPairedKeyColumn], r[kPairedBatchColumn], r[kPairedBatchColumn + 1]),
-        r[1], r[2], r[3], r[4], fixed(r[5], 2, kPerKilo), fixed(r[6], 2, kPerKilo),
-        interval(r[7], r[13], r[4], 2, kPerKilo), fixed(r[8], 2), fixed(r[9], 2), fixed(r[10], 2), r[11], r[13]};
-    if (with_shifts) add_spread_cells(row, r, kPairedShiftColumn, kShownPairedDiffs);
+  for (const NamedRow& r : rows) {
+    const Cell& outcomes = r["energy_diff_outcomes"];
+    std::vector<std::string> row{group_label(r),
+                                 cell_text(r["dispatcher"]),
+                                 cell_text(r["policy_a"]),
+                                 cell_text(r["policy_b"]),
+                                 cell_text(r["pairs"]),
+                                 fixed(r["energy_diff_mean_j"], 2, kPerKilo),
+                                 fixed(r["energy_diff_sd_j"], 2, kPerKilo),
+                                 interval(r["energy_diff_ci95_j"], outcomes, r["pairs"], 2, kPerKilo),
+                                 fixed(r["tasks_diff_mean"], 2),
+                                 fixed(r["tasks_diff_sd"], 2),
+                                 fixed(r["tasks_diff_ci95"], 2),
+                                 cell_text(r["unfinished_pairs"]),
+                                 cell_text(outcomes)};
+    if (with_shifts) add_spread_cells(row, r, "pairs", kShownPairedDiffs);
     table.rows.push_back(std::move(row));
   }
   return table;
@@ -193,9 +204,13 @@ Table shift_kpis_table(const ResultStore& store, const ReportFilter& filter) {
       "k.orders_per_hour, k.lead_p50_s, k.lead_p95_s, k.lead_max_s, k.energy_per_order_j, k.energy_per_hour_j "
       "FROM shift_kpis k JOIN runs r ON r.run_id = k.run_id WHERE r.shift_s IS NOT NULL AND {} ORDER BY k.run_id",
       c.sql);
-  for (const auto& r : store.query(sql, c.params)) {
-    table.rows.push_back({r[0], r[1], r[2], r[3], r[4], r[5], r[6], fixed(r[7], 1), fixed(r[8], 1), fixed(r[9], 1),
-                          fixed(r[10], 1), fixed(r[11], 3, kPerKilo), fixed(r[12], 1, kPerKilo)});
+  const QueryResult result = store.query_table(sql, c.params);
+  for (const NamedRow& r : named_rows(result)) {
+    table.rows.push_back({cell_text(r["run_id"]), cell_text(r["policy"]), cell_text(r["dispatcher"]),
+                          cell_text(r["orders"]), cell_text(r["completed"]), cell_text(r["refused"]),
+                          cell_text(r["late_orders"]), fixed(r["orders_per_hour"], 1), fixed(r["lead_p50_s"], 1),
+                          fixed(r["lead_p95_s"], 1), fixed(r["lead_max_s"], 1),
+                          fixed(r["energy_per_order_j"], 3, kPerKilo), fixed(r["energy_per_hour_j"], 1, kPerKilo)});
   }
   return table;
 }
@@ -211,14 +226,18 @@ Table training_summary_table(const ResultStore& store, const ReportFilter& filte
       "bounds AS (SELECT training_run, min(episode) AS first, max(episode) AS last, count(*) AS episodes "
       "FROM curves GROUP BY training_run) "
       "SELECT c.training_run, c.policy, c.seed, c.epsilon, b.episodes, "
-      "(SELECT avg(f.reward) FROM curves f WHERE f.training_run = c.training_run AND f.episode < b.first + 10), "
-      "c.reward_avg10, c.energy_j, c.tasks_completed, tr.status "
+      "(SELECT avg(f.reward) FROM curves f WHERE f.training_run = c.training_run AND f.episode < b.first + 10) "
+      "AS reward_first10, c.reward_avg10 AS reward_last10, c.energy_j AS last_energy_j, "
+      "c.tasks_completed AS last_tasks, tr.status "
       "FROM curves c JOIN bounds b ON b.training_run = c.training_run AND c.episode = b.last "
       "JOIN training_runs tr ON tr.id = c.training_run ORDER BY c.training_run",
       c.sql);
-  for (const auto& r : store.query(sql, c.params)) {
-    table.rows.push_back({r[0], r[1], r[2], r[3], r[4], fixed(r[5], 2), fixed(r[6], 2), fixed(r[7], 2, kPerKilo),
-                          r[8], r[9]});
+  const QueryResult result = store.query_table(sql, c.params);
+  for (const NamedRow& r : named_rows(result)) {
+    table.rows.push_back({cell_text(r["training_run"]), cell_text(r["policy"]), cell_text(r["seed"]),
+                          cell_text(r["epsilon"]), cell_text(r["episodes"]), fixed(r["reward_first10"], 2),
+                          fixed(r["reward_last10"], 2), fixed(r["last_energy_j"], 2, kPerKilo),
+                          cell_text(r["last_tasks"]), cell_text(r["status"])});
   }
   return table;
 }

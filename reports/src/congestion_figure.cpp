@@ -68,14 +68,23 @@ const WaitClass& wait_class(double wait_s) {
 
 RunWaits read_waits(const ResultStore& store, const std::string& run_id) {
   RunWaits waits;
+  // Rows of columns place (a node id or an aisle index), wait_s and conflicts.
   auto read = [&](const std::string& sql) {
+    const QueryResult result = store.query_table(sql, {run_id});
+    const std::size_t place = result.column("place"), wait_s = result.column("wait_s"),
+                      conflicts = result.column("conflicts");
     std::vector<WaitAt> out;
-    for (const auto& row : store.query(sql, {run_id})) out.push_back({row[0], to_number(row[1]), to_integer(row[2])});
+    for (const auto& row : result.rows) {
+      out.push_back({cell_text(row[place]), cell_number(row[wait_s]), cell_integer(row[conflicts])});
+    }
     return out;
   };
-  waits.nodes = read("SELECT node, sum(duration_s), count(*) FROM conflicts WHERE run_id = ? GROUP BY node");
+  waits.nodes = read(
+      "SELECT node AS place, sum(duration_s) AS wait_s, count(*) AS conflicts FROM conflicts WHERE run_id = ? "
+      "GROUP BY node");
   waits.aisles = read(
-      "SELECT aisle, sum(duration_s), count(*) FROM conflicts WHERE run_id = ? AND aisle IS NOT NULL GROUP BY aisle");
+      "SELECT aisle AS place, sum(duration_s) AS wait_s, count(*) AS conflicts FROM conflicts WHERE run_id = ? "
+      "AND aisle IS NOT NULL GROUP BY aisle");
   for (const auto& at : waits.nodes) {
     waits.total_s += at.wait_s;
     waits.conflicts += at.conflicts;
@@ -104,7 +113,7 @@ std::vector<LegendRow> legend_rows(const Layout& layout, const RunWaits& waits) 
                     fmt::format("node {}: {:.1f} s (the most)", worst->where, worst->wait_s)});
   }
   if (const WaitAt* worst = worst_of(waits.aisles)) {
-    const auto aisle = static_cast<std::size_t>(to_integer(worst->where));
+    const auto aisle = static_cast<std::size_t>(cell_integer(worst->where));
     const std::string name = aisle < layout.aisle_count()
                                  ? fmt::format("{}-{}", layout.node(layout.aisles()[aisle].from).id,
                                                layout.node(layout.aisles()[aisle].to).id)
@@ -120,7 +129,7 @@ void draw_waits(SvgDocument& svg, const Layout& layout, const RunWaits& waits,
   const double px_per_m = std::abs(at({1.0, 0.0}).x_px - at({0.0, 0.0}).x_px);
   svg.begin_group({}, "congestion-aisles");
   for (const auto& spot : waits.aisles) {
-    const auto aisle = static_cast<std::size_t>(to_integer(spot.where));
+    const auto aisle = static_cast<std::size_t>(cell_integer(spot.where));
     if (aisle >= layout.aisle_count()) continue;  // a store of another layout version
     const auto& a = layout.aisles()[aisle];
     auto style = stroke_style(wait_class(spot.wait_s).colour,

@@ -1,12 +1,15 @@
 // Inside write_report_figures: the store's rows for each figure, read with
-// the report's filter as bound parameters, and one function per figure
-// that returns its SVG documents by file name.
+// the report's filter as bound parameters and their columns by name
+// (query_cells.hpp), and one function per figure that returns its SVG
+// documents by file name.
 #pragma once
 
 #include "agvsim/core/records.hpp"
 #include "agvsim/io/result_store.hpp"
 #include "agvsim/reports/report_filter.hpp"
 #include "agvsim/reports/svg.hpp"
+
+#include "query_cells.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -101,12 +104,9 @@ void append_run_filter(SqlQuery& query, const ReportFilter& filter, const std::s
 // its evaluations name in run_params (key training_run).
 void append_training_filter(SqlQuery& query, const ReportFilter& filter, const std::string& training_alias);
 
-double to_number(const std::string& text);  // "" (NULL) -> NaN
-std::int64_t to_integer(const std::string& text);
-
-// "dstar-lite", or "eps-maddpg(0.05)" for eps-maddpg with its epsilon, as
-// agvsim experiment labels its rows.
-std::string policy_label(const std::string& policy, const std::string& epsilon);
+// "dstar-lite", or "eps-maddpg(0.05)" for eps-maddpg with its epsilon
+// (run_params key epsilon; NULL: none), as agvsim experiment labels its rows.
+std::string policy_label(const std::string& policy, const Cell& epsilon);
 
 // One figure file: its name in the output folder and its SVG text.
 using Figure = std::pair<std::string, std::string>;

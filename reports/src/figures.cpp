@@ -5,12 +5,10 @@
 #include <fmt/format.h>
 
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <set>
 #include <stdexcept>
 #include <utility>
@@ -38,8 +36,8 @@ constexpr std::array<std::string_view, kAgvStateCount> kStateColours = {
 
 std::vector<FigureRun> figure_runs(const ResultStore& store, const ReportFilter& filter, const FigureLimits& limits,
                                    std::string_view condition, std::string_view what) {
-  SqlQuery query{fmt::format("SELECT r.run_id, r.policy, COALESCE(e.value, ''), r.scenario, "
-                             "COALESCE(r.scenario_key, r.scenario), r.layout FROM runs r "
+  SqlQuery query{fmt::format("SELECT r.run_id, r.policy, e.value AS epsilon, r.scenario, "
+                             "COALESCE(r.scenario_key, r.scenario) AS scenario_id, r.layout FROM runs r "
                              "LEFT JOIN run_params e ON e.run_id = r.run_id AND e.key = 'epsilon' WHERE {}",
                              condition),
                  {}};
@@ -47,12 +45,14 @@ std::vector<FigureRun> figure_runs(const ResultStore& store, const ReportFilter&
   query.sql += " ORDER BY r.run_id";
   const bool named = !filter.runs.empty();
   std::vector<FigureRun> runs;
-  std::set<std::pair<std::string, std::string>> seen;  // policy label, scenario key
+  std::set<std::pair<std::string, std::string>> seen;  // policy label, scenario id
   std::size_t left_out = 0;
-  for (const auto& row : store.query(query.sql, query.params)) {
-    FigureRun run{row[0], policy_label(row[1], row[2]), row[3], row[5]};
+  const QueryResult result = store.query_table(query.sql, query.params);
+  for (const NamedRow& row : named_rows(result)) {
+    FigureRun run{cell_text(row["run_id"]), policy_label(cell_text(row["policy"]), row["epsilon"]),
+                  cell_text(row["scenario"]), cell_text(row["layout"])};
     if (!named) {
-      if (!seen.emplace(run.policy, row[4]).second) continue;
+      if (!seen.emplace(run.policy, cell_text(row["scenario_id"])).second) continue;
       if (runs.size() == limits.max_runs_per_figure) {
         ++left_out;
         continue;
@@ -110,27 +110,8 @@ void append_training_filter(SqlQuery& query, const ReportFilter& filter, const s
   query.params.insert(query.params.end(), f.params.begin(), f.params.end());
 }
 
-double to_number(const std::string& text) {
-  if (text.empty()) return std::numeric_limits<double>::quiet_NaN();
-  double value = 0.0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc{} || end != text.data() + text.size()) {
-    throw std::runtime_error(fmt::format("report: '{}' in the store is not a number", text));
-  }
-  return value;
-}
-
-std::int64_t to_integer(const std::string& text) {
-  std::int64_t value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || error != std::errc{} || end != text.data() + text.size()) {
-    throw std::runtime_error(fmt::format("report: '{}' in the store is not an integer", text));
-  }
-  return value;
-}
-
-std::string policy_label(const std::string& policy, const std::string& epsilon) {
-  if (policy == "eps-maddpg" && !epsilon.empty()) return fmt::format("{}({})", policy, epsilon);
+std::string policy_label(const std::string& policy, const Cell& epsilon) {
+  if (policy == "eps-maddpg" && epsilon) return fmt::format("{}({})", policy, *epsilon);
   return policy;
 }
 

@@ -127,29 +127,36 @@ class StateTrack {
 
 GanttData read_gantt(const ResultStore& store, const std::string& run_id) {
   GanttData data;
-  const auto run = store.query("SELECT end_s FROM runs WHERE run_id = ?", {run_id});
-  data.end_s = run.empty() ? 0.0 : to_number(run.front()[0]);
+  const QueryResult run = store.query_table("SELECT end_s FROM runs WHERE run_id = ?", {run_id});
+  data.end_s = run.rows.empty() ? 0.0 : cell_number(run.rows.front()[run.column("end_s")]);
   std::map<std::int64_t, std::array<double, kAgvStateCount>> per_agv;
-  for (const auto& row : store.query("SELECT agv, state, seconds FROM agv_states WHERE run_id = ?", {run_id})) {
-    const auto state = state_named(row[1]);
+  const QueryResult states = store.query_table("SELECT agv, state, seconds FROM agv_states WHERE run_id = ?", {run_id});
+  const std::size_t state_agv = states.column("agv"), state_name = states.column("state"),
+                    state_seconds = states.column("seconds");
+  for (const auto& row : states.rows) {
+    const auto state = state_named(cell_text(row[state_name]));
     if (!state) continue;  // a state of a newer agvsim: its time is not drawn
-    const double seconds = to_number(row[2]);
-    per_agv[to_integer(row[0])][static_cast<std::size_t>(*state)] += seconds;
+    const double seconds = cell_number(row[state_seconds]);
+    per_agv[cell_integer(row[state_agv])][static_cast<std::size_t>(*state)] += seconds;
     data.fleet_s[static_cast<std::size_t>(*state)] += seconds;
   }
   std::map<std::int64_t, std::string> home;
-  for (const auto& row : store.query("SELECT agv, home_node FROM agvs WHERE run_id = ?", {run_id})) {
-    home[to_integer(row[0])] = row[1];
-  }
+  const QueryResult agvs = store.query_table("SELECT agv, home_node FROM agvs WHERE run_id = ?", {run_id});
+  const std::size_t agv_number = agvs.column("agv"), home_node = agvs.column("home_node");
+  for (const auto& row : agvs.rows) home[cell_integer(row[agv_number])] = cell_text(row[home_node]);
   std::map<std::int64_t, StateTrack> tracks;
-  for (const auto& row :
-       store.query("SELECT time_s, kind, COALESCE(agv, 0), COALESCE(node, '') FROM events WHERE run_id = ? "
-                   "ORDER BY seq",
-                   {run_id})) {
-    const std::int64_t agv = to_integer(row[2]);
-    if (row[1] == "task_release" || agv < 1) continue;  // the release of a task is no AGV's doing
+  const QueryResult events =
+      store.query_table("SELECT time_s, kind, agv, node FROM events WHERE run_id = ? ORDER BY seq", {run_id});
+  const std::size_t time_s = events.column("time_s"), kind = events.column("kind"), event_agv = events.column("agv"),
+                    node = events.column("node");
+  for (const auto& row : events.rows) {
+    // The release of a task is no AGV's doing, nor is an event without an AGV.
+    if (!row[event_agv] || row[kind] == "task_release") continue;
+    const std::int64_t agv = cell_integer(row[event_agv]);
+    if (agv < 1) continue;
     auto it = tracks.try_emplace(agv, AgvState::parked).first;
-    it->second.on_event(to_number(row[0]), row[1], home.contains(agv) && home[agv] == row[3]);
+    const auto at = home.find(agv);
+    it->second.on_event(cell_number(row[time_s]), cell_text(row[kind]), at != home.end() && row[node] == at->second);
   }
   data.from_trace = !tracks.empty();
   if (data.from_trace) {

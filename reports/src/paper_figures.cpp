@@ -22,24 +22,40 @@ namespace {
 constexpr double kJoulesPerKilojoule = 1e3;
 constexpr std::array<TaskType, 3> kGoods = {TaskType::delivered, TaskType::transported, TaskType::relocated};
 
-// A training run's legend entry from a row starting id, policy, epsilon, seed.
-std::string training_run_label(const std::vector<std::string>& row) {
-  return fmt::format("{} \u03b5={} seed {} (#{})", row[1], row[2], row[3], row[0]);
+// A training run drawn in Figure 4 and its companion (training_runs).
+struct TrainingRun {
+  std::string id;
+  std::string policy;
+  std::string epsilon;
+  std::string seed;
+  Cell best_after_episodes;  // the evaluation to ring; NULL: none
+};
+
+// Its legend entry, the same in both charts so that the two legends match.
+std::string training_run_label(const TrainingRun& run) {
+  return fmt::format("{} \u03b5={} seed {} (#{})", run.policy, run.epsilon, run.seed, run.id);
 }
 
-using Rows = std::vector<std::vector<std::string>>;
+std::vector<TrainingRun> training_runs(const ResultStore& store, const SqlQuery& query) {
+  const QueryResult result = store.query_table(query.sql, query.params);
+  std::vector<TrainingRun> runs;
+  for (const NamedRow& row : named_rows(result)) {
+    runs.push_back({cell_text(row["id"]), cell_text(row["policy"]), cell_text(row["epsilon"]),
+                    cell_text(row["seed"]), row["best_after_episodes"]});
+  }
+  return runs;
+}
 
-// Training rows (policy in column 1) by learner, learners in the order they
-// first trained. Learners train for different numbers of episodes
-// (Q-learning 60, MADDPG 10 in the experiment): on one shared axis the
-// shorter curve would be squashed against the y axis, so each learner gets
-// a chart of its own.
-std::vector<std::pair<std::string, Rows>> by_learner(const Rows& rows) {
-  std::vector<std::pair<std::string, Rows>> learners;
-  for (const auto& row : rows) {
-    auto it = std::find_if(learners.begin(), learners.end(), [&](const auto& l) { return l.first == row[1]; });
-    if (it == learners.end()) it = learners.insert(learners.end(), {row[1], {}});
-    it->second.push_back(row);
+// Training runs by learner, learners in the order they first trained.
+// Learners train for different numbers of episodes (Q-learning 60, MADDPG
+// 10 in the experiment): on one shared axis the shorter curve would be
+// squashed against the y axis, so each learner gets a chart of its own.
+std::vector<std::pair<std::string, std::vector<TrainingRun>>> by_learner(const std::vector<TrainingRun>& runs) {
+  std::vector<std::pair<std::string, std::vector<TrainingRun>>> learners;
+  for (const TrainingRun& run : runs) {
+    auto it = std::find_if(learners.begin(), learners.end(), [&](const auto& l) { return l.first == run.policy; });
+    if (it == learners.end()) it = learners.insert(learners.end(), {run.policy, {}});
+    it->second.push_back(run);
   }
   return learners;
 }
@@ -47,23 +63,26 @@ std::vector<std::pair<std::string, Rows>> by_learner(const Rows& rows) {
 }  // namespace
 
 std::vector<Figure> reward_convergence_figure(const ResultStore& store, const ReportFilter& filter) {
-  SqlQuery runs{"SELECT t.id, t.policy, t.epsilon, t.seed FROM training_runs t WHERE 1 = 1", {}};
+  // Figure 4 rings no episode: no evaluation to name.
+  SqlQuery runs{"SELECT t.id, t.policy, t.epsilon, t.seed, NULL AS best_after_episodes FROM training_runs t "
+                "WHERE 1 = 1",
+                {}};
   append_training_filter(runs, filter, "t");
   runs.sql += " AND EXISTS (SELECT 1 FROM training_episodes e WHERE e.run = t.id) ORDER BY t.id";
   std::vector<Figure> figures;
-  for (const auto& [learner, rows] : by_learner(store.query(runs.sql, runs.params))) {
+  for (const auto& [learner, learner_runs] : by_learner(training_runs(store, runs))) {
     LineChart chart;
     chart.title = fmt::format("Reward per training episode, {} (the paper's Figure 4)", learner);
     chart.subtitle = "training_episodes.reward over every AGV and step";
     chart.x = {"training episode", "number, from 0", false};
     chart.y = {"reward per episode", "dimensionless", false};
-    for (const auto& row : rows) {
+    for (const TrainingRun& run : learner_runs) {
       LineSeries series;
-      series.label = training_run_label(row);
-      for (const auto& e :
-           store.query("SELECT episode, reward FROM training_episodes WHERE run = ? ORDER BY episode", {row[0]})) {
-        series.points.push_back({to_number(e[0]), to_number(e[1])});
-      }
+      series.label = training_run_label(run);
+      const QueryResult episodes =
+          store.query_table("SELECT episode, reward FROM training_episodes WHERE run = ? ORDER BY episode", {run.id});
+      const std::size_t episode = episodes.column("episode"), reward = episodes.column("reward");
+      for (const auto& e : episodes.rows) series.points.push_back({cell_number(e[episode]), cell_number(e[reward])});
       chart.series.push_back(std::move(series));
     }
     // One line has no legend: the subtitle names it.
@@ -80,26 +99,31 @@ std::vector<Figure> greedy_evaluation_figure(const ResultStore& store, const Rep
   // best-so-far evaluation, which is its best.
   SqlQuery runs{"SELECT t.id, t.policy, t.epsilon, t.seed, coalesce(t.best_after_episodes, "
                 "(SELECT max(v.after_episodes) FROM training_evaluations v WHERE v.run = t.id AND v.best = 1)) "
-                "FROM training_runs t WHERE 1 = 1",
+                "AS best_after_episodes FROM training_runs t WHERE 1 = 1",
                 {}};
   append_training_filter(runs, filter, "t");
   runs.sql += " AND EXISTS (SELECT 1 FROM training_evaluations v WHERE v.run = t.id) ORDER BY t.id";
   std::vector<Figure> figures;
-  for (const auto& [learner, rows] : by_learner(store.query(runs.sql, runs.params))) {
+  for (const auto& [learner, learner_runs] : by_learner(training_runs(store, runs))) {
     LineChart chart;
     chart.title = fmt::format("Tasks done in greedy evaluations, {} (next to Figure 4)", learner);
     chart.subtitle = "training_evaluations.tasks_completed, no exploration, full scenario (ring: best)";
     // After N episodes is where episode N (0-based) starts on Figure 4's x axis.
     chart.x = {"training episodes before the evaluation", "number", true};
     chart.y = {"tasks completed", "tasks", true};
-    for (const auto& row : rows) {
+    for (const TrainingRun& run : learner_runs) {
       LineSeries series;
-      series.label = training_run_label(row);  // as in Figure 4, so the two legends match
-      for (const auto& v : store.query("SELECT after_episodes, tasks_completed FROM training_evaluations "
-                                       "WHERE run = ? ORDER BY after_episodes",
-                                       {row[0]})) {
-        series.points.push_back({to_number(v[0]), to_number(v[1])});
-        if (!row[4].empty() && v[0] == row[4]) series.rings.push_back(series.points.back());
+      series.label = training_run_label(run);
+      const QueryResult evaluations = store.query_table(
+          "SELECT after_episodes, tasks_completed FROM training_evaluations WHERE run = ? ORDER BY after_episodes",
+          {run.id});
+      const std::size_t after = evaluations.column("after_episodes");
+      const std::size_t tasks = evaluations.column("tasks_completed");
+      for (const auto& v : evaluations.rows) {
+        series.points.push_back({cell_number(v[after]), cell_number(v[tasks])});
+        if (run.best_after_episodes && v[after] == run.best_after_episodes) {
+          series.rings.push_back(series.points.back());
+        }
       }
       chart.series.push_back(std::move(series));
     }
@@ -111,34 +135,40 @@ std::vector<Figure> greedy_evaluation_figure(const ResultStore& store, const Rep
 
 std::vector<Figure> energy_by_goods_figure(const ResultStore& store, const ReportFilter& filter) {
   // Figure 5 compares single waves of the paper's kind; shifts have their own per-hour charts.
-  SqlQuery runs{fmt::format("SELECT r.run_id, r.policy, r.scenario, COALESCE(e.value, '') FROM runs r "
+  SqlQuery runs{fmt::format("SELECT r.run_id, r.policy, r.scenario, e.value AS epsilon FROM runs r "
                             "LEFT JOIN run_params e ON e.run_id = r.run_id AND e.key = 'epsilon' "
                             "WHERE NOT {} AND EXISTS (SELECT 1 FROM tasks t WHERE t.run_id = r.run_id)",
                             kIsShiftRun),
                 {}};
   append_run_filter(runs, filter, "r");
   runs.sql += " ORDER BY r.run_id";
-  const auto rows = store.query(runs.sql, runs.params);
+  const QueryResult result = store.query_table(runs.sql, runs.params);
+  const std::vector<NamedRow> rows = named_rows(result);
   if (rows.empty()) return {};
 
   bool several_scenarios = false;
-  for (const auto& row : rows) several_scenarios = several_scenarios || row[2] != rows.front()[2];
+  for (const NamedRow& row : rows) {
+    several_scenarios = several_scenarios || row["scenario"] != rows.front()["scenario"];
+  }
   // Energy per kind of goods of each run, grouped by policy (and scenario,
   // when runs of several scenarios would otherwise be mixed).
   std::vector<std::string> categories;
   std::map<std::string, std::array<std::vector<double>, kGoods.size()>> energy_kj;
   std::array<bool, kGoods.size()> type_seen{};
-  for (const auto& row : rows) {
-    const std::string policy = policy_label(row[1], row[3]);
-    const std::string category = several_scenarios ? fmt::format("{}: {}", row[2], policy) : policy;
+  for (const NamedRow& row : rows) {
+    const std::string policy = policy_label(cell_text(row["policy"]), row["epsilon"]);
+    const std::string category =
+        several_scenarios ? fmt::format("{}: {}", cell_text(row["scenario"]), policy) : policy;
     if (!energy_kj.contains(category)) categories.push_back(category);
     auto& per_type = energy_kj[category];
     std::array<double, kGoods.size()> run_kj{};
-    for (const auto& t : store.query("SELECT type, sum(energy_j), count(*) FROM tasks WHERE run_id = ? GROUP BY type",
-                                     {row[0]})) {
+    const QueryResult per_kind = store.query_table(
+        "SELECT type, sum(energy_j) AS energy_j FROM tasks WHERE run_id = ? GROUP BY type", {cell_text(row["run_id"])});
+    const std::size_t type = per_kind.column("type"), energy_j = per_kind.column("energy_j");
+    for (const auto& t : per_kind.rows) {
       for (std::size_t k = 0; k < kGoods.size(); ++k) {
-        if (t[0] != to_string(kGoods[k])) continue;
-        run_kj[k] = to_number(t[1]) / kJoulesPerKilojoule;
+        if (t[type] != to_string(kGoods[k])) continue;
+        run_kj[k] = cell_number(t[energy_j]) / kJoulesPerKilojoule;
         type_seen[k] = true;
       }
     }

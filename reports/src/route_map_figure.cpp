@@ -63,34 +63,43 @@ struct RunMarks {
   double capacity = 0.0;  // units of a full slot
 };
 
+// The rows of `sql`, columns node and n, for the run `run_id`.
 std::vector<std::pair<std::string, std::int64_t>> counted(const ResultStore& store, const std::string& sql,
                                                           const std::string& run_id) {
+  const QueryResult result = store.query_table(sql, {run_id});
+  const std::size_t node = result.column("node"), n = result.column("n");
   std::vector<std::pair<std::string, std::int64_t>> out;
-  for (const auto& row : store.query(sql, {run_id})) out.emplace_back(row[0], to_integer(row[1]));
+  for (const auto& row : result.rows) out.emplace_back(cell_text(row[node]), cell_integer(row[n]));
   return out;
 }
 
 RunMarks read_marks(const ResultStore& store, const std::string& run_id) {
   RunMarks marks;
-  for (const auto& row : store.query("SELECT agv, node FROM events WHERE run_id = ? AND kind IN ('place', 'arrive') "
-                                     "AND node IS NOT NULL ORDER BY seq",
-                                     {run_id})) {
-    auto& route = marks.routes[to_integer(row[0])];
-    if (route.empty() || route.back() != row[1]) route.push_back(row[1]);
+  const QueryResult visits =
+      store.query_table("SELECT agv, node FROM events WHERE run_id = ? AND kind IN ('place', 'arrive') "
+                        "AND node IS NOT NULL ORDER BY seq",
+                        {run_id});
+  const std::size_t agv = visits.column("agv"), node = visits.column("node");
+  for (const auto& row : visits.rows) {
+    auto& route = marks.routes[cell_integer(row[agv])];
+    const std::string at = cell_text(row[node]);
+    if (route.empty() || route.back() != at) route.push_back(at);
   }
-  marks.conflicts = counted(store, "SELECT node, count(*) FROM conflicts WHERE run_id = ? GROUP BY node", run_id);
-  marks.deadlocks = counted(store, "SELECT node, count(*) FROM deadlocks WHERE run_id = ? GROUP BY node", run_id);
+  marks.conflicts =
+      counted(store, "SELECT node, count(*) AS n FROM conflicts WHERE run_id = ? GROUP BY node", run_id);
+  marks.deadlocks =
+      counted(store, "SELECT node, count(*) AS n FROM deadlocks WHERE run_id = ? GROUP BY node", run_id);
   marks.rack_fill = counted(store,
-                            "SELECT f.node, f.fill FROM rack_fill f WHERE f.run_id = ?1 AND f.change_index = "
+                            "SELECT f.node, f.fill AS n FROM rack_fill f WHERE f.run_id = ?1 AND f.change_index = "
                             "(SELECT max(g.change_index) FROM rack_fill g WHERE g.run_id = ?1 AND g.node = f.node)",
                             run_id);
   // A slot is full at the run's configured capacity; a run that did not
   // record it ran with the engine's default. Never the most the run held:
   // that would rescale every map to its own run.
-  const auto capacity =
-      store.query("SELECT value FROM run_params WHERE run_id = ? AND key = 'stock_default_capacity'", {run_id});
-  marks.capacity = capacity.empty() ? static_cast<double>(RackStockConfig{}.default_capacity)
-                                    : to_number(capacity.front()[0]);
+  const QueryResult capacity = store.query_table(
+      "SELECT value FROM run_params WHERE run_id = ? AND key = 'stock_default_capacity'", {run_id});
+  marks.capacity = capacity.rows.empty() ? static_cast<double>(RackStockConfig{}.default_capacity)
+                                         : cell_number(capacity.rows.front()[capacity.column("value")]);
   return marks;
 }
 

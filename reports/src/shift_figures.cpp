@@ -33,39 +33,42 @@ struct ShiftRun {
 };
 
 std::vector<ShiftRun> shift_runs(const ResultStore& store, const ReportFilter& filter, const FigureLimits& limits) {
-  SqlQuery query{fmt::format("SELECT r.run_id, r.policy, COALESCE(r.dispatcher, ''), COALESCE(r.shift_s, r.end_s), "
+  SqlQuery query{fmt::format("SELECT r.run_id, r.policy, r.dispatcher, COALESCE(r.shift_s, r.end_s) AS span_s, "
                              "r.end_s, r.total_energy_j, "
-                             "(SELECT max(t.complete_s) FROM tasks t WHERE t.run_id = r.run_id), r.gridlocks, "
-                             "r.gridlock_s, r.scenario FROM runs r WHERE {}",
+                             "(SELECT max(t.complete_s) FROM tasks t WHERE t.run_id = r.run_id) AS last_complete_s, "
+                             "r.gridlocks, r.gridlock_s, r.scenario FROM runs r WHERE {}",
                              kIsShiftRun),
                  {}};
   append_run_filter(query, filter, "r");
   query.sql += " ORDER BY r.run_id";
-  const auto rows = store.query(query.sql, query.params);
+  const QueryResult result = store.query_table(query.sql, query.params);
   std::vector<ShiftRun> runs;
-  for (const auto& row : rows) {
+  for (const NamedRow& row : named_rows(result)) {
     // Runs named with --run are drawn however many they are: they were asked for.
     if (filter.runs.empty() && runs.size() == limits.max_shift_runs) {
       fmt::print(stderr, "note: shift charts drawn for the first {} shift runs; {} more left out\n", runs.size(),
-                 rows.size() - runs.size());
+                 result.rows.size() - runs.size());
       break;
     }
     ShiftRun run;
-    run.run_id = row[0];
-    run.policy = row[1];
-    run.scenario = row[9];
-    run.label = row[2].empty() ? fmt::format("run {} ({})", row[0], row[1])
-                               : fmt::format("run {} ({}, {})", row[0], row[1], row[2]);
+    run.run_id = cell_text(row["run_id"]);
+    run.policy = cell_text(row["policy"]);
+    run.scenario = cell_text(row["scenario"]);
+    const Cell& dispatcher = row["dispatcher"];
+    run.label = dispatcher ? fmt::format("run {} ({}, {})", run.run_id, run.policy, *dispatcher)
+                           : fmt::format("run {} ({})", run.run_id, run.policy);
     // Completions after the shift's end (AGVs finishing what they carry) get hours of their own.
-    double last_s = std::max(to_number(row[3]), to_number(row[4]));
-    if (const double complete_s = to_number(row[6]); std::isfinite(complete_s)) last_s = std::max(last_s, complete_s);
+    double last_s = std::max(cell_number(row["span_s"]), cell_number(row["end_s"]));
+    if (const double complete_s = cell_number(row["last_complete_s"]); std::isfinite(complete_s)) {
+      last_s = std::max(last_s, complete_s);
+    }
     run.hours = std::max(1.0, std::ceil(last_s / kSecondsPerHour));
-    run.total_energy_j = to_number(row[5]);
+    run.total_energy_j = cell_number(row["total_energy_j"]);
     // Blocked and halted time in the utilisation bars may be one stuck
     // fleet: say so, with the episodes' time.
-    if (const auto episodes = to_integer(row[7]); episodes > 0) {
+    if (const auto episodes = cell_integer(row["gridlocks"]); episodes > 0) {
       run.gridlock_note = fmt::format("; {} gridlock episode{}, {:.0f} s blocked (table gridlocks)", episodes,
-                                      episodes == 1 ? "" : "s", to_number(row[8]));
+                                      episodes == 1 ? "" : "s", cell_number(row["gridlock_s"]));
     }
     runs.push_back(std::move(run));
   }
@@ -93,10 +96,10 @@ Figure orders_per_hour(const ResultStore& store, const ShiftRun& run) {
   series.label = "completed orders";
   series.values.assign(bins, 0.0);
   for (std::size_t h = 0; h <= bins; ++h) series.edges.push_back(static_cast<double>(h));
-  for (const auto& row :
-       store.query("SELECT complete_s FROM tasks WHERE run_id = ? AND complete_s IS NOT NULL", {run.run_id})) {
-    series.values[hour_of(to_number(row[0]), run.hours)] += 1.0;
-  }
+  const QueryResult completions =
+      store.query_table("SELECT complete_s FROM tasks WHERE run_id = ? AND complete_s IS NOT NULL", {run.run_id});
+  const std::size_t complete_s = completions.column("complete_s");
+  for (const auto& row : completions.rows) series.values[hour_of(cell_number(row[complete_s]), run.hours)] += 1.0;
   chart.series.push_back(std::move(series));
   return {run_figure_name("shift_orders_per_hour", run.run_id, run.policy, run.scenario), render_step_chart(chart)};
 }
@@ -117,13 +120,16 @@ Figure energy_per_hour(const ResultStore& store, const ShiftRun& run) {
   for (auto& values : kj) values.assign(chart.categories.size(), 0.0);
   std::array<bool, kGoods.size()> completed{};
   double counted_j = 0.0;
-  for (const auto& row : store.query(
-           "SELECT type, complete_s, energy_j FROM tasks WHERE run_id = ? AND complete_s IS NOT NULL", {run.run_id})) {
-    const double energy_j = to_number(row[2]);
+  const QueryResult completed_tasks = store.query_table(
+      "SELECT type, complete_s, energy_j FROM tasks WHERE run_id = ? AND complete_s IS NOT NULL", {run.run_id});
+  const std::size_t type = completed_tasks.column("type"), complete_s = completed_tasks.column("complete_s"),
+                    energy_column = completed_tasks.column("energy_j");
+  for (const auto& row : completed_tasks.rows) {
+    const double energy_j = cell_number(row[energy_column]);
     counted_j += energy_j;
     for (std::size_t k = 0; k < kGoods.size(); ++k) {
-      if (row[0] != to_string(kGoods[k])) continue;
-      kj[k][hour_of(to_number(row[1]), run.hours)] += energy_j / kJoulesPerKilojoule;
+      if (row[type] != to_string(kGoods[k])) continue;
+      kj[k][hour_of(cell_number(row[complete_s]), run.hours)] += energy_j / kJoulesPerKilojoule;
       completed[k] = true;
     }
   }
@@ -139,12 +145,15 @@ Figure energy_per_hour(const ResultStore& store, const ShiftRun& run) {
 }
 
 std::optional<Figure> battery_levels(const ResultStore& store, const ShiftRun& run, const FigureLimits& limits) {
-  const auto rows =
-      store.query("SELECT agv, time_s, soc FROM battery_samples WHERE run_id = ? ORDER BY agv, sample", {run.run_id});
-  if (rows.empty()) return std::nullopt;
+  const QueryResult samples = store.query_table(
+      "SELECT agv, time_s, soc FROM battery_samples WHERE run_id = ? ORDER BY agv, sample", {run.run_id});
+  if (samples.rows.empty()) return std::nullopt;
+  const std::size_t agv_column = samples.column("agv"), time_s = samples.column("time_s"),
+                    soc = samples.column("soc");
   std::map<std::int64_t, std::vector<ChartPoint>> per_agv;
-  for (const auto& row : rows) {
-    per_agv[to_integer(row[0])].push_back({to_number(row[1]) / kSecondsPerHour, to_number(row[2]) * kPercent});
+  for (const auto& row : samples.rows) {
+    per_agv[cell_integer(row[agv_column])].push_back(
+        {cell_number(row[time_s]) / kSecondsPerHour, cell_number(row[soc]) * kPercent});
   }
   LineChart chart;
   chart.title = fmt::format("Battery state of charge, {}", run.label);
@@ -168,25 +177,31 @@ std::optional<Figure> battery_levels(const ResultStore& store, const ShiftRun& r
   mean.label = "fleet mean";
   mean.colour = "#222222";
   mean.width_px = 3.0;
-  for (const auto& row : store.query(
-           "SELECT min(time_s), avg(soc) FROM battery_samples WHERE run_id = ? GROUP BY sample ORDER BY sample",
-           {run.run_id})) {
-    mean.points.push_back({to_number(row[0]) / kSecondsPerHour, to_number(row[1]) * kPercent});
+  const QueryResult fleet = store.query_table(
+      "SELECT min(time_s) AS time_s, avg(soc) AS mean_soc FROM battery_samples WHERE run_id = ? GROUP BY sample "
+      "ORDER BY sample",
+      {run.run_id});
+  const std::size_t fleet_time_s = fleet.column("time_s"), mean_soc = fleet.column("mean_soc");
+  for (const auto& row : fleet.rows) {
+    mean.points.push_back({cell_number(row[fleet_time_s]) / kSecondsPerHour, cell_number(row[mean_soc]) * kPercent});
   }
   chart.series.push_back(std::move(mean));
   return Figure{run_figure_name("shift_battery", run.run_id, run.policy, run.scenario), render_line_chart(chart)};
 }
 
 std::optional<Figure> utilisation(const ResultStore& store, const ShiftRun& run, const FigureLimits& limits) {
-  const auto rows = store.query("SELECT agv, state, seconds FROM agv_states WHERE run_id = ? ORDER BY agv", {run.run_id});
-  if (rows.empty()) return std::nullopt;
+  const QueryResult states =
+      store.query_table("SELECT agv, state, seconds FROM agv_states WHERE run_id = ? ORDER BY agv", {run.run_id});
+  if (states.rows.empty()) return std::nullopt;
+  const std::size_t agv_column = states.column("agv"), state_column = states.column("state"),
+                    seconds_column = states.column("seconds");
   std::map<std::int64_t, std::array<double, kAgvStateCount>> per_agv;
   std::array<double, kAgvStateCount> fleet{};
-  for (const auto& row : rows) {
+  for (const auto& row : states.rows) {
     for (std::size_t s = 0; s < kAgvStateCount; ++s) {
-      if (row[1] != to_string(static_cast<AgvState>(s))) continue;
-      per_agv[to_integer(row[0])][s] += to_number(row[2]);
-      fleet[s] += to_number(row[2]);
+      if (row[state_column] != to_string(static_cast<AgvState>(s))) continue;
+      per_agv[cell_integer(row[agv_column])][s] += cell_number(row[seconds_column]);
+      fleet[s] += cell_number(row[seconds_column]);
     }
   }
   BarChart chart;

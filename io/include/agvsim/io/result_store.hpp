@@ -12,11 +12,13 @@
 #include "agvsim/core/trace.hpp"
 #include "agvsim/graph/layout.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -107,6 +109,22 @@ class StoreError : public std::runtime_error {
   std::string file_;
 };
 
+// The rows of one read-only statement with its column names
+// (ResultStore::query_table). Readers find a column by its name, so a column
+// added to a view shifts none of them.
+struct QueryResult {
+  using Cell = std::optional<std::string>;  // SQL NULL is std::nullopt, never ""
+
+  std::vector<std::string> columns;  // as SQLite names them: the AS alias, else the column's name
+  std::vector<std::vector<Cell>> rows;
+  std::string sql;   // the statement, for the error naming a missing column
+  std::string file;  // the store's path, likewise
+
+  // Position of the column `name` in every row. Throws StoreError naming
+  // the column and the statement when no column or two columns have that name.
+  std::size_t column(std::string_view name) const;
+};
+
 // One SQLite file. Not thread-safe: one store per thread; several processes
 // may write one file at once (WAL journal, writers wait up to busy_timeout_ms).
 class ResultStore {
@@ -176,6 +194,9 @@ class ResultStore {
   // reads back exactly. A statement that writes is refused.
   std::vector<std::vector<std::string>> query(const std::string& sql,
                                               const std::vector<std::string>& params = {}) const;
+  // The same statement's rows with the column names, NULL as std::nullopt
+  // (query() cannot tell NULL from an empty text); refused as query() refuses.
+  QueryResult query_table(const std::string& sql, const std::vector<std::string>& params = {}) const;
 
   const std::string& path() const;
 
