@@ -89,7 +89,7 @@ TEST(LifRefusal, EveryProblemOfAFileIsReportedTogether) {
 
 TEST(LifRefusal, NodesAndEdges) {
   const auto duplicate = replaced(lif_v1(), R"("nodeId": "N2")", R"("nodeId": "N1")");
-  EXPECT_TRUE(has_diagnostic(refusals(duplicate), "t.lif.json:",
+  EXPECT_TRUE(has_diagnostic(refusals(duplicate), "t.lif.json:8: ",
                              "/layouts/0/nodes/1/nodeId: duplicate node id 'N1' (first at /layouts/0/nodes/0)"));
   const auto unknown_end = replaced(lif_v1(), R"("endNodeId": "N2")", R"("endNodeId": "N7")");
   EXPECT_TRUE(has_diagnostic(refusals(unknown_end), "t.lif.json:", "/layouts/0/edges/0/endNodeId: unknown node 'N7'"));
@@ -99,7 +99,7 @@ TEST(LifRefusal, NodesAndEdges) {
                                       R"("vehicleTypeEdgeProperties": []})");
   EXPECT_TRUE(has_diagnostic(refusals(no_properties), "t.lif.json:", "/layouts/0/edges/0/vehicleTypeEdgeProperties: must not be empty"));
   EXPECT_TRUE(has_diagnostic(
-      refusals(lif_v1(R"(}, {"vehicleTypeId": "T", "rotationAllowed": false)")), "t.lif.json:",
+      refusals(lif_v1(R"(}, {"vehicleTypeId": "T", "rotationAllowed": false)")), "t.lif.json:12: ",
       "/layouts/0/edges/0/vehicleTypeEdgeProperties/1: a second property for robot type 'T' (the first is "
       "/layouts/0/edges/0/vehicleTypeEdgeProperties/0)"));
   EXPECT_TRUE(has_diagnostic(refusals(lif_v1(R"(, "maxSpeed": "fast")")), "t.lif.json:",
@@ -209,10 +209,10 @@ TEST(LifRefusal, Version2PointersRunThroughOrigins) {
   EXPECT_TRUE(has_diagnostic(lines, "t.lif.json:7: ",
                              "/origins/0/layouts/0/edges/1/mobileRobotTypeEdgeProperties/0/maximumSpeed: must be positive, got -1"));
   options.layout_id = "LB";
-  EXPECT_TRUE(has_diagnostic(refusals(lif_v2("upper", kTypeMS), options), "t.lif.json:",
+  EXPECT_TRUE(has_diagnostic(refusals(lif_v2("upper", kTypeMS), options), "t.lif.json:10: ",
                              "/origins/1/layouts/0/edges/0/startNodeId: node 'A2' is in layout 'LA': an edge starts in its own layout"));
   options.layout_id = "ground";
-  EXPECT_TRUE(has_diagnostic(refusals(lif_v2("ground", kTypeMS), options), "t.lif.json:",
+  EXPECT_TRUE(has_diagnostic(refusals(lif_v2("ground", kTypeMS), options), "t.lif.json:8: ",
                              "/origins/1/layouts/0: level 'ground' has layouts under origins 'A' and 'B'"));
   options.layout_id = "LA";
   EXPECT_TRUE(has_diagnostic(refusals(lif_v2("upper", R"({"theta": 0})"), options), "t.lif.json:",

@@ -159,13 +159,14 @@ std::optional<NurbsCurve> read_trajectory(Reading& reading, const Json& trajecto
 
 // The driving length of an edge: its trajectory's, or else (2.0.0) the
 // line-guided length, or else the straight line between its nodes.
+// `curve` is the property's trajectory, read (and checked) beforehand.
 std::optional<double> edge_length_m(Reading& reading, const Json& property, const std::string& at,
-                                    const NodeDraft& from, const NodeDraft& to) {
+                                    const NodeDraft& from, const NodeDraft& to,
+                                    const std::optional<NurbsCurve>& curve) {
   const double straight_m = distance_m(from.position, to.position);
   const double tolerance_m = reading.options->trajectory_endpoint_tolerance_m;
   if (property.contains("trajectory")) {
     const std::string trajectory_at = pointer_child(at, "trajectory");
-    const auto curve = read_trajectory(reading, property["trajectory"], trajectory_at);
     if (!curve) return std::nullopt;
     const Point start = nurbs_point(*curve, nurbs_first_parameter(*curve));
     const Point end = nurbs_point(*curve, nurbs_last_parameter(*curve));
@@ -359,6 +360,10 @@ void read_edges(Reading& reading) {
                     fmt::format("must be positive, got {:g} (an edge nobody may drive is no edge)", *speed));
       }
       (void)read_actions(reading, *property, property_at);
+      std::optional<NurbsCurve> curve;
+      if (property->contains("trajectory")) {
+        curve = read_trajectory(reading, (*property)["trajectory"], pointer_child(property_at, "trajectory"));
+      }
       draft.lanes = read_lanes(reading, *property, property_at);
       if (!is_chosen(reading, to.layout)) {
         check.warning(pointer_child(draft.pointer, "endNodeId"),
@@ -385,7 +390,7 @@ void read_edges(Reading& reading) {
           continue;
         }
       }
-      const auto length = edge_length_m(reading, *property, property_at, from, to);
+      const auto length = edge_length_m(reading, *property, property_at, from, to, curve);
       if (!length || (speed && !(*speed > 0.0))) continue;
       draft.from = reading.imported_index[start_it->second];
       draft.to = reading.imported_index[end_it->second];
