@@ -79,6 +79,34 @@ TEST_F(CrossLayoutCli, TwelveTasksOnAgvsOneToSixRunOnSixParkSpots) {
   }
 }
 
+TEST_F(CrossLayoutCli, TheReplayPutsEveryNodeInsideItsMap) {
+  const auto db = path("runs.sqlite");
+  const auto run = agvsim("simulate --layout " + quoted(kCross) + " --tasks " + quoted(kCross + "/tasks.csv") +
+                          " --trace --db " + quoted(db));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const auto replay = agvsim("replay --db " + quoted(db) + " --run 1 -o " + quoted(path("run.html")) + " --layout " +
+                             quoted(kCross));
+  ASSERT_EQ(replay.exit_code, 0) << replay.err;
+  const std::string page = read_text(path("run.html"));
+  // The map is the picture holding the player's layer (the page has icons too).
+  const auto svg_at = page.rfind("<svg ", page.find("id=\"replay-overlay\""));
+  ASSERT_NE(svg_at, std::string::npos);
+  const auto number_after = [&](const std::string& key, std::size_t from) {
+    return std::stod(page.substr(page.find(key, from) + key.size()));
+  };
+  const double width = number_after("width=\"", svg_at), height = number_after("height=\"", svg_at);
+  std::size_t nodes = 0;
+  for (auto at = page.find("\"x_px\":"); at != std::string::npos; at = page.find("\"x_px\":", at + 1)) {
+    const double x = number_after("\"x_px\":", at), y = number_after("\"y_px\":", at);
+    EXPECT_GT(x, 0.0);
+    EXPECT_GT(y, 0.0);
+    EXPECT_LT(x, width);
+    EXPECT_LT(y, height);
+    ++nodes;
+  }
+  EXPECT_EQ(nodes, 15u);
+}
+
 TEST_F(CrossLayoutCli, AnAbsurdCoordinateIsOneLineAtItsPlaceAndQuick) {
   const auto folder = cross_with_nodes(read_text(kCross + "/nodes.csv") + "FAR,waypoint,1e200,0,\n");
   const auto started = std::chrono::steady_clock::now();

@@ -83,8 +83,13 @@ void write_layout_folder(const Layout& layout, const std::string& folder) {
   const auto outline_path = dir / "layout.csv";
   if (layout.has_explicit_outline()) {
     const Outline outline = layout.outline();
-    write_file(outline_path, fmt::format("width_m,height_m,min_x_m,min_y_m\n{},{},{},{}\n", outline.width_m,
-                                         outline.height_m, outline.min_x_m, outline.min_y_m));
+    // The origin columns only when the floor does not start at (0, 0): so
+    // files from before them are written byte for byte as they were.
+    const bool at_origin = outline.min_x_m == 0.0 && outline.min_y_m == 0.0;
+    write_file(outline_path,
+               at_origin ? fmt::format("width_m,height_m\n{},{}\n", outline.width_m, outline.height_m)
+                         : fmt::format("width_m,height_m,min_x_m,min_y_m\n{},{},{},{}\n", outline.width_m,
+                                       outline.height_m, outline.min_x_m, outline.min_y_m));
   } else {
     std::filesystem::remove(outline_path, ec);
     if (ec) throw InputError(outline_path.string(), 0, "cannot remove the old outline file");
