@@ -95,6 +95,16 @@ double nurbs_length_m(const NurbsCurve& curve) {
   };
   double total_m = 0.0;
   const auto p = static_cast<std::size_t>(curve.degree);
+  if (p == 1) {
+    // Degree 1 is the polyline through the control points whatever the
+    // weights (they only move the parameter along each segment): exact. The
+    // segment from point i-1 to i is traced over [knots[i], knots[i+1]]; a
+    // doubled knot makes the curve jump there instead.
+    for (std::size_t i = 1; i < curve.points.size(); ++i) {
+      if (curve.knots[i] < curve.knots[i + 1]) total_m += distance_m(curve.points[i - 1], curve.points[i]);
+    }
+    return total_m;
+  }
   for (std::size_t k = p; k < curve.points.size(); ++k) {
     const double from = curve.knots[k];
     const double to = curve.knots[k + 1];

@@ -28,9 +28,10 @@ double nurbs_last_parameter(const NurbsCurve& curve);
 // homogeneous coordinates. The curve must be well formed.
 Point nurbs_point(const NurbsCurve& curve, double u);
 
-// The arc length: per knot span, chord sums over 64 and 128 samples combined
-// by Richardson extrapolation (the chord sum's error falls with the square of
-// the step), well below a millimetre for warehouse curves.
+// The arc length: exact for degree 1 (a polyline); otherwise per knot span,
+// chord sums over 64 and 128 samples combined by Richardson extrapolation (the
+// chord sum's error falls with the square of the step), well below a
+// millimetre for warehouse curves.
 double nurbs_length_m(const NurbsCurve& curve);
 
 }  // namespace agvsim::lif
