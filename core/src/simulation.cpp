@@ -70,6 +70,22 @@ std::vector<NodeIndex> home_nodes_for(const Layout& layout, const std::vector<Ta
   return homes;
 }
 
+std::vector<NodeIndex> home_nodes_for(const Layout& layout, const std::vector<Task>& tasks, std::size_t count,
+                                      const std::vector<NodeIndex>& start_nodes) {
+  if (start_nodes.empty()) return home_nodes_for(layout, tasks, count);
+  if (start_nodes.size() != count) {
+    throw std::invalid_argument("the fleet of " + std::to_string(count) + " AGVs was given " +
+                                std::to_string(start_nodes.size()) + " start nodes");
+  }
+  std::vector<NodeIndex> seen = start_nodes;
+  std::sort(seen.begin(), seen.end());
+  if (seen.back() >= layout.node_count()) throw std::invalid_argument("a start node is not a node of the layout");
+  if (const auto twice = std::adjacent_find(seen.begin(), seen.end()); twice != seen.end()) {
+    throw std::invalid_argument("two AGVs would start at node '" + layout.node(*twice).id + "'");
+  }
+  return start_nodes;
+}
+
 std::size_t fleet_size_for(const std::vector<Task>& tasks) {
   // A file that names the AGV of every task (12 tasks on AGVs 1-6) means
   // that fleet; one that leaves some open puts task i on AGV i, so needs one

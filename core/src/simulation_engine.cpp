@@ -35,7 +35,7 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
       stock_(layout, config_.stock),
       distances_(layout) {
   const std::size_t fleet = config_.agv_count ? config_.agv_count : fleet_size_for(tasks_);
-  homes_ = home_nodes_for(layout, tasks_, fleet);
+  homes_ = home_nodes_for(layout, tasks_, fleet, config_.start_nodes);
   parks_ = SpotPool(sorted_by_id(layout, layout.nodes_of_kind(NodeKind::park)));
   chargers_ = SpotPool(sorted_by_id(layout, layout.nodes_of_kind(NodeKind::charger)));
   repairs_ = SpotPool(sorted_by_id(layout, layout.nodes_of_kind(NodeKind::repair)));

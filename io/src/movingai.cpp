@@ -6,14 +6,17 @@
 // '@', 'O', 'T' and 'W' (water) blocked.
 #include "agvsim/graph/connectivity.hpp"
 #include "agvsim/io/csv.hpp"
+#include "agvsim/io/csv_table.hpp"
 #include "agvsim/io/input_error.hpp"
 #include "agvsim/io/layout_io.hpp"
+#include "agvsim/io/lorr_io.hpp"
 #include "agvsim/io/task_io.hpp"
 #include "agvsim/io/text_file.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 
 namespace agvsim {
 namespace {
@@ -72,7 +75,12 @@ std::vector<std::string_view> split_scen_fields(std::string_view text) {
 
 bool blank(std::string_view text) { return split_words(text).empty(); }
 
-std::optional<bool> cell_passable(char c) {
+// Whose grid it is: the League of Robot Runners writes 'E' (emitter, a
+// delivery cell) and 'S' (service point) on its maps, both passable.
+enum class GridDialect : bool { movingai, lorr };
+
+std::optional<bool> cell_passable(char c, GridDialect dialect) {
+  if (dialect == GridDialect::lorr && c == 'E') return true;
   switch (c) {
     case '.': case 'G': case 'S': return true;
     case '@': case 'O': case 'T': case 'W': return false;
@@ -151,14 +159,49 @@ MapHeader read_map_header(const std::string& file, const std::vector<TextLine>& 
   return header;
 }
 
-}  // namespace
-
-Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits) {
-  return load_movingai_map(map_file, limits, nullptr);
+// The sidecar MAP.kinds.csv (x,y,kind): cells that are park spots, doors,
+// chargers... rather than waypoints. x is the column and y the row from the
+// top, as in a .scen; the cell must be passable.
+std::vector<NodeKind> read_cell_kinds(const std::string& map_file, std::size_t height, std::size_t width,
+                                      const std::vector<bool>& passable, const LayoutLimits& limits) {
+  std::vector<NodeKind> kinds(height * width, NodeKind::waypoint);
+  const std::string path = map_file + ".kinds.csv";
+  if (!std::filesystem::exists(path)) return kinds;
+  DiagnosticSink sink;
+  auto table = read_csv_table(path, CsvSchema{{"x", "y", "kind"}, {}}, sink, limits.csv);
+  if (!table || !table->header_ok()) {
+    sink.throw_if_any();
+    return kinds;
+  }
+  std::vector<std::size_t> first_line(height * width, 0);
+  for (std::size_t r = 0; r < table->size(); ++r) {
+    CsvRecord record(*table, r, sink);
+    const auto x = record.integer("x", Presence::required);
+    const auto y = record.integer("y", Presence::required);
+    const auto kind_text = record.word("kind", Presence::required);
+    const auto kind = kind_text ? parse_node_kind(*kind_text) : std::nullopt;
+    if (kind_text && !kind) record.report(fmt::format("unknown node kind '{}'", *kind_text));
+    if (!x || !y || !kind) continue;
+    if (*x < 0 || *y < 0 || static_cast<std::size_t>(*x) >= width || static_cast<std::size_t>(*y) >= height) {
+      record.report(fmt::format("cell ({}, {}) is outside the {} x {} map", *x, *y, width, height));
+      continue;
+    }
+    const std::size_t cell = static_cast<std::size_t>(*y) * width + static_cast<std::size_t>(*x);
+    if (!passable[cell]) {
+      record.report(fmt::format("cell ({}, {}) is blocked on the map", *x, *y));
+    } else if (first_line[cell] != 0) {
+      record.report(fmt::format("cell ({}, {}) is given twice (first on line {})", *x, *y, first_line[cell]));
+    } else {
+      first_line[cell] = record.line();
+      kinds[cell] = *kind;
+    }
+  }
+  sink.throw_if_any();
+  return kinds;
 }
 
-Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits,
-                         LayoutSourceLines* source_lines) {
+Layout load_grid_map(const std::string& map_file, const LayoutLimits& limits, LayoutSourceLines* source_lines,
+                     GridDialect dialect) {
   const std::string text = read_text_file(map_file, limits.max_map_bytes);
   const auto lines = split_lines(text);
   const MapHeader header = read_map_header(map_file, lines, limits);
@@ -177,7 +220,7 @@ Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits
       continue;
     }
     for (std::size_t col = 0; col < width; ++col) {
-      const auto open = cell_passable(line.text[col]);
+      const auto open = cell_passable(line.text[col], dialect);
       if (!open) {
         sink.add(map_file, line.number,
                  fmt::format("unknown map character {} in column {}", char_text(line.text[col]),
@@ -203,6 +246,7 @@ Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits
                                       free_cells, limits.max_nodes));
   }
   sink.throw_if_any();
+  const std::vector<NodeKind> kinds = read_cell_kinds(map_file, height, width, passable, limits);
 
   Layout layout;
   LayoutSourceLines source{map_file, map_file, {}, {}};
@@ -214,7 +258,7 @@ Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits
       const Point position{static_cast<double>(col) * kCellSize_m,
                            static_cast<double>(height - 1 - row) * kCellSize_m};
       node_at[row * width + col] =
-          layout.add_node(Node{cell_id(row, col), NodeKind::waypoint, position, {}});
+          layout.add_node(Node{cell_id(row, col), kinds[row * width + col], position, {}});
       if (source_lines != nullptr) source.node_line.push_back(row_line(row));
     }
   }
@@ -241,6 +285,21 @@ Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits
                              static_cast<double>(height) * kCellSize_m});
   if (source_lines != nullptr) *source_lines = std::move(source);
   return layout;
+}
+
+}  // namespace
+
+Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits) {
+  return load_grid_map(map_file, limits, nullptr, GridDialect::movingai);
+}
+
+Layout load_movingai_map(const std::string& map_file, const LayoutLimits& limits,
+                         LayoutSourceLines* source_lines) {
+  return load_grid_map(map_file, limits, source_lines, GridDialect::movingai);
+}
+
+Layout load_lorr_map(const std::string& map_file, const LayoutLimits& limits) {
+  return load_grid_map(map_file, limits, nullptr, GridDialect::lorr);
 }
 
 std::vector<Task> load_movingai_scen(const std::string& path, const Layout& layout,

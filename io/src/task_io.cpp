@@ -70,6 +70,9 @@ std::vector<Task> load_tasks(const std::string& path, const Layout& layout,
 
 std::vector<Task> load_tasks(const std::string& path, const Layout& layout, const CsvLimits& limits,
                              std::vector<std::size_t>* task_lines) {
+  // Every command reads its --tasks through here (render, examples, scenario
+  // folders too), so a MovingAI scenario is never parsed as CSV.
+  if (path.ends_with(".scen")) return load_movingai_scen(path, layout, 0, task_lines);
   if (task_lines != nullptr) task_lines->clear();
   DiagnosticSink sink;
   auto table = read_csv_table(path, task_schema(), sink, limits);

@@ -3,6 +3,7 @@
 #include "agvsim/core/dispatch.hpp"
 #include "agvsim/core/order_stream.hpp"
 #include "agvsim/io/layout_io.hpp"
+#include "agvsim/io/lorr_io.hpp"
 #include "agvsim/runner/model_files.hpp"
 #include "agvsim/runner/shift_settings.hpp"
 
@@ -88,8 +89,49 @@ KeyValues describe_run(const RunSpec& spec, const RunScenario& scenario) {
     params.emplace_back("actions", std::string(to_string(o.actions)));
     params.emplace_back("reward", std::string(to_string(o.reward)));
   }
+  if (is_lorr_problem_path(spec.orders) || is_lorr_problem_path(spec.tasks)) {
+    params.emplace_back("lorr_dropped_errands", fmt::format("{}", scenario.dropped_errands));
+  }
   for (const auto& label : spec.labels) params.push_back(label);
   return params;
+}
+
+// The LoRR problem the spec's orders (or tasks) name, or empty.
+std::string lorr_problem_path(const RunSpec& spec) {
+  if (is_lorr_problem_path(spec.orders)) return spec.orders;
+  return is_lorr_problem_path(spec.tasks) ? spec.tasks : std::string();
+}
+
+// A MovingAI agent starts at its start cell. On a map without park spots the
+// engine does so anyway (home_nodes_for); with parks from a sidecar kinds
+// file it would start the fleet there, so the start cells are given.
+void start_at_scen_cells(const RunSpec& spec, const RunScenario& s, SimulationConfig& config) {
+  const std::string& file = spec.orders.empty() ? spec.tasks : spec.orders;
+  if (!file.ends_with(".scen") || s.layout.nodes_of_kind(NodeKind::park).empty()) return;
+  const std::size_t fleet = config.agv_count != 0 ? config.agv_count : fleet_size_for(s.tasks);
+  config.start_nodes.clear();
+  for (std::size_t i = 0; i < fleet && i < s.tasks.size(); ++i) config.start_nodes.push_back(s.tasks[i].load_nodes.front());
+}
+
+// A LoRR instance: its team at its agent cells, unit-time grid motion, and
+// (as a shift) LoRR's simulationTime in time steps, 5000 as the start kit's
+// default, unless --hours or --max-sim-time say otherwise.
+void apply_lorr_problem(const LorrProblem& problem, const RunSpec& spec, SimulationConfig& config) {
+  config.agv_count = problem.team_size;
+  config.start_nodes = problem.starts;
+  config.motion = grid_unit_time_motion();
+  if (is_shift(spec) && spec.shift.hours <= 0.0) config.shift_s = spec.max_sim_time_s.value_or(kLorrDefaultSteps);
+}
+
+// 64-bit FNV-1a of the start nodes: they are part of the scenario (the
+// fingerprint covers layout and tasks, not where the fleet starts).
+std::string start_nodes_digest(const std::vector<NodeIndex>& nodes) {
+  std::uint64_t hash = 14695981039346656037ULL;
+  for (const NodeIndex n : nodes) {
+    hash ^= n;
+    hash *= 1099511628211ULL;
+  }
+  return fmt::format("{} nodes fnv1a {:016x}", nodes.size(), hash);
 }
 
 }  // namespace
@@ -97,10 +139,25 @@ KeyValues describe_run(const RunSpec& spec, const RunScenario& scenario) {
 RunScenario load_run_scenario(const RunSpec& spec) {
   check_spec(spec);
   RunScenario s;
-  s.layout = load_layout(spec.layout);
-  s.tasks = load_or_generate_tasks(spec, s.layout);
+  std::optional<LorrProblem> lorr;
+  if (const std::string problem = lorr_problem_path(spec); !problem.empty()) {
+    lorr = load_lorr_problem(problem, spec.shift.agvs);
+    s.layout = std::move(lorr->layout);
+    s.tasks = std::move(lorr->tasks);
+    s.layout_path = lorr->map_file;
+    s.dropped_errands = lorr->dropped_errands;
+  } else {
+    s.layout = load_layout(spec.layout);
+    s.tasks = load_or_generate_tasks(spec, s.layout);
+    s.layout_path = spec.layout;
+  }
   const bool shift = is_shift(spec);
-  apply_shift_spec(spec.shift, shift, spec.layout, s.layout, s.tasks, s.config);
+  apply_shift_spec(spec.shift, shift, s.layout_path, s.layout, s.tasks, s.config);
+  if (lorr) {
+    apply_lorr_problem(*lorr, spec, s.config);
+  } else {
+    start_at_scen_cells(spec, s, s.config);
+  }
   s.dispatcher = !spec.shift.dispatch.empty() ? spec.shift.dispatch : (shift ? "fifo-nearest" : "fixed");
   (void)make_dispatcher(s.dispatcher);  // an unknown name fails before any training
   s.config.energy.preset = *parse_energy_preset(spec.energy);
@@ -130,12 +187,16 @@ PreparedRun prepare(const RunSpec& spec) {
   }
   RunInfo& info = p.info;
   info.policy = spec.policy;
-  info.layout = spec.layout;
+  info.layout = s.layout_path;
   info.tasks_file = tasks_source(spec);
   info.seed = spec.seed;
   info.energy_preset = spec.energy;
-  info.scenario = spec.scenario.empty() ? default_scenario_name(spec.layout, info.tasks_file) : spec.scenario;
+  info.scenario = spec.scenario.empty() ? default_scenario_name(s.layout_path, info.tasks_file) : spec.scenario;
   info.scenario_settings = describe_scenario_settings(s.config, s.agents);
+  if (!s.config.start_nodes.empty()) info.scenario_settings.emplace_back("start_nodes", start_nodes_digest(s.config.start_nodes));
+  if (!lorr_problem_path(spec).empty()) {
+    info.scenario_settings.emplace_back("motion", "grid-unit-time");
+  }
   if (spec.orders_per_seed) info.tasks_generator = generator_description(*spec.orders_per_seed);
   info.params = describe_run(spec, s);
   info.batch_id = spec.batch_id;

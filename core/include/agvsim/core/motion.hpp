@@ -39,6 +39,25 @@ struct MotionConfig {
   double unload_duration_s = 10.0;
 };
 
+// Unit-time grid moves, as the League of Robot Runners' MAPF_T action model
+// counts them: on 1 m cells one time unit (1 s) drives one cell and turns
+// 90 degrees; waiting lasts one unit; an errand is done on arrival (no load
+// or unload time). LoRR has no reverse move: turning round (two units) and
+// driving one cell takes 3 units, so reverse drives at 1/3 cell per unit.
+// Throughput per simulated second is then throughput per LoRR time step.
+inline constexpr double kGridTurnRadPerTimeUnit = 1.5707963267948966;  // pi / 2
+inline MotionConfig grid_unit_time_motion() {
+  MotionConfig motion;
+  motion.max_speed_mps = 1.0;
+  motion.max_reverse_speed_mps = 1.0 / 3.0;
+  motion.max_turn_rate_radps = kGridTurnRadPerTimeUnit;
+  motion.acceleration_mps2 = 0.0;
+  motion.halt_duration_s = 1.0;
+  motion.load_duration_s = 0.0;
+  motion.unload_duration_s = 0.0;
+  return motion;
+}
+
 // One resolved move: which arc, how much to turn first, forward or reverse.
 struct Maneuver {
   Arc arc;

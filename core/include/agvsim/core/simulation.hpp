@@ -44,6 +44,11 @@ struct SimulationConfig {
   EnergyConfig energy;
   std::uint64_t seed = 1;               // for policies and resolvers that draw
   std::size_t agv_count = 0;            // 0: one AGV per task (the paper)
+  // Where each AGV starts and what IdleRule::home returns it to (AGV i ->
+  // start_nodes[i]); one distinct node per AGV. Empty: home_nodes_for picks
+  // them. Set for grid benchmarks whose agents start at given cells (a
+  // MovingAI .scen's start cells, a LoRR agent file), park spots or not.
+  std::vector<NodeIndex> start_nodes;
   double max_sim_time_s = 8 * 3600.0;   // a run stops with status sim_time_limit
   double max_wall_time_s = 600.0;       // ... or wall_time_limit
   // Parked AGVs with no more work are switched off: the paper charges energy
@@ -137,6 +142,10 @@ std::vector<NodeIndex> default_home_nodes(const Layout& layout, std::size_t coun
 // The homes the engine uses: default_home_nodes, or on a layout without any
 // park spot (a MovingAI map) each AGV's first load node; throws when neither works.
 std::vector<NodeIndex> home_nodes_for(const Layout& layout, const std::vector<Task>& tasks, std::size_t count);
+// The same, unless start_nodes is given: then those, checked (one per AGV,
+// distinct, nodes of the layout; std::invalid_argument otherwise).
+std::vector<NodeIndex> home_nodes_for(const Layout& layout, const std::vector<Task>& tasks, std::size_t count,
+                                      const std::vector<NodeIndex>& start_nodes);
 // Number of AGVs a task list needs with fixed dispatch: the highest AGV named
 // when every task names one, else one per task (or the highest named, if more).
 std::size_t fleet_size_for(const std::vector<Task>& tasks);

@@ -13,7 +13,8 @@ namespace agvsim {
 
 // Resolves endpoints against the layout and checks that each can be reached
 // from the park nodes; throws InputError with every problem found. `limits`
-// bound the file (bytes, rows) before any task is built.
+// bound the file (bytes, rows) before any task is built. A path ending in
+// .scen is read as a MovingAI scenario (load_movingai_scen, every entry).
 std::vector<Task> load_tasks(const std::string& path, const Layout& layout,
                              const CsvLimits& limits = {});
 // The same, also giving each task's line in the file (task_lines[i] for the

@@ -26,8 +26,15 @@ namespace agvsim {
 
 // The loaded inputs of a run, shared by its training episodes and its
 // evaluation run.
+// A LoRR problem runs as a shift of this many time steps (seconds under
+// grid_unit_time_motion) when no length is given: the start kit's default
+// simulationTime.
+inline constexpr double kLorrDefaultSteps = 5000.0;
+
 struct RunScenario {
   Layout layout;
+  std::string layout_path;  // spec.layout, or the map a LoRR problem names
+  std::size_t dropped_errands = 0;  // LoRR errands between a task's first and last (lorr_io.hpp)
   std::vector<Task> tasks;
   SimulationConfig config;
   std::string dispatcher;
