@@ -19,8 +19,8 @@ bool is_chosen(const Reading& reading, std::size_t layout) {
 
 // The property of `owner` (a node or edge) for the robot type, or nullptr;
 // a second one for the same type is refused (LIF allows one per type).
-const Json* property_for_type(Reading& reading, const Json& owner, const std::string& pointer,
-                              const char* member, std::string* property_pointer) {
+const Json* property_for_type(Reading& reading, const Json& owner, const std::string& pointer, const char* member,
+                              std::string* property_pointer) {
   const Json* properties = reading.check.array(owner, pointer, member, true);
   if (properties == nullptr) return nullptr;
   const std::string list_pointer = pointer_child(pointer, member);
@@ -31,8 +31,8 @@ const Json* property_for_type(Reading& reading, const Json& owner, const std::st
     const auto types = property_types(reading, (*properties)[p], at);
     if (std::find(types.begin(), types.end(), reading.robot_type) == types.end()) continue;
     if (found != nullptr) {
-      reading.check.error(at, fmt::format("a second property for robot type '{}' (the first is {})",
-                                          reading.robot_type, *property_pointer));
+      reading.check.error(at, fmt::format("a second property for robot type '{}' (the first is {})", reading.robot_type,
+                                          *property_pointer));
       continue;
     }
     found = &(*properties)[p];
@@ -180,17 +180,17 @@ std::optional<double> edge_length_m(Reading& reading, const Json& property, cons
     const bool start_missed = start_miss_m > tolerance_m;
     reading.check.warning(
         trajectory_at,
-        fmt::format("the trajectory {} at ({:g}, {:g}), {:.3f} m from its {} node '{}' at ({:g}, {:g}): it is not "
-                    "used, the edge is the straight line",
-                    start_missed ? "starts" : "ends", start_missed ? start.x_m : end.x_m,
-                    start_missed ? start.y_m : end.y_m, start_missed ? start_miss_m : end_miss_m,
-                    start_missed ? "start" : "end", start_missed ? from.id : to.id,
-                    start_missed ? from.position.x_m : to.position.x_m,
-                    start_missed ? from.position.y_m : to.position.y_m));
+        fmt::format(
+            "the trajectory {} at ({:g}, {:g}), {:.3f} m from its {} node '{}' at ({:g}, {:g}): it is not "
+            "used, the edge is the straight line",
+            start_missed ? "starts" : "ends", start_missed ? start.x_m : end.x_m, start_missed ? start.y_m : end.y_m,
+            start_missed ? start_miss_m : end_miss_m, start_missed ? "start" : "end", start_missed ? from.id : to.id,
+            start_missed ? from.position.x_m : to.position.x_m, start_missed ? from.position.y_m : to.position.y_m));
   } else if (reading.format.v2 && property.contains("physicalLineGuidedProperty")) {
     const std::string guided_at = pointer_child(at, "physicalLineGuidedProperty");
     if (reading.check.expect_object(property["physicalLineGuidedProperty"], guided_at)) {
-      if (const auto length = reading.check.number(property["physicalLineGuidedProperty"], guided_at, "length", false)) {
+      if (const auto length =
+              reading.check.number(property["physicalLineGuidedProperty"], guided_at, "length", false)) {
         if (*length < straight_m - reading.options->limits.length_tolerance_m || *length <= 0.0) {
           reading.check.error(pointer_child(guided_at, "length"),
                               fmt::format("{:g} m is shorter than the straight line {:.3f} m between '{}' and '{}'",
@@ -270,9 +270,10 @@ void read_nodes(Reading& reading) {
   for (std::size_t l = 0; l < reading.layouts.size(); ++l) {
     const LayoutEntry& layout = reading.layouts[l];
     const bool chosen = is_chosen(reading, l);
-    const Json* nodes = chosen ? check.array(*layout.json, layout.pointer, "nodes", true)
-                               : (layout.json->contains("nodes") && (*layout.json)["nodes"].is_array()
-                                      ? &(*layout.json)["nodes"] : nullptr);
+    const Json* nodes =
+        chosen ? check.array(*layout.json, layout.pointer, "nodes", true)
+               : (layout.json->contains("nodes") && (*layout.json)["nodes"].is_array() ? &(*layout.json)["nodes"]
+                                                                                       : nullptr);
     if (nodes == nullptr) continue;
     const std::string list_at = pointer_child(layout.pointer, "nodes");
     for (std::size_t n = 0; n < nodes->size(); ++n) {
@@ -373,14 +374,14 @@ void read_edges(Reading& reading) {
       }
       if (from.layout != l) continue;  // reported above
       if (*start == *end) {
-        check.warning(draft.pointer, fmt::format("edge '{}' starts and ends at node '{}': agvsim has no loops, left out",
-                                                 draft.id, *start));
+        check.warning(
+            draft.pointer,
+            fmt::format("edge '{}' starts and ends at node '{}': agvsim has no loops, left out", draft.id, *start));
         continue;
       }
       if (!from.imported || !to.imported) {
-        check.warning(draft.pointer,
-                      fmt::format("edge '{}' is open to robot type '{}' but node '{}' is not: left out", draft.id,
-                                  reading.robot_type, from.imported ? to.id : from.id));
+        check.warning(draft.pointer, fmt::format("edge '{}' is open to robot type '{}' but node '{}' is not: left out",
+                                                 draft.id, reading.robot_type, from.imported ? to.id : from.id));
         continue;
       }
       if (const Json* restriction = check.object(*property, property_at, "loadRestriction", false)) {

@@ -45,9 +45,7 @@ Json action(bool v2, std::string_view type, std::string_view blocking, Json para
 // What a node of this kind offers a robot: VDA 5050 actions where they exist
 // (pick/drop with the served station type, charging), agvsim's own otherwise.
 Json kind_actions(bool v2, NodeKind kind) {
-  const auto station = [](std::string_view type) {
-    return Json::array({{{"key", "stationType"}, {"value", type}}});
-  };
+  const auto station = [](std::string_view type) { return Json::array({{{"key", "stationType"}, {"value", type}}}); };
   switch (kind) {
     case NodeKind::rack:
     case NodeKind::door: {
@@ -66,7 +64,8 @@ Json kind_actions(bool v2, NodeKind kind) {
 
 Json node_json(bool v2, const Node& node, const std::string& map_id) {
   Json property = property_head(v2);
-  if (auto actions = kind_actions(v2, node.kind); !actions.empty()) property[v2 ? "feasibleActions" : "actions"] = actions;
+  if (auto actions = kind_actions(v2, node.kind); !actions.empty())
+    property[v2 ? "feasibleActions" : "actions"] = actions;
   return {{"nodeId", node.id},
           {"mapId", map_id},
           {"nodePosition", {{"x", node.position.x_m}, {"y", node.position.y_m}}},
@@ -88,8 +87,7 @@ std::optional<Json> tent_trajectory(Point from, Point to, double length_m) {
   return Json{{"degree", 1}, {"knotVector", {0.0, 0.0, 0.5, 1.0, 1.0}}, {"controlPoints", points}};
 }
 
-Json edge_json(bool v2, const std::string& id, const Layout& layout, NodeIndex from, NodeIndex to,
-               const Aisle& aisle) {
+Json edge_json(bool v2, const std::string& id, const Layout& layout, NodeIndex from, NodeIndex to, const Aisle& aisle) {
   Json property = property_head(v2);
   // agvsim does not model the robot's heading, so it restricts no rotation.
   if (v2) {
@@ -102,8 +100,8 @@ Json edge_json(bool v2, const std::string& id, const Layout& layout, NodeIndex f
     property["trajectory"] = std::move(*trajectory);
   }
   if (aisle.lanes > 1) {
-    property[v2 ? "feasibleActions" : "actions"] = Json::array(
-        {action(v2, lif::kLanesAction, "NONE", Json::array({{{"key", "lanes"}, {"value", std::to_string(aisle.lanes)}}}))});
+    property[v2 ? "feasibleActions" : "actions"] = Json::array({action(
+        v2, lif::kLanesAction, "NONE", Json::array({{{"key", "lanes"}, {"value", std::to_string(aisle.lanes)}}}))});
   }
   return {{"edgeId", id},
           {"startNodeId", layout.node(from).id},
@@ -146,7 +144,8 @@ std::string export_lif(const Layout& layout, const LifExportOptions& options) {
   std::unordered_set<std::string> edge_ids;
   const auto add_edge = [&](NodeIndex from, NodeIndex to, const Aisle& aisle) {
     std::string id = fmt::format("{}-{}", layout.node(from).id, layout.node(to).id);
-    for (int copy = 2; edge_ids.contains(id); ++copy) id = fmt::format("{}-{}~{}", layout.node(from).id, layout.node(to).id, copy);
+    for (int copy = 2; edge_ids.contains(id); ++copy)
+      id = fmt::format("{}-{}~{}", layout.node(from).id, layout.node(to).id, copy);
     edge_ids.insert(id);
     edges.push_back(edge_json(v2, id, layout, from, to, aisle));
   };
@@ -154,12 +153,9 @@ std::string export_lif(const Layout& layout, const LifExportOptions& options) {
     add_edge(aisle.from, aisle.to, aisle);
     if (aisle.direction == AisleDirection::both) add_edge(aisle.to, aisle.from, aisle);
   }
-  Json lif_layout = {{"layoutId", options.layout_id},
-                     {"layoutName", options.project},
-                     {"layoutVersion", "1"},
-                     {"nodes", std::move(nodes)},
-                     {"edges", std::move(edges)},
-                     {"stations", stations_json(layout)}};
+  Json lif_layout = {{"layoutId", options.layout_id}, {"layoutName", options.project},
+                     {"layoutVersion", "1"},          {"nodes", std::move(nodes)},
+                     {"edges", std::move(edges)},     {"stations", stations_json(layout)}};
   const std::string timestamp = options.export_timestamp.empty() ? now_timestamp() : options.export_timestamp;
   Json document;
   if (v2) {

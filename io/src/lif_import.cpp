@@ -64,7 +64,8 @@ void list_layouts(Reading& reading, const Json& document) {
   auto& check = reading.check;
   if (!reading.format.v2) {
     if (const Json* layouts = check.array(document, "", "layouts", true)) {
-      for (std::size_t l = 0; l < layouts->size(); ++l) add_layout(reading, (*layouts)[l], pointer_child("/layouts", l), "");
+      for (std::size_t l = 0; l < layouts->size(); ++l)
+        add_layout(reading, (*layouts)[l], pointer_child("/layouts", l), "");
     }
     return;
   }
@@ -108,7 +109,7 @@ void choose_layouts(Reading& reading) {
     if (reading.layouts.size() == 1) {
       reading.chosen = {0};
     } else {
-      reading.check.error(list_at, fmt::format("{} layouts: {}; choose one with --layout-id",
+      reading.check.error(list_at, fmt::format("{} layouts: {}; choose one with --layout-id (agvsim layout import)",
                                                reading.layouts.size(), layout_list(reading)));
     }
     return;
@@ -158,7 +159,8 @@ void choose_robot_type(Reading& reading) {
   } else if (types.empty()) {
     reading.check.error(at, "no node or edge names a robot type");
   } else {
-    reading.check.error(at, fmt::format("{} robot types: {}; choose one with --robot-type", types.size(), list));
+    reading.check.error(
+        at, fmt::format("{} robot types: {}; choose one with --robot-type (agvsim layout import)", types.size(), list));
   }
 }
 
@@ -204,14 +206,14 @@ std::vector<AisleDraft> pair_edges(Reading& reading) {
     }
     const auto one_way = [&](std::size_t e) {
       const auto& edge = reading.edges[e];
-      aisles.push_back({{edge.from, edge.to, edge.length_m, AisleDirection::forward, edge.max_speed_mps, edge.lanes},
-                        edge.pointer});
+      aisles.push_back(
+          {{edge.from, edge.to, edge.length_m, AisleDirection::forward, edge.max_speed_mps, edge.lanes}, edge.pointer});
     };
     const double tolerance_m = reading.options->limits.length_tolerance_m;
     if (forward && backward && same_aisle(reading.edges[*forward], reading.edges[*backward], tolerance_m)) {
       const auto& edge = reading.edges[*forward];
-      aisles.push_back({{edge.from, edge.to, edge.length_m, AisleDirection::both, edge.max_speed_mps, edge.lanes},
-                        edge.pointer});
+      aisles.push_back(
+          {{edge.from, edge.to, edge.length_m, AisleDirection::both, edge.max_speed_mps, edge.lanes}, edge.pointer});
     } else {
       if (forward) one_way(*forward);
       if (backward) one_way(*backward);
@@ -263,7 +265,8 @@ LifImport import_lif_text(std::string_view text, const std::string& file, const 
     document = Json::parse(text.begin(), text.end());
   } catch (const Json::parse_error& e) {
     const auto upto = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-    const auto line = static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n')) + 1;
+    const auto line =
+        static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n')) + 1;
     throw InputError(file, line, fmt::format("not valid JSON: {}", e.what()));
   }
   Reading reading;

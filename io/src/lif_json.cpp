@@ -180,8 +180,7 @@ bool JsonChecker::expect_object(const Json& value, const std::string& pointer) {
   return false;
 }
 
-const Json* JsonChecker::member(const Json& parent, const std::string& pointer, std::string_view key,
-                                bool required) {
+const Json* JsonChecker::member(const Json& parent, const std::string& pointer, std::string_view key, bool required) {
   if (!parent.is_object()) return nullptr;
   const auto it = parent.find(key);
   if (it == parent.end()) {
@@ -191,8 +190,7 @@ const Json* JsonChecker::member(const Json& parent, const std::string& pointer, 
   return &*it;
 }
 
-const Json* JsonChecker::object(const Json& parent, const std::string& pointer, std::string_view key,
-                                bool required) {
+const Json* JsonChecker::object(const Json& parent, const std::string& pointer, std::string_view key, bool required) {
   const Json* value = member(parent, pointer, key, required);
   if (value == nullptr) return nullptr;
   if (!value->is_object()) {
@@ -202,8 +200,7 @@ const Json* JsonChecker::object(const Json& parent, const std::string& pointer, 
   return value;
 }
 
-const Json* JsonChecker::array(const Json& parent, const std::string& pointer, std::string_view key,
-                               bool required) {
+const Json* JsonChecker::array(const Json& parent, const std::string& pointer, std::string_view key, bool required) {
   const Json* value = member(parent, pointer, key, required);
   if (value == nullptr) return nullptr;
   if (!value->is_array()) {
@@ -213,8 +210,8 @@ const Json* JsonChecker::array(const Json& parent, const std::string& pointer, s
   return value;
 }
 
-std::optional<std::string> JsonChecker::string(const Json& parent, const std::string& pointer,
-                                               std::string_view key, bool required) {
+std::optional<std::string> JsonChecker::string(const Json& parent, const std::string& pointer, std::string_view key,
+                                               bool required) {
   const Json* value = member(parent, pointer, key, required);
   if (value == nullptr) return std::nullopt;
   if (!value->is_string()) {
@@ -224,8 +221,8 @@ std::optional<std::string> JsonChecker::string(const Json& parent, const std::st
   return value->get<std::string>();
 }
 
-std::optional<double> JsonChecker::number(const Json& parent, const std::string& pointer,
-                                          std::string_view key, bool required) {
+std::optional<double> JsonChecker::number(const Json& parent, const std::string& pointer, std::string_view key,
+                                          bool required) {
   const Json* value = member(parent, pointer, key, required);
   if (value == nullptr) return std::nullopt;
   if (!value->is_number()) {
@@ -240,8 +237,8 @@ std::optional<double> JsonChecker::number(const Json& parent, const std::string&
   return number;
 }
 
-std::optional<bool> JsonChecker::boolean(const Json& parent, const std::string& pointer,
-                                         std::string_view key, bool required) {
+std::optional<bool> JsonChecker::boolean(const Json& parent, const std::string& pointer, std::string_view key,
+                                         bool required) {
   const Json* value = member(parent, pointer, key, required);
   if (value == nullptr) return std::nullopt;
   if (!value->is_boolean()) {
@@ -271,8 +268,7 @@ std::vector<Diagnostic> JsonChecker::error_diagnostics(const std::string& file, 
   return diagnostics(errors_, file, text);
 }
 
-std::vector<Diagnostic> JsonChecker::warning_diagnostics(const std::string& file,
-                                                         std::string_view text) const {
+std::vector<Diagnostic> JsonChecker::warning_diagnostics(const std::string& file, std::string_view text) const {
   return diagnostics(warnings_, file, text);
 }
 

@@ -44,10 +44,8 @@ class JsonChecker {
   std::optional<std::string> string(const Json& parent, const std::string& pointer, std::string_view key,
                                     bool required);
   // A finite JSON number.
-  std::optional<double> number(const Json& parent, const std::string& pointer, std::string_view key,
-                               bool required);
-  std::optional<bool> boolean(const Json& parent, const std::string& pointer, std::string_view key,
-                              bool required);
+  std::optional<double> number(const Json& parent, const std::string& pointer, std::string_view key, bool required);
+  std::optional<bool> boolean(const Json& parent, const std::string& pointer, std::string_view key, bool required);
   // True when `value` is an object; otherwise reports "expected an object".
   bool expect_object(const Json& value, const std::string& pointer);
 

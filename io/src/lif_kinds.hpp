@@ -37,9 +37,9 @@ KindRules read_kind_rules(const std::string& path, DiagnosticSink& sink, const C
 
 struct NodeKindEvidence {
   std::string node_id;
-  std::vector<LifAction> actions;              // for the chosen robot type, forbidden ones removed
-  std::vector<std::string> station_ids;        // stations the node is an interaction node of
-  std::vector<std::string> station_types;      // their stationType (2.0.0), when given
+  std::vector<LifAction> actions;          // for the chosen robot type, forbidden ones removed
+  std::vector<std::string> station_ids;    // stations the node is an interaction node of
+  std::vector<std::string> station_types;  // their stationType (2.0.0), when given
 };
 
 // The kinds file first (node, then station, then action type), then a

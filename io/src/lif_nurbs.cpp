@@ -34,12 +34,11 @@ std::string nurbs_problem(const NurbsCurve& curve) {
   if (curve.degree < 1) return fmt::format("degree must be at least 1, got {}", curve.degree);
   const auto p = static_cast<std::size_t>(curve.degree);
   if (curve.points.size() < p + 1) {
-    return fmt::format("a curve of degree {} needs at least {} control points, got {}", p, p + 1,
-                       curve.points.size());
+    return fmt::format("a curve of degree {} needs at least {} control points, got {}", p, p + 1, curve.points.size());
   }
   if (curve.knots.size() != curve.points.size() + p + 1) {
-    return fmt::format("knotVector has {} values, expected {} (control points + degree + 1)",
-                       curve.knots.size(), curve.points.size() + p + 1);
+    return fmt::format("knotVector has {} values, expected {} (control points + degree + 1)", curve.knots.size(),
+                       curve.points.size() + p + 1);
   }
   if (!std::is_sorted(curve.knots.begin(), curve.knots.end())) return "knotVector is not non-decreasing";
   if (!(nurbs_first_parameter(curve) < nurbs_last_parameter(curve))) {
@@ -52,9 +51,7 @@ std::string nurbs_problem(const NurbsCurve& curve) {
   return {};
 }
 
-double nurbs_first_parameter(const NurbsCurve& curve) {
-  return curve.knots[static_cast<std::size_t>(curve.degree)];
-}
+double nurbs_first_parameter(const NurbsCurve& curve) { return curve.knots[static_cast<std::size_t>(curve.degree)]; }
 
 double nurbs_last_parameter(const NurbsCurve& curve) { return curve.knots[curve.points.size()]; }
 

@@ -11,9 +11,9 @@ namespace agvsim::lif {
 
 struct NurbsCurve {
   int degree = 1;
-  std::vector<double> knots;     // control points + degree + 1, non-decreasing
-  std::vector<Point> points;     // control points
-  std::vector<double> weights;   // one per control point, > 0
+  std::vector<double> knots;    // control points + degree + 1, non-decreasing
+  std::vector<Point> points;    // control points
+  std::vector<double> weights;  // one per control point, > 0
 };
 
 // Why the curve cannot be evaluated (knot count, order, weights, ...), or

@@ -36,10 +36,10 @@ struct LifImportOptions {
 
 struct LifImport {
   Layout layout;
-  std::string lif_version;                // as written in metaInformation
-  std::vector<std::string> layout_ids;    // the LIF layouts imported
-  std::string robot_type;                 // the type whose properties were used
-  std::size_t edges_read = 0;             // LIF edges usable by that type
+  std::string lif_version;              // as written in metaInformation
+  std::vector<std::string> layout_ids;  // the LIF layouts imported
+  std::string robot_type;               // the type whose properties were used
+  std::size_t edges_read = 0;           // LIF edges usable by that type
   // What was left out or could not be used (cross-layout edges, parallel
   // edges, trajectories that miss their nodes, ...), at the file:line of the
   // JSON value with its pointer. The layout is valid without them.
@@ -58,10 +58,10 @@ std::string_view to_string(LifVersion version);
 
 struct LifExportOptions {
   LifVersion version = LifVersion::v1_0_0;
-  std::string layout_id = "layout";          // layoutId (and 2.0.0 lifId)
-  std::string project = "agvsim layout";     // projectIdentification
+  std::string layout_id = "layout";       // layoutId (and 2.0.0 lifId)
+  std::string project = "agvsim layout";  // projectIdentification
   std::string creator = "agvsim";
-  std::string export_timestamp;              // ISO 8601 UTC; empty: now
+  std::string export_timestamp;  // ISO 8601 UTC; empty: now
 };
 
 // The LIF text of a layout: every node with its kind as actions, every aisle
