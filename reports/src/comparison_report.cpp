@@ -1,5 +1,7 @@
 // The report's tables (comparison_report.hpp). Filters reach SQL only as
 // bound parameters: the query text gets one `?` per value, never the value.
+// The views' columns are read by their names (docs/sql.md), so a column
+// added to a view moves no cell of a table.
 #include "agvsim/reports/comparison_report.hpp"
 
 #include "agvsim/io/report_views.hpp"
