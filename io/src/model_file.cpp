@@ -31,8 +31,6 @@ namespace agvsim {
 namespace {
 
 constexpr std::string_view kMagic = "agvsim-model";
-// Large enough for MADDPG actors and critics of a 30-AGV fleet written as text.
-constexpr std::size_t kMaxModelFileBytes = std::size_t{1} << 30;
 
 class Fnv1a64 {
  public:
@@ -180,6 +178,10 @@ ModelFile read_model_file(const std::string& path) {
   }
   if (!parse_number(field(path, text, pos, line_number, "agents"), model.header.agents)) {
     throw InputError(path, line_number, "agents is not a count");
+  }
+  if (model.header.agents > kMaxModelAgents) {
+    throw InputError(path, line_number, fmt::format("agents {} is more than the limit of {}", model.header.agents,
+                                                    kMaxModelAgents));
   }
   std::size_t payload_bytes = 0;
   if (!parse_number(field(path, text, pos, line_number, "payload_bytes"), payload_bytes)) {

@@ -5,6 +5,8 @@
 // Y. Bengio, AISTATS 2010 (Xavier init).
 #include "agvsim/policies/learning/mlp.hpp"
 
+#include "model_payload_limits.hpp"
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -198,9 +200,32 @@ std::vector<Eigen::Index> read_header(std::istream& in) {
   }
   std::size_t count = 0;
   if (!(in >> count) || count < 2) throw MlpFormatError("MLP stream: bad layer count");
+  try {
+    model_payload::check_count(in, count, model_payload::kMaxLayers, model_payload::kMinBytesPerNumber,
+                               "MLP stream: layer count");
+  } catch (const std::runtime_error& e) {
+    throw MlpFormatError(e.what());
+  }
   std::vector<Eigen::Index> dims(count);
   for (Eigen::Index& dim : dims) {
     if (!(in >> dim) || dim <= 0) throw MlpFormatError("MLP stream: bad layer width");
+    if (static_cast<std::size_t>(dim) > model_payload::kMaxLayerWidth) {
+      throw MlpFormatError(fmt::format("MLP stream: layer width {} is more than the limit of {}", dim,
+                                       model_payload::kMaxLayerWidth));
+    }
+  }
+  // Every weight and bias is written as text, so a stream too short for
+  // them is refused before they are allocated. Widths <= 2^20 and <= 64
+  // layers: the sum cannot overflow.
+  std::size_t parameters = 0;
+  for (std::size_t l = 0; l + 1 < dims.size(); ++l) {
+    parameters += static_cast<std::size_t>(dims[l + 1]) * (static_cast<std::size_t>(dims[l]) + 1);
+  }
+  try {
+    model_payload::check_count(in, parameters, std::numeric_limits<std::size_t>::max(),
+                               model_payload::kMinBytesPerNumber, "MLP stream: parameters");
+  } catch (const std::runtime_error& e) {
+    throw MlpFormatError(e.what());
   }
   return dims;
 }

@@ -2,10 +2,13 @@
 
 #include "agvsim/policies/learning/gumbel_softmax.hpp"
 
+#include "model_payload_limits.hpp"
+
 #include <array>
 #include <cassert>
 #include <cmath>
 #include <istream>
+#include <limits>
 #include <ostream>
 #include <stdexcept>
 
@@ -146,6 +149,15 @@ void MaddpgPolicy::load(std::istream& in) {
   const auto start = in.tellg();
   int version = 0;
   if (!(in >> magic >> version >> agents)) throw std::runtime_error("not a MADDPG model");
+  // The learner is built for `agents` before it reads its networks, and
+  // each critic sees the joint observation and action of every agent: the
+  // critic and its target hold at least agents x (obs + act) weights per
+  // parameter group (one shared, else one per agent), all in the payload.
+  model_payload::check_count(in, agents, model_payload::kMaxAgents, 1, "agents");
+  const std::size_t joint = agents * static_cast<std::size_t>(observations_.dim() + kActionCount);
+  const std::size_t groups = config_.maddpg.share_parameters ? 1 : agents;
+  model_payload::check_count(in, 2 * joint * groups, std::numeric_limits<std::size_t>::max(),
+                             model_payload::kMinBytesPerNumber, "critic weights for that many agents:");
   in.seekg(start);
   ensure_learner(agents);
   learner_->read(in);

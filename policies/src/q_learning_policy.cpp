@@ -2,9 +2,12 @@
 // q_learning_policy.hpp for the state and docs/learning.md for the schedule.
 #include "agvsim/policies/q_learning_policy.hpp"
 
+#include "model_payload_limits.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -219,10 +222,14 @@ void QLearningPolicy::load(std::istream& in) {
                              " is not supported (this build reads " +
                              std::to_string(kQTableVersion) + ")");
   }
+  // Each table is at least its entry count ("0 "), each entry a key and its values.
+  model_payload::check_count(in, agents, model_payload::kMaxAgents, model_payload::kMinBytesPerNumber, "agents");
   std::vector<QTable> tables(agents);
   for (QTable& table : tables) {
     std::size_t count = 0;
     if (!(in >> count)) throw std::runtime_error("truncated Q-table");
+    model_payload::check_count(in, count, std::numeric_limits<std::size_t>::max(),
+                               (1 + kActionCount) * model_payload::kMinBytesPerNumber, "Q-table entries");
     for (std::size_t i = 0; i < count; ++i) {
       StateKey key = 0;
       ActionValues q{};

@@ -3,6 +3,8 @@
 
 #include "agvsim/policies/learning/gumbel_softmax.hpp"
 
+#include "model_payload_limits.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -205,6 +207,11 @@ void RouteMaddpgPolicy::load(std::istream& in) {
                                          : "the model has a learner per AGV, this policy shares one");
   }
   if (count == 0 || (shared != 0 && count != 1)) throw std::runtime_error("bad learner count");
+  // Each learner is built before it reads its networks; its critic and
+  // target critic alone hold slots x (dim + actions) weights, all in the payload.
+  const std::size_t critic_inputs = (config_.critic_neighbours + 1) * static_cast<std::size_t>(dim_ + kRouteActionCount);
+  model_payload::check_count(in, count, model_payload::kMaxAgents,
+                             2 * critic_inputs * model_payload::kMinBytesPerNumber, "learners");
   learners_.clear();
   ensure_learners(count);
   for (Learner& l : learners_) l.networks->read(in);

@@ -3,6 +3,8 @@
 
 #include "agvsim/policies/route_features.hpp"
 
+#include "model_payload_limits.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -226,10 +228,13 @@ void RouteQLearningPolicy::load(std::istream& in) {
                                          : "the model has one table per AGV, this policy shares one");
   }
   if (shared != 0 && count != 1) throw std::runtime_error("a shared model holds exactly one table");
+  model_payload::check_count(in, count, model_payload::kMaxAgents, model_payload::kMinBytesPerNumber, "tables");
   std::vector<QTable> tables(count);
   for (QTable& t : tables) {
     std::size_t entries = 0;
     if (!(in >> entries)) throw std::runtime_error("truncated Q-table");
+    model_payload::check_count(in, entries, std::numeric_limits<std::size_t>::max(),
+                               (1 + 2 * kRouteActionCount) * model_payload::kMinBytesPerNumber, "Q-table entries");
     for (std::size_t i = 0; i < entries; ++i) {
       std::uint64_t key = 0;
       Entry e;

@@ -13,6 +13,16 @@ namespace agvsim {
 
 inline constexpr std::int64_t kModelFormatVersion = 1;
 
+// Limits of a model file, checked before anything is allocated for a count
+// read from one (docs/hardening.md). The size fits MADDPG actors and critics
+// of a 30-AGV fleet written as text many times over; the agent limit is ten
+// times the largest fleet simulated (bench/: 1,000 AGVs).
+inline constexpr std::size_t kMaxModelFileBytes = std::size_t{1} << 30;
+inline constexpr std::size_t kMaxModelAgents = 10000;
+// The payload readers of policies/ check their own counts against the same
+// agent limit, against kMaxLayers/kMaxLayerWidth for networks and against
+// the bytes left (policies/src/model_payload_limits.hpp).
+
 struct ModelHeader {
   std::string policy;                 // e.g. "maddpg"
   std::uint64_t layout_fingerprint = 0;  // 0: any layout (a portable model)
@@ -34,7 +44,8 @@ struct ModelFile {
   std::string payload;
 };
 // Throws InputError naming the file for a missing/unreadable file, a file that
-// is not an agvsim model, or a newer format version.
+// is not an agvsim model, or a newer format version, a file larger than
+// kMaxModelFileBytes or a header claiming more than kMaxModelAgents agents.
 ModelFile read_model_file(const std::string& path);
 // Throws InputError unless the model was trained for this policy, layout and
 // fleet (a portable model fits every layout and fleet).
