@@ -56,8 +56,9 @@ void ObservationBuilder::build(const WorldView& world, std::size_t agv, double l
   const double scale = config_.distance_scale_m;
   const double c = std::cos(me.heading_rad), s = std::sin(me.heading_rad);
   Eigen::Index k = 0;
-  out[k++] = outline.width_m > 0 ? here.x_m / outline.width_m : 0.0;
-  out[k++] = outline.height_m > 0 ? here.y_m / outline.height_m : 0.0;
+  // Position within the outline, 0..1 wherever the plant's origin is.
+  out[k++] = outline.width_m > 0 ? (here.x_m - outline.min_x_m) / outline.width_m : 0.0;
+  out[k++] = outline.height_m > 0 ? (here.y_m - outline.min_y_m) / outline.height_m : 0.0;
   out[k++] = c;
   out[k++] = s;
   out[k++] = last_speed_mps / world.motion().max_speed_mps;
