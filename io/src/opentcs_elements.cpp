@@ -152,7 +152,8 @@ void read_locations(Reading& reading, const pugi::xml_node& model) {
       if (!point_name) continue;
       const auto point = reading.point_by_name.find(*point_name);
       if (point == reading.point_by_name.end()) {
-        reading.error(link, fmt::format("{}: link point '{}' is not a point of the model", describe(element), *point_name));
+        reading.errors.add(reading.file, reading.line(link), fmt::format("{}: {}: '{}' is not a point of the model",
+                                                                         describe(element), describe(link), *point_name));
         continue;
       }
       auto& draft = reading.points[point->second];
@@ -207,8 +208,9 @@ std::vector<OpenTcsBlock> read_blocks(Reading& reading, const pugi::xml_node& mo
       if (!member_name) continue;
       if (!reading.point_by_name.contains(*member_name) && !reading.path_line.contains(*member_name) &&
           !reading.location_line.contains(*member_name)) {
-        reading.error(member, fmt::format("{}: member '{}' is no point, path or location of the model", describe(element),
-                                          *member_name));
+        reading.errors.add(reading.file, reading.line(member),
+                           fmt::format("{}: member '{}' is no point, path or location of the model", describe(element),
+                                       *member_name));
       }
       block.members.push_back(*member_name);
     }

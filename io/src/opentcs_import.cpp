@@ -99,7 +99,9 @@ namespace {
 
 using opentcs::Reading;
 
-constexpr double kMillimetre_m = 1e-3;
+// Division, not multiplication by 1e-3: 3500 / 1000.0 is exactly the double
+// 3.5 a layout folder writes, so a plant exported by agvsim comes back the same.
+double metres(double millimetres) { return millimetres / 1000.0; }
 
 void read_points(Reading& reading, const pugi::xml_node& model) {
   for (const auto& element : model.children("point")) {
@@ -111,7 +113,7 @@ void read_points(Reading& reading, const pugi::xml_node& model) {
     draft.line = reading.line(element);
     bool ok = name && x_mm && y_mm && type;
     for (const auto* coordinate : {&x_mm, &y_mm}) {
-      if (*coordinate && std::abs(**coordinate * kMillimetre_m) > kMaxCoordinate_m) {
+      if (*coordinate && std::abs(metres(**coordinate)) > kMaxCoordinate_m) {
         reading.error(element, fmt::format("position {} mm is farther than {:g} m from the origin, agvsim's limit",
                                            **coordinate, kMaxCoordinate_m));
         ok = false;
@@ -132,7 +134,7 @@ void read_points(Reading& reading, const pugi::xml_node& model) {
     }
     if (!ok) continue;
     draft.name = *name;
-    draft.position = {*x_mm * kMillimetre_m, *y_mm * kMillimetre_m};
+    draft.position = {metres(*x_mm), metres(*y_mm)};
     draft.park = *type == "PARK_POSITION";
     reading.point_by_name.emplace(*name, reading.points.size());
     reading.points.push_back(std::move(draft));
@@ -192,8 +194,8 @@ std::optional<PathDraft> read_path(Reading& reading, const pugi::xml_node& eleme
   path.name = *name;
   path.source = static_cast<NodeIndex>(reading.point_by_name.at(*source));
   path.destination = static_cast<NodeIndex>(reading.point_by_name.at(*destination));
-  path.forward_mps = *forward * kMillimetre_m;
-  path.reverse_mps = *reverse * kMillimetre_m;
+  path.forward_mps = metres(*forward);
+  path.reverse_mps = metres(*reverse);
   path.unlimited = opentcs::property(element, kOpenTcsSpeedProperty) == std::optional<std::string>("none");
   const double straight_m =
       distance_m(reading.points[path.source].position, reading.points[path.destination].position);
@@ -205,16 +207,21 @@ std::optional<PathDraft> read_path(Reading& reading, const pugi::xml_node& eleme
       return std::nullopt;
     }
     path.length_m = straight_m;
-  } else if (std::abs(*length_mm * kMillimetre_m - straight_m) <= tolerance_m) {
+  } else if (std::abs(metres(*length_mm) - straight_m) <= tolerance_m) {
     // openTCS writes whole millimetres: within that rounding the path is the straight line.
     path.length_m = straight_m;
-  } else if (*length_mm * kMillimetre_m < straight_m) {
+  } else if (metres(*length_mm) < straight_m) {
     reading.warning(element, fmt::format("length {} mm is shorter than the straight line of {:.0f} mm between '{}' "
                                          "and '{}': the straight line is used",
-                                         *length_mm, straight_m / kMillimetre_m, *source, *destination));
+                                         *length_mm, straight_m * 1000.0, *source, *destination));
     path.length_m = straight_m;
   } else {
-    path.length_m = *length_mm * kMillimetre_m;
+    path.length_m = metres(*length_mm);
+  }
+  // A lock is an operator's state saved with the model, not part of the plant.
+  if (std::string_view(element.attribute("locked").value()) == "true") {
+    reading.warning(element, "locked: openTCS routes no vehicle over it until it is unlocked; agvsim imports it as "
+                             "an ordinary aisle");
   }
   if (path.forward_mps == 0.0 && path.reverse_mps == 0.0) {
     reading.warning(element, "maxVelocity and maxReverseVelocity are both 0: no vehicle may drive it, it is left out");
