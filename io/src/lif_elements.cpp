@@ -56,7 +56,7 @@ std::vector<LifAction> read_action_list(Reading& reading, const Json& property, 
     LifAction read{*type, std::nullopt};
     if (const Json* parameters = reading.check.array(action, at, "actionParameters", false)) {
       for (const Json& parameter : *parameters) {
-        if (parameter.is_object() && parameter.value("key", "") == "stationType" && parameter.contains("value") &&
+        if (parameter.is_object() && peek_string(parameter, "key") == "stationType" && parameter.contains("value") &&
             parameter["value"].is_string()) {
           read.station_type = parameter["value"].get<std::string>();
         }
@@ -92,12 +92,12 @@ int read_lanes(Reading& reading, const Json& property, const std::string& pointe
   if (list == nullptr || !list->is_array()) return lanes;
   for (std::size_t a = 0; a < list->size(); ++a) {
     const Json& action = (*list)[a];
-    if (!action.is_object() || action.value("actionType", "") != kLanesAction) continue;
+    if (!action.is_object() || peek_string(action, "actionType") != kLanesAction) continue;
     const std::string at = pointer_child(pointer_child(pointer, list_name), a);
     bool read = false;
     if (action.contains("actionParameters") && action["actionParameters"].is_array()) {
       for (const Json& parameter : action["actionParameters"]) {
-        if (!parameter.is_object() || parameter.value("key", "") != "lanes" || !parameter.contains("value")) continue;
+        if (!parameter.is_object() || peek_string(parameter, "key") != "lanes" || !parameter.contains("value")) continue;
         const Json& value = parameter["value"];
         const std::string text = value.is_string() ? value.get<std::string>() : value.dump();
         int parsed = 0;
@@ -385,7 +385,10 @@ void read_edges(Reading& reading) {
         continue;
       }
       if (const Json* restriction = check.object(*property, property_at, "loadRestriction", false)) {
-        if (!restriction->value("loaded", true) && !restriction->value("unloaded", true)) {
+        const std::string restriction_at = pointer_child(property_at, "loadRestriction");
+        const auto loaded = check.boolean(*restriction, restriction_at, "loaded", true);
+        const auto unloaded = check.boolean(*restriction, restriction_at, "unloaded", true);
+        if (loaded == false && unloaded == false) {
           check.warning(pointer_child(property_at, "loadRestriction"),
                         fmt::format("edge '{}' may be used neither loaded nor unloaded: left out", draft.id));
           continue;

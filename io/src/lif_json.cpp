@@ -152,6 +152,12 @@ std::unordered_map<std::string, std::size_t> pointer_lines(std::string_view text
   return lines;
 }
 
+std::string peek_string(const Json& object, std::string_view key) {
+  if (!object.is_object()) return {};
+  const auto it = object.find(key);
+  return it != object.end() && it->is_string() ? it->get<std::string>() : std::string{};
+}
+
 std::string_view type_name(const Json& value) {
   switch (value.type()) {
     case Json::value_t::null: return "null";

@@ -65,6 +65,10 @@ class JsonChecker {
   std::vector<Problem> warnings_;
 };
 
+// The string member `key` of `object`, or "" when it is absent or not a
+// string: a look that reports nothing (nlohmann's value() would throw).
+std::string peek_string(const Json& object, std::string_view key);
+
 // The JSON value's type as a word for messages ("a string", "a number", ...).
 std::string_view type_name(const Json& value);
 
