@@ -170,6 +170,20 @@ TEST(LifRefusal, StationsActionsAndLengths) {
                              "/layouts/0/edges/0/vehicleTypeEdgeProperties/0/actions/0/actionType: missing (required)"));
 }
 
+TEST(LifRefusal, LoadRestrictions) {
+  EXPECT_TRUE(has_diagnostic(refusals(lif_v1(R"(, "loadRestriction": {"loaded": "yes", "unloaded": true})")),
+                             "t.lif.json:12: ",
+                             "/layouts/0/edges/0/vehicleTypeEdgeProperties/0/loadRestriction/loaded: expected true or "
+                             "false, got a string"));
+  // Nobody may use it: left out, with a warning; the way back stays.
+  const auto closed =
+      agvsim::import_lif_text(lif_v1(R"(, "loadRestriction": {"loaded": false, "unloaded": false})"), "t.lif.json");
+  ASSERT_EQ(closed.warnings.size(), 1u);
+  EXPECT_TRUE(agvsim::test::mentions(closed.warnings[0].message, "may be used neither loaded nor unloaded"));
+  ASSERT_EQ(closed.layout.aisle_count(), 1u);
+  EXPECT_EQ(closed.layout.node(closed.layout.aisle(0).from).id, "N2");
+}
+
 TEST(LifRefusal, AKindsFileIsCheckedAtItsLines) {
   agvsim::test::ScratchFolder dir;
   agvsim::LifImportOptions options;
