@@ -34,9 +34,9 @@ constexpr const char* kSmallScen =
     "0\tsmall.map\t8\t6\t7\t5\t3\t0\t9\n"
     "0\tsmall.map\t8\t6\t3\t2\t4\t3\t2\n";
 
-class MovingAiRun : public ::testing::Test {
+class MovingAiScenRun : public ::testing::Test {
  protected:
-  MovingAiRun() {
+  MovingAiScenRun() {
     map_ = dir_.write("small.map", kSmallMap);
     scen_ = dir_.write("small.scen", kSmallScen);
   }
@@ -52,7 +52,7 @@ class MovingAiRun : public ::testing::Test {
   std::string map_, scen_;
 };
 
-TEST_F(MovingAiRun, TheFirstNEntriesRunToCompletionWithEveryClassicalPolicy) {
+TEST_F(MovingAiScenRun, TheFirstNEntriesRunToCompletionWithEveryClassicalPolicy) {
   for (const char* policy : {"shortest", "dstar-lite", "reserve"}) {
     SCOPED_TRACE(policy);
     PreparedRun prepared = prepare(spec(policy, 4));
@@ -70,7 +70,7 @@ TEST_F(MovingAiRun, TheFirstNEntriesRunToCompletionWithEveryClassicalPolicy) {
   }
 }
 
-TEST_F(MovingAiRun, LoadTasksReadsAScenNotAsCsv) {
+TEST_F(MovingAiScenRun, LoadTasksReadsAScenNotAsCsv) {
   const Layout layout = load_movingai_map(map_);
   std::vector<std::size_t> lines;
   const auto tasks = load_tasks(scen_, layout, {}, &lines);
@@ -80,7 +80,7 @@ TEST_F(MovingAiRun, LoadTasksReadsAScenNotAsCsv) {
   EXPECT_EQ(lines, (std::vector<std::size_t>{2, 3, 4, 5, 6}));
 }
 
-TEST_F(MovingAiRun, SidecarKindsMakeCellsParksAndDoorsAndAgentsStillStartAtTheirStartCells) {
+TEST_F(MovingAiScenRun, SidecarKindsMakeCellsParksAndDoorsAndAgentsStillStartAtTheirStartCells) {
   dir_.write("small.map.kinds.csv", "x,y,kind\n3,1,park\n4,4,door\n7,1,charger\n");
   const Layout layout = load_movingai_map(map_);
   EXPECT_EQ(layout.node(*layout.find("r1c3")).kind, NodeKind::park);
@@ -93,7 +93,7 @@ TEST_F(MovingAiRun, SidecarKindsMakeCellsParksAndDoorsAndAgentsStillStartAtTheir
   EXPECT_EQ(prepared.scenario->layout.node(run.result.agvs[3].home_node).id, "r5c7");
 }
 
-TEST_F(MovingAiRun, SidecarRefusalsNameTheirLine) {
+TEST_F(MovingAiScenRun, SidecarRefusalsNameTheirLine) {
   const std::string kinds = dir_.write("small.map.kinds.csv",
                                        "x,y,kind\n1,1,park\n9,0,park\n0,0,garage\n0,0,park\n0,0,door\n-1,2,park\n");
   const auto lines = diagnostics_of([&] { load_movingai_map(map_); });
