@@ -81,6 +81,8 @@ class ModelWriter {
 
   std::string write() {
     const auto path_names = name_paths();
+    outgoing_.assign(layout_.node_count(), {});
+    for (AisleIndex a = 0; a < layout_.aisle_count(); ++a) outgoing_[layout_.aisle(a).from].push_back(a);
     for (NodeIndex n = 0; n < layout_.node_count(); ++n) add_point(n, path_names);
     for (AisleIndex a = 0; a < layout_.aisle_count(); ++a) add_path(a, path_names[a]);
     add_locations();
@@ -137,10 +139,7 @@ class ModelWriter {
     for (const char* side : {"length", "width", "height"}) set(box, side, 1000);
     set(box, "referenceOffsetX", 0);
     set(box, "referenceOffsetY", 0);
-    for (AisleIndex a = 0; a < layout_.aisle_count(); ++a) {
-      const Aisle& aisle = layout_.aisle(a);
-      if (aisle.from == n) set(point.append_child("outgoingPath"), "name", path_names[a]);
-    }
+    for (const AisleIndex a : outgoing_[n]) set(point.append_child("outgoingPath"), "name", path_names[a]);
     // HALT_POSITION reads back as a halt and PARK_POSITION as a park; every
     // other kind is written out.
     if (node.kind != NodeKind::halt && node.kind != NodeKind::park) add_property(point, kOpenTcsKindProperty, to_string(node.kind));
@@ -249,6 +248,7 @@ class ModelWriter {
   pugi::xml_document document_;
   pugi::xml_node model_;
   std::unordered_set<std::string> names_;  // every name used: openTCS names are unique across elements
+  std::vector<std::vector<AisleIndex>> outgoing_;  // [node] -> aisles written from it
 };
 
 }  // namespace
