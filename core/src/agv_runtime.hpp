@@ -93,6 +93,7 @@ struct AgvPower {
 struct AgvFaults {
   bool failure_pending = false;  // failed while moving or loading: stops at the next chance
   std::optional<std::size_t> breakdown;  // open BreakdownRecord
+  bool queued_for_bay = false;  // broken, in the repair bays' queue (at a park spot or where it stands)
 
   // Failed and not yet repaired: it takes no order and no charger meanwhile.
   bool out_of_service() const { return failure_pending || breakdown.has_value(); }

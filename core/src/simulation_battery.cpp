@@ -108,6 +108,13 @@ void SimulationEngine::go_flat(std::size_t agv) {
     a.power.charger = kNoNode;
     offer_free_charger();
   }
+  if (a.work.errand == Errand::repair && repairs_.holder(a.work.goal) == agv) {  // likewise a repair bay
+    const NodeIndex bay = a.work.goal;
+    repairs_.release(bay);
+    a.work.errand = Errand::none;
+    a.work.goal = kNoNode;
+    offer_free_repair_bay(bay);
+  }
   finish_pending(agv);
   end_stationary(agv);
   set_activity(agv, AgvActivity::flat);
@@ -123,6 +130,17 @@ void SimulationEngine::go_flat(std::size_t agv) {
   // Those waiting for its node would wait for good: let them decide again
   // (and the planners route around it).
   wake_all(safety_.take_node_waiters(a.motion.node));
+}
+
+// The AGVs on_sample looks at: parked (idle, not switched off) and not
+// queued for a charger yet.
+bool SimulationEngine::sample_would_act() const {
+  for (std::size_t i = 0; i < agvs_.size(); ++i) {
+    const AgvRuntime& a = agvs_[i];
+    if (a.status.activity != AgvActivity::idle || result_.agvs[i].finished_s || a.power.queued_for_charger) continue;
+    if (current_soc(i) < config_.battery.low_soc) return true;
+  }
+  return false;
 }
 
 void SimulationEngine::on_sample() {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <optional>
 
 namespace agvsim {
 
@@ -49,10 +50,17 @@ void SimulationEngine::on_technician_done(std::size_t agv) {
   // A bay is claimed for the AGV driving to it, so an unclaimed bay is free
   // even while the AGV repaired there last is still pulling out.
   const NodeIndex best = repairs_.nearest([&](NodeIndex n) { return route_m(agv, n); },
-                                          [&](std::size_t k) { return !repairs_.holder_at(k); });
+                                          [&](std::size_t k) {
+                                            return !repairs_.holder_at(k) && !flat_at(repairs_.spots()[k]);
+                                          });
   if (best == kNoNode) {
     // Every repair bay is taken: wait at a park spot, not in an aisle.
     repairs_.enqueue(agv);
+    a.faults.queued_for_bay = true;
+    // One on its way to a bay may have begun waiting for it before it was
+    // queued (while the technician was at work): it is served first now.
+    serve_bay_blockers();
+    if (a.work.errand == Errand::repair) return;
     const TaskPhase phase = a.work.phase;  // an order it carries stays its order
     go_rest(agv, IdleRule::nearest_park);
     if (a.work.task) a.work.phase = phase;
@@ -85,22 +93,30 @@ void SimulationEngine::on_repair_done(std::size_t agv) {
   // bays): the bay goes to the first AGV waiting for one.
   if (repairs_.holder(a.motion.node) == agv) {
     repairs_.release(a.motion.node);
-    if (const auto queued = repairs_.dequeue()) {
-      const std::size_t next = *queued;
-      repairs_.claim(a.motion.node, next);
-      AgvRuntime& n = agvs_[next];
-      claim_park(next, kNoNode);
-      n.work.errand = Errand::repair;
-      n.work.goal = a.motion.node;
-      result_.breakdowns[*n.faults.breakdown].repair_node = a.motion.node;
-      start_errand(next);
-    }
+    offer_free_repair_bay(a.motion.node);
   }
   emit(TraceKind::repaired, agv, a.motion.node);
   schedule(now_s() + failure_streams_[agv].next_gap_s(config_.breakdowns.mtbf_s), EventKind::failure, agv);
   set_activity(agv, AgvActivity::halted);
   a.status.since_s = now_s();
   resume_after_repair(agv);
+}
+
+void SimulationEngine::offer_free_repair_bay(NodeIndex bay) {
+  // A flat AGV never drives there; one served out of turn (hand_bay_to_blocker) is no longer queued.
+  const auto skip = [&](std::size_t k) { return agvs_[k].power.flat || !agvs_[k].faults.queued_for_bay; };
+  std::optional<std::size_t> queued = repairs_.dequeue();
+  while (queued && skip(*queued)) queued = repairs_.dequeue();
+  if (!queued) return;
+  const std::size_t next = *queued;
+  repairs_.claim(bay, next);
+  AgvRuntime& n = agvs_[next];
+  n.faults.queued_for_bay = false;
+  claim_park(next, kNoNode);
+  n.work.errand = Errand::repair;
+  n.work.goal = bay;
+  result_.breakdowns[*n.faults.breakdown].repair_node = bay;
+  start_errand(next);
 }
 
 void SimulationEngine::resume_after_repair(std::size_t agv) {
@@ -119,6 +135,53 @@ void SimulationEngine::resume_after_repair(std::size_t agv) {
     go_rest(agv, config_.idle == IdleRule::stay ? IdleRule::nearest_park : config_.idle);
   }
   at_node(agv);
+}
+
+void SimulationEngine::serve_bay_blockers() {
+  if (repairs_.empty()) return;
+  // The first in the queue got a bay, but a later one, broken where it
+  // stood for want of a free park spot, stands in its way (directly, or at
+  // the end of a chain of AGVs waiting for each other): none would ever
+  // move. The one in the way is served first; the other waits broken where
+  // it is, queued again.
+  for (std::size_t h = 0; h < agvs_.size(); ++h) {
+    const AgvRuntime& a = agvs_[h];
+    if (a.status.activity != AgvActivity::waiting || a.work.errand != Errand::repair) continue;
+    if (repairs_.holder(a.work.goal) != h) continue;
+    std::size_t end = h;
+    for (std::size_t steps = 0; steps <= agvs_.size(); ++steps) {  // a cycle is the resolver's
+      const AgvRuntime& e = agvs_[end];
+      if (e.status.activity != AgvActivity::waiting || !e.wait.waiting_for) break;
+      end = *e.wait.waiting_for;
+    }
+    const AgvRuntime& b = agvs_[end];
+    if (end != h && b.status.activity == AgvActivity::broken && b.faults.queued_for_bay && !b.power.flat) {
+      hand_bay_to(h, end);
+    }
+  }
+}
+
+void SimulationEngine::hand_bay_to(std::size_t agv, std::size_t blocker) {
+  AgvRuntime& a = agvs_[agv];
+  AgvRuntime& b = agvs_[blocker];
+  const NodeIndex bay = a.work.goal;
+  end_wait(agv);
+  set_activity(agv, AgvActivity::broken);
+  a.status.since_s = now_s();
+  a.work.errand = Errand::none;
+  a.work.goal = kNoNode;
+  repairs_.release(bay);
+  repairs_.enqueue(agv);
+  a.faults.queued_for_bay = true;
+  // Its place in the queue is now the blocker's: that one is dropped from
+  // the queue when it comes up (offer_free_repair_bay skips it).
+  b.faults.queued_for_bay = false;
+  repairs_.claim(bay, blocker);
+  claim_park(blocker, kNoNode);
+  b.work.errand = Errand::repair;
+  b.work.goal = bay;
+  result_.breakdowns[*b.faults.breakdown].repair_node = bay;
+  start_errand(blocker);
 }
 
 void SimulationEngine::drop_plans(std::size_t agv) {

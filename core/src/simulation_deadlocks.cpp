@@ -243,4 +243,17 @@ void SimulationEngine::record_gridlock() {
   for (std::size_t i : g.agvs) emit(TraceKind::gridlock, i, agvs_[i].motion.node);
 }
 
+bool SimulationEngine::end_out_of_events() {
+  if (all_done()) return true;
+  // Nothing will ever happen again, yet work is undone: what is left is
+  // held by flat batteries (an AGV with orders that ran empty, or one
+  // standing in the others' way for good). A gridlock, found at once
+  // instead of after watchdog_s of samples. A shift runs its clock out
+  // (the watchdog records the gridlock), as it does after any gridlock.
+  if (config_.shift_s) return false;
+  if (result_.gridlocks.empty() || result_.gridlocks.back().freed_s) record_gridlock();
+  stop_ = RunStatus::gridlock;
+  return true;
+}
+
 }  // namespace agvsim

@@ -189,6 +189,13 @@ void SimulationEngine::become_idle(std::size_t agv) {
   if (no_more_work(agv) && !config_.charge_parked_after_last_task && !a.power.queued_for_charger) {
     result_.agvs[agv].finished_s = now_s();
   }
+  // An AGV that began waiting for this one while it was busy was not
+  // nudged then (start_wait nudges idle blockers only) and nobody would wake
+  // it: now that this one rests in its way, it makes room.
+  const bool in_the_way = std::any_of(agvs_.begin(), agvs_.end(), [&](const AgvRuntime& o) {
+    return o.status.activity == AgvActivity::waiting && o.wait.waiting_for == agv;
+  });
+  if (in_the_way) nudge_if_idle(agv);
   if (!waiting_.empty()) request_dispatch();
 }
 
@@ -206,8 +213,18 @@ NodeIndex SimulationEngine::nearest_free_park(std::size_t agv) const {
 }
 
 NodeIndex SimulationEngine::nearest_free_charger(std::size_t agv) const {
-  return chargers_.nearest([&](NodeIndex n) { return route_m(agv, n); },
-                           [&](std::size_t k) { return free_for(chargers_, k, agv, safety_); });
+  // Unlike a park spot, a charger nobody holds is free even while the AGV
+  // charged there last still stands on it: it is about to leave (the charger
+  // is offered to the queue as its charge ends, before it has pulled out).
+  // Only a flat AGV on it takes it for good.
+  return chargers_.nearest([&](NodeIndex n) { return route_m(agv, n); }, [&](std::size_t k) {
+    return chargers_.free_for(k, agv) && !flat_at(chargers_.spots()[k]);
+  });
+}
+
+bool SimulationEngine::flat_at(NodeIndex node) const {
+  const auto standing = safety_.holder(node);
+  return standing && agvs_[*standing].power.flat;
 }
 
 void SimulationEngine::nudge_if_idle(std::size_t agv) {

@@ -178,8 +178,13 @@ RunResult SimulationEngine::run() {
       stop_ = config_.shift_s ? RunStatus::shift_end : RunStatus::sim_time_limit;
       break;
     }
-    // Sampling only watches: alone in the queue, the run is over.
-    if (queue_.size() == 1 && queue_.peek().payload.kind == EventKind::sample) break;
+    // Alone in the queue, the sample ends the run (end_out_of_events: a
+    // gridlock if work is undone), unless it still has an AGV to act on:
+    // one parked below low_soc (from the start, say) goes to charge at a sample.
+    if (queue_.size() == 1 && queue_.peek().payload.kind == EventKind::sample && !sample_would_act() &&
+        end_out_of_events()) {
+      break;
+    }
     const auto e = queue_.pop();
     const std::size_t agv = e.payload.agv;
     switch (e.payload.kind) {
@@ -251,6 +256,7 @@ RunResult SimulationEngine::run() {
 bool SimulationEngine::all_done() const {
   if (orders_finished_ != tasks_.size()) return false;
   for (const AgvRuntime& a : agvs_) {
+    if (a.status.activity == AgvActivity::flat) continue;  // at rest for good (its order, if any, is unfinished)
     if (a.status.activity != AgvActivity::idle || a.work.goal != kNoNode) return false;
   }
   return true;

@@ -89,6 +89,8 @@ class SimulationEngine final : public WorldView {
   void on_technician_done(std::size_t agv);
   void on_repair_done(std::size_t agv);
   void on_sample();
+  // The next sample sends a parked AGV to charge (see on_sample).
+  bool sample_would_act() const;
 
   // Orders.
   void assign_order(std::size_t agv, std::size_t task);
@@ -116,6 +118,18 @@ class SimulationEngine final : public WorldView {
   // stands on or holds; kNoNode when none is free or reachable.
   NodeIndex nearest_free_park(std::size_t agv) const;
   NodeIndex nearest_free_charger(std::size_t agv) const;
+  // A flat AGV stands on `node`: it blocks the spot for the rest of the run.
+  bool flat_at(NodeIndex node) const;
+  // A repair bay came free: the first AGV queued for one gets it.
+  void offer_free_repair_bay(NodeIndex bay);
+  // An AGV waiting on its way to the repair bay it holds, blocked (at the
+  // end of its wait-for chain) by a broken AGV queued for a bay, hands the
+  // bay to that one (hand_bay_to) and queues again.
+  void serve_bay_blockers();
+  void hand_bay_to(std::size_t agv, std::size_t blocker);
+  // Only the sample is left: true when the run ends here (completed, or a
+  // gridlock when work is undone); a shift samples on to its end instead.
+  bool end_out_of_events();
   // Route length from where `agv` stands to `node`.
   double route_m(std::size_t agv, NodeIndex node) const {
     return distances_.distance_m(agvs_[agv].motion.node, node);

@@ -210,6 +210,8 @@ void SimulationEngine::start_wait(std::size_t agv, const Arc& arc, const Refusal
   else safety_.wait_for_node(agv, refusal.node);
   emit(TraceKind::wait_begin, agv, a.motion.node, arc.to, arc.aisle);
   nudge_if_idle(refusal.blocker);
+  serve_bay_blockers();
+  if (a.status.activity != AgvActivity::waiting) return;  // it handed its repair bay over
   detect_deadlock(agv);
 }
 

@@ -83,7 +83,10 @@ NodeIndex SimulationEngine::choose_endpoint(std::size_t agv,
 
 void SimulationEngine::at_node(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
-  if (a.power.flat) {
+  // Run empty on the last edge to its charger: it plugs in (the charger
+  // supplies its draw) instead of standing flat on the charger for good.
+  const bool at_charger = a.work.errand == Errand::charge && a.motion.node == a.work.goal;
+  if (a.power.flat && !at_charger) {
     go_flat(agv);
     return;
   }
