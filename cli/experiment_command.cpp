@@ -6,6 +6,7 @@
 #include "command.hpp"
 #include "interrupt_flag.hpp"
 #include "learner_training.hpp"
+#include "number_checks.hpp"
 
 #include "agvsim/policies/registry.hpp"
 #include "agvsim/reports/summary_stats.hpp"
@@ -414,13 +415,13 @@ void add_experiment_command(CLI::App& app, CommandActions& actions) {
   add_learner_options(*cmd, args->learner);
   cmd->add_option("--scenario", args->scenario.scenario,
                   "Name of the scenario in the store (default: the layout's and the task file's names)");
-  cmd->add_option("--seeds", args->seeds, "Seeds 1..N per policy")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--seeds", args->seeds, "Seeds 1..N per policy")->check(positive_number())->capture_default_str();
   cmd->add_option("--episodes", args->episodes, "Training episodes per MADDPG learner and seed")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   cmd->add_option("--qlearning-episodes", args->qlearning_episodes,
                   "Training episodes for Q-learning per seed (its episodes are cheap)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   cmd->add_option("--db", args->db, "SQLite file for runs and training episodes");
   cmd->add_option("--policies", args->policies,

@@ -7,6 +7,7 @@
 #include "command.hpp"
 #include "layout_exchange.hpp"
 #include "layout_findings.hpp"
+#include "number_checks.hpp"
 
 #include "agvsim/graph/connectivity.hpp"
 #include "agvsim/graph/grid_warehouse.hpp"
@@ -215,8 +216,8 @@ int render(const RenderArguments& arguments) {
   auto map = arguments.map;
   if (map.title.empty()) map.title = fmt::format("agvsim layout: {}", arguments.layout.path);
   write_file_atomically(arguments.output_path, render_layout_svg(layout, tasks, map));
-  fmt::print("wrote {} ({} nodes, {} aisles{})\n", arguments.output_path, layout.node_count(),
-             layout.aisle_count(), tasks.empty() ? "" : fmt::format(", {} tasks", tasks.size()));
+  fmt::print(status_stream_for(arguments.output_path), "wrote {} ({} nodes, {} aisles{})\n", arguments.output_path,
+             layout.node_count(), layout.aisle_count(), tasks.empty() ? "" : fmt::format(", {} tasks", tasks.size()));
   return kExitOk;
 }
 
@@ -254,7 +255,7 @@ void add_layout_commands(CLI::App& app, CommandActions& actions) {
       ->add_option("--agvs", checked->agvs,
                    "Fleet size to check the tasks with, as simulate --agvs (default: one AGV per task, or the "
                    "highest agv column); with a .scen, also how many of its lines are read")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   validate_command->add_flag("--strict", checked->strict,
                              "Trap warnings (dead ends, long one-lane runs, ...) make the layout INVALID");
   actions.push_back({validate_command, [checked] { return validate(*checked); }});
@@ -263,9 +264,12 @@ void add_layout_commands(CLI::App& app, CommandActions& actions) {
   auto* render_command = layout->add_subcommand("render", "Draw a layout (and tasks) as an SVG map");
   add_layout_arguments(*render_command, drawn->layout);
   render_command->add_option("-o,--output", drawn->output_path, "SVG file to write")->required();
-  render_command->add_option("--scale", drawn->map.px_per_m, "Pixels per metre")
+  // The upper bound keeps width and height finite and a map below a few
+  // hundred thousand pixels for any layout within the coordinate limit.
+  render_command->add_option("--scale", drawn->map.px_per_m, "Pixels per metre (at most 1000)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number())
+      ->check(number_in(0.0, 1000.0));
   render_command->add_option("--title", drawn->map.title, "Title shown on the map");
   render_command->add_flag("--label-waypoints", drawn->map.label_waypoints,
                            "Also print the ids of waypoint (junction) nodes");

@@ -1,5 +1,7 @@
 #include "learner_training.hpp"
 
+#include "number_checks.hpp"
+
 #include "agvsim/policies/registry.hpp"
 
 #include <fmt/format.h>
@@ -67,7 +69,7 @@ void add_scenario_options(CLI::App& command, RunSpec& spec) {
                      fmt::format("Simulated-time limit (per episode when training), s (default: {} s for a "
                                  "learner on tasks, {} s otherwise)",
                                  kLearnerMaxSimTimeS, SimulationConfig{}.max_sim_time_s))
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
 }
 
 void settle_task_source(RunSpec& spec) {

@@ -1,11 +1,13 @@
 // agvsim: command-line entry point. Parses, dispatches to the chosen
 // subcommand, and turns errors into messages and exit codes (command.hpp).
 #include "command.hpp"
+#include "number_checks.hpp"
 
 #include "agvsim/io/input_error.hpp"
 
 #include <fmt/format.h>
 
+#include <csignal>
 #include <exception>
 
 namespace {
@@ -26,6 +28,10 @@ int run_reporting_errors(const std::function<int()>& run) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Past a file-size limit (ulimit -f) the kernel's default kills the process
+  // with SIGXFSZ before any message; ignored, the write fails with EFBIG and
+  // the store's or the output's error path names the file (issue 18).
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"agvsim: discrete-event simulator of AGV fleets in warehouses", "agvsim"};
   app.set_version_flag("--version", std::string("agvsim ") + AGVSIM_VERSION);
   app.require_subcommand(1);
@@ -42,6 +48,7 @@ int main(int argc, char** argv) {
   agvsim::cli::add_replay_command(app, actions);
   agvsim::cli::add_sweep_commands(app, actions);
   agvsim::cli::add_check_scenarios_command(app, actions);
+  agvsim::cli::check_every_number(app);
 
   try {
     app.parse(argc, argv);

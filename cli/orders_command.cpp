@@ -2,6 +2,7 @@
 // (agvsim/core/order_stream.hpp), written as a tasks.csv that simulate reads.
 #include "atomic_write.hpp"
 #include "command.hpp"
+#include "number_checks.hpp"
 
 #include "agvsim/core/order_stream.hpp"
 #include "agvsim/io/csv.hpp"
@@ -79,7 +80,7 @@ int generate(const GenerateArguments& args) {
 
   std::array<std::size_t, 3> by_type{};
   for (const auto& order : orders) ++by_type[static_cast<std::size_t>(order.type)];
-  fmt::print("wrote {}: {} orders (delivered {}, transported {}, relocated {}) over {:g} h, {} profile, seed {}\n",
+  fmt::print(status_stream_for(args.output_path), "wrote {}: {} orders (delivered {}, transported {}, relocated {}) over {:g} h, {} profile, seed {}\n",
              args.output_path, orders.size(), by_type[0], by_type[1], by_type[2], config.hours,
              to_string(config.profile), config.seed);
   return kExitOk;
@@ -99,10 +100,10 @@ void add_orders_commands(CLI::App& app, CommandActions& actions) {
   command->add_option("--layout", args->layout, "Layout folder or MovingAI .map")->capture_default_str();
   command->add_option("--hours", args->stream.hours, "Shift length in hours")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   command->add_option("--rate", args->stream.rate_per_hour, "Mean orders per hour over the shift")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   command->add_option("--mix", args->mix_text,
                       "Relative weights delivered:transported:relocated (default 12:12:6, Table 1)")
       ->check(mix_validator());
@@ -113,12 +114,12 @@ void add_orders_commands(CLI::App& app, CommandActions& actions) {
   command->add_option("--amplitude", args->stream.profile_amplitude,
                       "How far waves and peak swing the rate around its mean, as a fraction in [0, 1]")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(number_in(0.0, 1.0));
   command->add_option("--seed", args->stream.seed, "Seed of the order stream")->capture_default_str();
   auto* due = command->add_option("--due-after", args->due_after_s,
                                   "Each order is due this many seconds after its release")
                   ->capture_default_str()
-                  ->check(CLI::NonNegativeNumber);
+                  ->check(non_negative_number());
   command->add_flag("--no-due", args->no_due, "Leave due_s empty")->excludes(due);
   command->add_option("-o,--output", args->output_path, "orders CSV to write")->required();
   actions.push_back({command, [args] { return generate(*args); }});

@@ -46,13 +46,14 @@ int run_replay(const ReplayArguments& args) {
     fmt::print(stderr, "agvsim: {}: no such results store\n", args.db);
     return kExitInvalidInput;
   }
-  const ResultStore store(args.db);
+  // Read-only: a report or replay of a store in a read-only folder must work.
+  const ResultStore store(args.db, StoreAccess::read_only);
   const ReplayRun run = read_replay_run(store, args.run_id);
   const bool layout_given = !args.layout.empty();
   const Layout layout = load_run_layout(layout_given ? args.layout : run.layout, layout_given, args.run_id);
   write_file_atomically(args.output_path, render_replay_page(run, layout));
-  fmt::print("wrote {}: run {} ({}, {} AGVs, {} events, {:.1f} s)\n", args.output_path, run.run_id, run.policy,
-             run.agvs.size(), run.events.size(), run.end_s);
+  fmt::print(status_stream_for(args.output_path), "wrote {}: run {} ({}, {} AGVs, {} events, {:.1f} s)\n",
+             args.output_path, run.run_id, run.policy, run.agvs.size(), run.events.size(), run.end_s);
   return kExitOk;
 }
 

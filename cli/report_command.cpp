@@ -77,8 +77,10 @@ std::string selection_text(const ReportFilter& filter) {
 std::string report_document(const std::vector<ReportSection>& sections, const ReportArguments& args) {
   std::string text = !args.sections.empty()    ? std::string()
                      : args.format == "markdown"
-                         ? fmt::format("# agvsim report\n\nStore `{}`, {}.\n\n", args.db, selection_text(args.filter))
-                         : fmt::format("agvsim report of {} ({})\n\n", args.db, selection_text(args.filter));
+                         ? fmt::format("# agvsim report\n\nStore {}, {}.\n\n", markdown_text(args.db),
+                                       markdown_text(selection_text(args.filter)))
+                         : fmt::format("agvsim report of {} ({})\n\n", visible_text(args.db),
+                                       visible_text(selection_text(args.filter)));
   for (const ReportSection& section : sections) text += render(section.table, args.format) + "\n";
   return text;
 }
@@ -118,7 +120,8 @@ int run_report(const ReportArguments& args) {
     fmt::print(stderr, "agvsim: error: {}: not an agvsim results store (the file is empty)\n", args.db);
     return kExitInvalidInput;
   }
-  const ResultStore store(args.db);
+  // Read-only: a report or replay of a store in a read-only folder must work.
+  const ResultStore store(args.db, StoreAccess::read_only);
   std::vector<ReportSection> sections = report_sections(store, args.filter, args.sections);
   if (!args.columns.empty()) {
     try {

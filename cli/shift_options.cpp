@@ -1,5 +1,7 @@
 #include "shift_options.hpp"
 
+#include "number_checks.hpp"
+
 
 #include <fmt/format.h>
 
@@ -23,9 +25,9 @@ void add_shift_options(CLI::App& c, ShiftSpec& o) {
                "--tasks, fifo-nearest with --orders)")
       ->check(CLI::IsMember(list_dispatchers()));
   c.add_option("--agvs", o.agvs, "Fleet size (default: one per task; 30 with --orders)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   c.add_option("--hours", o.hours, "Shift length in hours (default with --orders: up to the last release)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   c.add_option("--idle", o.idle, "Where idle AGVs go: home, nearest-park, stay")
       ->check(CLI::IsMember({"home", "nearest-park", "stay"}))
       ->capture_default_str();
@@ -34,33 +36,33 @@ void add_shift_options(CLI::App& c, ShiftSpec& o) {
   c.add_option_function<double>(
        "--battery-kwh", [&o](double v) { o.battery.capacity_j = v * kJoulesPerKwh; },
        fmt::format("Battery capacity, kWh [{}]", o.battery.capacity_j / kJoulesPerKwh))
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   c.add_option("--initial-soc", o.battery.initial_soc, "State of charge at the start, 0..1")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(number_in(0.0, 1.0))
       ->capture_default_str();
   c.add_option("--low-soc", o.battery.low_soc, "Go to charge below this state of charge")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(number_in(0.0, 1.0))
       ->capture_default_str();
   c.add_option("--target-soc", o.battery.target_soc, "Charge up to this state of charge (< 1)")
-      ->check(CLI::Range(0.0, 0.999))
+      ->check(number_in(0.0, 0.999))
       ->capture_default_str();
   c.add_option_function<double>(
        "--charge-kw", [&o](double v) { o.battery.charge_power_w = v * kWattsPerKw; },
        fmt::format("Charger power, kW [{}]", o.battery.charge_power_w / kWattsPerKw))
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   c.add_option("--mtbf-h", o.mtbf_h, "Mean time between breakdowns per AGV, hours (0: none)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   c.add_option("--response-min", o.response_min, "A broken AGV waits this long for a technician, min")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   c.add_option("--repair-min", o.repair_min, "Repair time at the repair node, min")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   c.add_option("--deadlock-retry", o.deadlock_retry_s,
                "With --orders: AGVs of a gridlock no one can back out of decide again after this "
                "long, s (0: the run ends there)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   c.add_option("--bay-admission", o.bay_admission_nodes,
                "An AGV bound for a cul-de-sac of at most this many nodes (a door or park bay) waits short "
@@ -71,7 +73,7 @@ void add_shift_options(CLI::App& c, ShiftSpec& o) {
                "(0: no limit; docs/shifts.md, \"Capacity\")")
       ->capture_default_str();
   c.add_option("--sample-interval", o.sample_interval_s, "Battery and charger-queue sampling, s")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
 }
 

@@ -5,6 +5,7 @@
 #include "command.hpp"
 #include "interrupt_flag.hpp"
 #include "learner_training.hpp"
+#include "number_checks.hpp"
 
 #include "agvsim/io/input_error.hpp"
 #include "agvsim/policies/registry.hpp"
@@ -17,6 +18,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <deque>
+#include <exception>
 #include <filesystem>
 #include <memory>
 #include <numeric>
@@ -120,7 +122,20 @@ int run_train(TrainArguments args) {
     if (outcome.episodes.empty()) {
       fmt::print("no episode ran, so no model was saved\n");
     } else {
-      save_model(args.save, spec.policy, scenario.layout, *policy);
+      try {
+        save_model(args.save, spec.policy, scenario.layout, *policy);
+      } catch (...) {
+        // The run exits 1; its row must not say "running" for ever. The
+        // save's own error is the one the user needs, so a second failure
+        // while marking the row is dropped.
+        if (store) {
+          try {
+            store->finish_training_run(outcome.training_run, "failed", "");
+          } catch (const std::exception&) {
+          }
+        }
+        throw;
+      }
       model_file = args.save;
       fmt::print("saved model to {} ({})\n", args.save,
                  policy->portable() ? std::string("any layout and fleet size")
@@ -145,10 +160,10 @@ void add_train_command(CLI::App& app, CommandActions& actions) {
   cmd->add_option("--policy", args->spec.policy, fmt::format("Learning policy: {}", learning_policy_names_text()))
       ->capture_default_str();
   cmd->add_option("--epsilon", args->spec.training.options.epsilon, "eps-maddpg: probability of a random action")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(number_in(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--episodes", args->spec.training.episodes, "Training episodes")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   cmd->add_option("--seed", args->spec.seed, "Seed of the learner and of the episodes (episode e uses seed + e)")
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}))

@@ -7,6 +7,8 @@
 #include "agvsim/io/csv_table.hpp"
 #include "agvsim/io/input_error.hpp"
 
+#include "id_text.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -74,6 +76,8 @@ std::vector<std::string> split_aliases(std::string_view text, CsvRecord& record)
     while (!alias.empty() && (alias.back() == ' ' || alias.back() == '\t')) alias.remove_suffix(1);
     if (alias.empty()) {
       record.report(fmt::format("empty alias in '{}'", text));
+    } else if (!check_no_control_characters(record, "alias", alias)) {
+      // reported at the line; the alias is left out
     } else if (std::find(aliases.begin(), aliases.end(), alias) != aliases.end()) {
       record.report(fmt::format("alias '{}' is listed twice", alias));
     } else {
@@ -142,7 +146,7 @@ void read_obstacles(LayoutDraft& draft, DiagnosticSink& sink, const CsvLimits& l
   std::unordered_map<std::string, std::size_t> first_line;
   for (std::size_t r = 0; r < table->size(); ++r) {
     CsvRecord record(*table, r, sink);
-    const auto id = record.word("id", Presence::required);
+    const auto id = read_id(record, "id", Presence::required);
     const auto kind = record.word("kind", Presence::required);
     const auto x = coordinate(record, "x_m", Presence::required);
     const auto y = coordinate(record, "y_m", Presence::required);
@@ -173,7 +177,7 @@ void read_nodes(LayoutDraft& draft, DiagnosticSink& sink, const LayoutLimits& li
   std::unordered_map<std::string, std::size_t> first_line;
   for (std::size_t r = 0; r < table->size(); ++r) {
     CsvRecord record(*table, r, sink);
-    const auto id = record.word("id", Presence::required);
+    const auto id = read_id(record, "id", Presence::required);
     const auto kind_text = record.word("kind", Presence::required);
     const auto x = coordinate(record, "x_m", Presence::required);
     const auto y = coordinate(record, "y_m", Presence::required);
@@ -211,7 +215,7 @@ void read_nodes(LayoutDraft& draft, DiagnosticSink& sink, const LayoutLimits& li
 
 // Looks an edge endpoint up; reports it unless nodes.csv named it in a rejected row.
 std::optional<NodeIndex> endpoint(const LayoutDraft& draft, CsvRecord& record, const char* column) {
-  const auto id = record.word(column, Presence::required);
+  const auto id = read_id(record, column, Presence::required);
   if (!id) return std::nullopt;
   if (const auto it = draft.node_by_id.find(std::string(*id)); it != draft.node_by_id.end()) {
     return it->second;

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <optional>
 #include <string_view>
 
 namespace agvsim {
@@ -388,7 +389,43 @@ std::int64_t read_schema_version(const sqlite::Database& db) {
   return statement.column_integer(0);
 }
 
-sqlite::Database open_result_store(const std::string& path) {
+namespace {
+
+// The read-only connection: no journal switch, no migration, no views made;
+// nullopt when the store needs an upgrade first (an older schema or stale
+// report views). create_report_views only writes when the views are stale,
+// so on a current store it reads and returns; on a stale one its write
+// fails (SQLITE_READONLY).
+std::optional<sqlite::Database> open_for_reading(const std::string& path) {
+  sqlite::Database db(path, sqlite::Access::read_only);
+  sqlite3_busy_timeout(db.get(), ResultStore::kBusyTimeoutMs);
+  const std::int64_t version = read_schema_version(db);
+  check_schema_version(db, version);
+  if (version < ResultStore::kSchemaVersion) return std::nullopt;
+  try {
+    create_report_views(db);
+  } catch (const StoreError&) {
+    return std::nullopt;
+  }
+  return db;
+}
+
+}  // namespace
+
+sqlite::Database open_result_store(const std::string& path, StoreAccess access) {
+  if (access == StoreAccess::read_only) {
+    if (auto db = open_for_reading(path)) return std::move(*db);
+    // Upgraded once with write access, when there is any; a reader cannot go on without.
+    try {
+      open_result_store(path, StoreAccess::read_write);
+    } catch (const StoreError& upgrade) {
+      throw StoreError(path, fmt::format("the store was written by an older agvsim and needs an upgrade, "
+                                         "which needs write access ({})",
+                                         upgrade.what()));
+    }
+    if (auto db = open_for_reading(path)) return std::move(*db);
+    throw StoreError(path, "the store could not be upgraded for reading");
+  }
   sqlite::Database db(path);
   sqlite3_busy_timeout(db.get(), ResultStore::kBusyTimeoutMs);
   // Check before changing anything, so a refused file is left as it was.

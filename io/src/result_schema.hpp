@@ -12,7 +12,9 @@ namespace agvsim {
 // Opens or creates the file with busy_timeout, WAL journal and foreign keys,
 // brings an older schema to ResultStore::kSchemaVersion, and refuses a newer
 // one or another program's database without changing the file.
-sqlite::Database open_result_store(const std::string& path);
+// StoreAccess::read_only opens without writing (ResultStore's constructor says how
+// an older file is handled).
+sqlite::Database open_result_store(const std::string& path, StoreAccess access = StoreAccess::read_write);
 
 std::int64_t read_schema_version(const sqlite::Database& db);
 

@@ -35,7 +35,7 @@ std::optional<std::string> empty_as_null(const std::string& text) {
 }  // namespace
 
 struct ResultStore::Connection {
-  explicit Connection(const std::string& path) : db(open_result_store(path)) {}
+  Connection(const std::string& path, StoreAccess access) : db(open_result_store(path, access)) {}
 
   sqlite::Database db;  // first: the statements below are finalised before it closes
   TableWriter<decltype(kRunsTable)> runs{db, kRunsTable};
@@ -52,7 +52,9 @@ struct ResultStore::Connection {
   ShiftWriters shift{db};
 };
 
-ResultStore::ResultStore(const std::string& path) : connection_(std::make_unique<Connection>(path)) {}
+ResultStore::ResultStore(const std::string& path) : ResultStore(path, StoreAccess::read_write) {}
+ResultStore::ResultStore(const std::string& path, StoreAccess access)
+    : connection_(std::make_unique<Connection>(path, access)) {}
 ResultStore::~ResultStore() = default;
 ResultStore::ResultStore(ResultStore&&) noexcept = default;
 ResultStore& ResultStore::operator=(ResultStore&&) noexcept = default;

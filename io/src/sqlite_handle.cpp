@@ -20,35 +20,75 @@ int to_byte_count(std::string_view text, const Database& db) {
   return static_cast<int>(text.size());
 }
 
+bool has_write_ahead_log(const std::string& path) {
+  std::error_code error;
+  const auto bytes = std::filesystem::file_size(path + "-wal", error);
+  return !error && bytes > 0;
+}
+
+// file:PATH?immutable=1, with the characters a URI gives meaning to escaped.
+std::string immutable_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (const char c : std::filesystem::absolute(path).string()) {
+    if (c == '%' || c == '?' || c == '#') {
+      uri += fmt::format("%{:02X}", static_cast<unsigned char>(c));
+    } else {
+      uri += c;
+    }
+  }
+  return uri + "?immutable=1";
+}
+
 }  // namespace
 
-Database::Database(std::string path) : path_(std::move(path)) {
+Database::Database(std::string path, Access access) : path_(std::move(path)) {
   // SQLite only says "unable to open database file"; name the real cause.
   const std::filesystem::path parent = std::filesystem::path(path_).parent_path();
   std::error_code error;
   if (!parent.empty() && !std::filesystem::is_directory(parent, error)) {
-    throw StoreError(path_, fmt::format("cannot create the database: directory '{}' does not exist",
-                                        parent.string()));
+    throw StoreError(path_, fmt::format("cannot {} the database: directory '{}' does not exist",
+                                        access == Access::read_only ? "open" : "create", parent.string()));
   }
   if (std::filesystem::is_directory(path_, error)) {
     throw StoreError(path_, "cannot open the database: the path is a directory");
   }
-  // The WAL journal is created next to the file, so even an existing database
-  // needs a writable folder; SQLite would only say "unable to open database file".
   const std::string folder = parent.empty() ? std::string(".") : parent.string();
-  if (::access(folder.c_str(), W_OK) != 0) {
+  if (access == Access::read_only) {
+    if (!std::filesystem::exists(path_, error)) throw StoreError(path_, "no such results store");
+    if (::access(path_.c_str(), R_OK) != 0) throw StoreError(path_, "cannot read the database: permission denied");
+  } else if (::access(folder.c_str(), W_OK) != 0) {
+    // The WAL journal is created next to the file, so even an existing database
+    // needs a writable folder; SQLite would only say "unable to open database file".
     throw StoreError(path_, fmt::format("cannot write the database: directory '{}' is not writable",
                                         folder));
   }
+  int flags = access == Access::read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  std::string name = path_;
+  if (access == Access::read_only && ::access(folder.c_str(), W_OK) != 0) {
+    // Reading a WAL store needs its -shm index, which SQLite creates next to
+    // the file. Without a write-ahead log to read nothing can be missed by
+    // reading the file as immutable (no writer can exist: it would need to
+    // create the log in this folder). With a log, its committed runs live
+    // only there: refuse rather than show a store without them.
+    if (has_write_ahead_log(path_)) {
+      throw StoreError(path_, fmt::format("cannot read the database: its write-ahead log {}-wal holds runs not yet "
+                                          "in the file and directory '{}' is not writable (the log's index "
+                                          "{}-shm cannot be made); open it once where it can be written, or "
+                                          "copy the file with its -wal to a writable folder",
+                                          path_, folder, path_));
+    }
+    name = immutable_uri(path_);
+    flags |= SQLITE_OPEN_URI;
+  }
   sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(path_.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  const int rc = sqlite3_open_v2(name.c_str(), &raw, flags, nullptr);
   db_.reset(raw);  // owned even on failure: sqlite3_open_v2 may allocate a handle anyway
   if (rc != SQLITE_OK) {
     if (!db_) throw StoreError(path_, "cannot open the database: out of memory");
     fail("cannot open the database");
   }
   sqlite3_extended_result_codes(db_.get(), 1);
-  if (sqlite3_db_readonly(db_.get(), "main") == 1) {
+  if (access == Access::read_write && sqlite3_db_readonly(db_.get(), "main") == 1) {
     throw StoreError(path_, "cannot write the database: the file is read-only");
   }
 }

@@ -21,10 +21,14 @@ struct StatementFinalizer {
   void operator()(sqlite3_stmt* statement) const noexcept { sqlite3_finalize(statement); }
 };
 
+enum class Access {
+  read_write,  // creates the file when missing; needs a writable folder (WAL)
+  read_only,   // never writes, never creates: for commands that only read
+};
+
 class Database {
  public:
-  // Opens read-write, creating the file when missing.
-  explicit Database(std::string path);
+  explicit Database(std::string path, Access access = Access::read_write);
 
   sqlite3* get() const { return db_.get(); }
   const std::string& path() const { return path_; }

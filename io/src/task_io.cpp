@@ -8,6 +8,8 @@
 #include "agvsim/io/csv_table.hpp"
 #include "agvsim/io/input_error.hpp"
 
+#include "id_text.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -24,7 +26,7 @@ CsvSchema task_schema() {
 
 std::vector<NodeIndex> resolve_endpoint(const Layout& layout, CsvRecord& record,
                                         const char* column) {
-  const auto name = record.word(column, Presence::required);
+  const auto name = read_id(record, column, Presence::required);
   if (!name) return {};
   auto nodes = layout.resolve(*name);
   if (nodes.empty()) record.report(fmt::format("{} '{}' is not a node id or alias", column, *name));
@@ -90,7 +92,7 @@ std::vector<Task> load_tasks(const std::string& path, const Layout& layout, cons
   for (std::size_t r = 0; r < table->size(); ++r) {
     CsvRecord record(*table, r, sink);
     Task task;
-    if (const auto id = record.word("id", Presence::required)) {
+    if (const auto id = read_id(record, "id", Presence::required)) {
       task.id = std::string(*id);
       const auto [it, inserted] = first_line.emplace(task.id, record.line());
       if (!inserted) {

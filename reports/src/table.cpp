@@ -61,6 +61,19 @@ std::string padded(std::string_view cell, std::size_t width, bool right) {
   return right ? fill + std::string(cell) : std::string(cell) + fill;
 }
 
+bool is_control(char c) {
+  const auto byte = static_cast<unsigned char>(c);
+  return byte < 0x20U || byte == 0x7FU;
+}
+
+// U+2400 + code for 0x00..0x1F, U+2421 for DEL, as UTF-8.
+std::string control_picture(char c) {
+  const auto byte = static_cast<unsigned char>(c);
+  const unsigned picture = byte == 0x7FU ? 0x2421U : 0x2400U + byte;
+  return {static_cast<char>(0xE0U | (picture >> 12)), static_cast<char>(0x80U | ((picture >> 6) & 0x3FU)),
+          static_cast<char>(0x80U | (picture & 0x3FU))};
+}
+
 bool is_word_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; }
 
 // A cell shows its text as written on GitHub: `|` would end the cell, and
@@ -73,8 +86,10 @@ std::string markdown_cell(std::string_view cell) {
   for (std::size_t i = 0; i < cell.size(); ++i) {
     const char c = cell[i];
     const bool inside_word = i > 0 && i + 1 < cell.size() && is_word_char(cell[i - 1]) && is_word_char(cell[i + 1]);
-    if (c == '\n' || c == '\r') {
+    if (c == '\n' || c == '\r' || c == '\t') {
       out += ' ';
+    } else if (is_control(c)) {
+      out += control_picture(c);
     } else if (std::string_view("|\\`*~<&").find(c) != std::string_view::npos || (c == '_' && !inside_word) ||
                (c == '[' && cell.find("](", i) != std::string_view::npos)) {
       out += '\\';
@@ -98,8 +113,29 @@ std::string csv_field(std::string_view cell) {
 
 }  // namespace
 
-std::string render_text(const Table& table) {
-  check_widths(table);
+std::string markdown_text(std::string_view text) { return markdown_cell(text); }
+
+std::string visible_text(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    if (is_control(c)) {
+      out += control_picture(c);
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string render_text(const Table& shown) {
+  check_widths(shown);
+  Table table = shown;
+  table.title = visible_text(table.title);
+  for (std::string& cell : table.header) cell = visible_text(cell);
+  for (auto& row : table.rows) {
+    for (std::string& cell : row) cell = visible_text(cell);
+  }
   const std::size_t columns = table.header.size();
   std::vector<std::size_t> widths(columns, 0);
   std::vector<bool> right(columns, false);

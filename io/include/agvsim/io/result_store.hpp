@@ -125,6 +125,11 @@ struct QueryResult {
   std::size_t column(std::string_view name) const;
 };
 
+// How a ResultStore opens its file. A reader (report, replay) opens it
+// read-only, so a store in a read-only folder or on read-only media can be
+// read; every write_* and begin_* call then throws StoreError.
+enum class StoreAccess { read_write, read_only };
+
 // One SQLite file. Not thread-safe: one store per thread; several processes
 // may write one file at once (WAL journal, writers wait up to busy_timeout_ms).
 class ResultStore {
@@ -138,6 +143,12 @@ class ResultStore {
   // or migrated. Throws StoreError for a missing directory, a file that is
   // not an agvsim store, or a schema newer than kSchemaVersion.
   explicit ResultStore(const std::string& path);
+  // With StoreAccess::read_only: opens an existing file without creating,
+  // migrating or writing anything (no StoreError for a read-only folder).
+  // A file of an older schema, or with report views of an older agvsim, is
+  // upgraded first when it can be written, else refused with a message
+  // saying so; a missing file is refused ("no such results store").
+  ResultStore(const std::string& path, StoreAccess access);
   ~ResultStore();
   ResultStore(ResultStore&&) noexcept;
   ResultStore& operator=(ResultStore&&) noexcept;

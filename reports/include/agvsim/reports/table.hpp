@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace agvsim {
@@ -27,9 +28,19 @@ std::string render_text(const Table& table);
 
 // "## title" (when set) and a pipe table, aligned as render_text; `|` in a
 // cell is escaped and line breaks become spaces, so a cell cannot break the
-// table, and what GitHub would render as code, emphasis, HTML or a link is
+// table, other control characters are shown as by visible_text, and what GitHub would render as code, emphasis, HTML or a link is
 // escaped, so a cell shows its text as written.
 std::string render_markdown(const Table& table);
+
+// `text` escaped as render_markdown escapes a cell, for Markdown written
+// around the tables (a store's path, the selection of a report).
+std::string markdown_text(std::string_view text);
+
+// `text` with every control character (below 0x20 and DEL) shown as its
+// Unicode control picture (0x1B -> U+241B), so a name from a file or a
+// store cannot move the cursor, recolour or clear a terminal. render_text
+// and render_markdown show every cell and title this way.
+std::string visible_text(std::string_view text);
 
 // Header and rows, CRLF line ends; a field holding a comma, a double quote,
 // CR or LF is quoted, its quotes doubled. The title is not written.
