@@ -12,6 +12,7 @@
 #include "agvsim/policies/registry.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -245,6 +246,13 @@ void check_store(const Case& c, const ResultStore& store, std::int64_t run_id) {
 
 struct Tally {
   std::map<std::string, int> seen;
+  // The runs that ended stalled (no event left with work undone), by their
+  // settings, so that a failure names every one to rerun.
+  std::vector<std::string> stalled;
+  // Runs that ended in a gridlock (or had a gridlock episode in a shift)
+  // with no flat battery to blame: the engine left work undone that the
+  // fleet could have done.
+  std::vector<std::string> stuck_unexplained;
   void add(const std::string& what) { ++seen[what]; }
 };
 
@@ -282,6 +290,11 @@ void run_and_check(const Case& c, const Layout& layout, const std::vector<Task>&
   info.scenario = "accounting";
   check_store(c, store, store.write_run(info, r, layout, tasks));
   tally.add(std::string(to_string(r.status)));
+  if (r.status == RunStatus::stalled) tally.stalled.push_back(c.describe());
+  const bool stuck =
+      r.status == RunStatus::gridlock || r.status == RunStatus::unresolvable_deadlock || !r.gridlocks.empty();
+  if (stuck && r.flat_batteries.empty()) tally.stuck_unexplained.push_back(c.describe());
+  if (stuck && !r.flat_batteries.empty()) tally.add("stuck behind a flat battery");
   if (!r.breakdowns.empty()) tally.add("with breakdowns");
   if (!r.charges.empty()) tally.add("with charges");
   if (!r.flat_batteries.empty()) tally.add("with a flat battery");
@@ -312,6 +325,20 @@ TEST(AccountingProperty, SumsHoldOnGeneratedRuns) {
   }
   EXPECT_EQ(runs, kRuns);
   std::printf("%zu runs: %s\n", runs, summary(tally).c_str());
+  // A run that stopped making progress is a failure, whatever its exit
+  // code: none may end stalled (its events ran out with work undone).
+  EXPECT_TRUE(tally.stalled.empty()) << tally.stalled.size() << " stalled runs:\n"
+                                     << fmt::format("{}", fmt::join(tally.stalled, "\n"));
+  // Gridlocks only where the fleet is truly trapped. The generated layouts
+  // are well-formed (the resolver frees every wait-for cycle on them), but a
+  // small battery can run flat on the way to a charger, and a flat AGV
+  // holds its node for good (docs/shifts.md): it keeps its own orders
+  // undone and can close the only way to a door, charger or repair bay.
+  // Counted exactly, so that a change that strands AGVs some other way, or
+  // strands more of them, fails here.
+  EXPECT_TRUE(tally.stuck_unexplained.empty()) << tally.stuck_unexplained.size() << " runs stuck without a flat battery:\n"
+                                               << fmt::format("{}", fmt::join(tally.stuck_unexplained, "\n"));
+  EXPECT_EQ(tally.seen["stuck behind a flat battery"], 20);
   // The generator must reach the situations the sums are about.
   EXPECT_GT(tally.seen["with breakdowns"], 10);
   EXPECT_GT(tally.seen["with charges"], 10);
