@@ -100,8 +100,10 @@ int run_sweep(const SweepArguments& args) {
 }
 
 int run_merge(const MergeArguments& args) {
+  const OutputLock lock(args.out);  // not while a sweep or another merge writes OUT
   const auto start = SweepClock::now();
   const MergeCounts total = merge_stores(args.out, args.shards);
+  for (const std::string& line : total.skipped) fmt::print(stderr, "{}\n", line);
   fmt::print("merged {} runs and {} training runs from {} stores into {} in {:.3f} s\n", total.runs,
              total.training_runs, args.shards.size(), args.out, seconds_since(start));
   return kExitOk;

@@ -12,13 +12,19 @@
 
 #include <fmt/format.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <ctime>
 #include <fstream>
 #include <stdexcept>
 
@@ -30,7 +36,12 @@ inline constexpr std::size_t kMaxErrorBytes = std::size_t{1} << 20;
 // The child's side: run the job, leave the error text in a file, exit. Never
 // returns; _exit skips the parent's atexit handlers, stdio buffers and (under
 // MPI) the MPI library's finalisation, which belongs to the parent.
-[[noreturn]] void run_job_in_child(const SweepJob& job, const std::string& shard, const std::string& error_file) {
+[[noreturn]] void run_job_in_child(const SweepJob& job, const std::string& shard, const std::string& error_file,
+                                   pid_t parent) {
+  // Die with the sweep: an orphan would go on writing a shard nobody merges.
+  // The parent may have died before prctl took effect, hence the check after.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) _exit(1);
   ::signal(SIGINT, SIG_DFL);  // the parent's handler only tells the parent to stop
   int code = 0;
   std::string error;
@@ -57,10 +68,57 @@ double seconds_since(SweepClock::time_point start) {
   return std::chrono::duration<double>(SweepClock::now() - start).count();
 }
 
+OutputLock::OutputLock(const std::string& db) {
+  const std::string lock_path = db + ".lock";
+  fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error(fmt::format("{}: cannot create the lock file: {}", lock_path, std::strerror(errno)));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    std::string holder = read_text_file(lock_path, 4096);
+    ::close(fd_);
+    if (error != EWOULDBLOCK) {
+      throw std::runtime_error(fmt::format("{}: cannot lock it: {}", lock_path, std::strerror(error)));
+    }
+    if (!holder.empty() && holder.back() == '\n') holder.pop_back();
+    throw std::runtime_error(fmt::format("{} is being written by another sweep or merge ({}); wait for it to end "
+                                         "or choose another --db",
+                                         db, holder.empty() ? "starting" : holder));
+  }
+  char host[256] = "?";
+  ::gethostname(host, sizeof host - 1);
+  const std::time_t now = std::time(nullptr);
+  char since[32] = "";
+  std::strftime(since, sizeof since, "%Y-%m-%d %H:%M:%S", std::localtime(&now));
+  const std::string text = fmt::format("pid {} on {} since {}\n", ::getpid(), host, since);
+  if (::ftruncate(fd_, 0) == 0) (void)!::pwrite(fd_, text.data(), text.size(), 0);
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the flock
+}
+
 SweepScratch SweepScratch::fresh_beside(const std::string& db) {
-  SweepScratch scratch{std::filesystem::path(db).concat(".shards")};
-  std::filesystem::remove_all(scratch.folder);
-  std::filesystem::create_directories(scratch.folder);
+  auto lock = std::make_shared<const OutputLock>(db);
+  const std::filesystem::path out(db);
+  const std::filesystem::path beside = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+  const std::string prefix = out.filename().string() + ".sweep-";
+  // Holding the lock, every other scratch folder of OUT is a stopped sweep's
+  // (as is OUT.shards/, where agvsim before issue 18 kept them).
+  std::error_code ignored;
+  for (const auto& entry : std::filesystem::directory_iterator(beside, ignored)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_directory() && (name.rfind(prefix, 0) == 0 || name == out.filename().string() + ".shards")) {
+      fmt::print(stderr, "note: {} holds the shards of a sweep into {} that did not finish; they are not merged "
+                         "(agvsim merge {} {}/job-*.sqlite merges them, then remove the folder)\n",
+                 entry.path().string(), db, db, entry.path().string());
+    }
+  }
+  std::string name_template = (beside / fmt::format("{}{}-XXXXXX", prefix, ::getpid())).string();
+  if (::mkdtemp(name_template.data()) == nullptr) {
+    throw std::runtime_error(fmt::format("cannot create a scratch folder beside {}: {}", db, std::strerror(errno)));
+  }
+  SweepScratch scratch{std::filesystem::path(name_template)};
+  scratch.lock_ = std::move(lock);
   return scratch;
 }
 
@@ -74,9 +132,10 @@ std::string SweepScratch::error(std::size_t job) const {
 pid_t start_job_process(const SweepJob& job, const std::string& shard, const std::string& error_file) {
   std::fflush(stdout);
   std::fflush(stderr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("cannot start a worker process (fork failed)");
-  if (pid == 0) run_job_in_child(job, shard, error_file);
+  if (pid == 0) run_job_in_child(job, shard, error_file, parent);
   return pid;
 }
 

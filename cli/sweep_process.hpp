@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,9 +29,31 @@ struct SweepArguments {
 using SweepClock = std::chrono::steady_clock;
 double seconds_since(SweepClock::time_point start);
 
+// An exclusive lock on OUT for one sweep or merge: flock on OUT.lock (a
+// file of its own, since SQLite's POSIX locks on OUT are released by any
+// close in the process). Held until destroyed; the kernel drops it when the
+// holder dies, so a killed sweep never leaves OUT locked.
+class OutputLock {
+ public:
+  // Throws std::runtime_error naming the holder (pid, host, start time) when
+  // another sweep or merge holds it.
+  explicit OutputLock(const std::string& db);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 // Where a sweep keeps a job's shard and error text until the merge.
-struct SweepScratch {
-  // OUT.sqlite.shards/, emptied: what an earlier sweep into OUT left is gone.
+class SweepScratch {
+ public:
+  explicit SweepScratch(std::filesystem::path scratch_folder) : folder(std::move(scratch_folder)) {}
+  // Locks OUT for the whole sweep (the second sweep into one OUT is refused
+  // at its start) and creates a folder of this sweep's own beside it,
+  // OUT.sweep-<pid>-<random>/: folders a killed sweep left are never reused
+  // nor merged, only named on stderr for `agvsim merge`.
   static SweepScratch fresh_beside(const std::string& db);
 
   std::filesystem::path folder;
@@ -38,10 +61,15 @@ struct SweepScratch {
   // shards in the file's order after an aborted sweep.
   std::string shard(std::size_t job) const;
   std::string error(std::size_t job) const;
+
+ private:
+  std::shared_ptr<const OutputLock> lock_;  // shared: copies of the scratch keep it
 };
 
 // Forks a process that runs `job` into a fresh store at `shard` and, if it
-// fails, leaves the error text in `error_file`. Returns the child's pid.
+// fails, leaves the error text in `error_file`. Returns the child's pid. The
+// child dies with this process (PR_SET_PDEATHSIG): a sweep killed with
+// SIGKILL leaves no worker writing shards.
 pid_t start_job_process(const SweepJob& job, const std::string& shard, const std::string& error_file);
 
 // Empty when the job's process exited with 0; else why it failed.

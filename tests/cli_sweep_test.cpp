@@ -109,5 +109,35 @@ TEST_F(CliSweep, MergeRemapsTheIdsOfEachStore) {
   EXPECT_EQ(agvsim("merge " + quoted(path("all.sqlite")) + " " + quoted(path("missing.sqlite"))).exit_code, 1);
 }
 
+TEST_F(CliSweep, MergingTheSameStoreTwiceCopiesItsRunsOnce) {
+  // Issue 18: merge of one shard twice duplicated its runs.
+  const std::string sweep = write("sweep.csv", kHeader + paper_row("s", "shortest", 1) + paper_row("r", "reserve", 1));
+  ASSERT_EQ(agvsim("sweep " + quoted(sweep) + " --db " + quoted(path("a.sqlite")) + " --jobs 1").exit_code, 0);
+  std::filesystem::copy_file(path("a.sqlite"), path("copy.sqlite"));
+  const CliRun run = agvsim("merge " + quoted(path("all.sqlite")) + " " + quoted(path("a.sqlite")) + " " +
+                            quoted(path("a.sqlite")) + " " + quoted(path("copy.sqlite")));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("merged 2 runs"), std::string::npos) << run.out;
+  EXPECT_NE(run.err.find(path("copy.sqlite") + ": skipped, its content (hash "), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("was merged already from " + path("a.sqlite")), std::string::npos) << run.err;
+  const CliRun again = agvsim("merge " + quoted(path("all.sqlite")) + " " + quoted(path("a.sqlite")));
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  const ResultStore all(path("all.sqlite"));
+  EXPECT_EQ(all.query("SELECT count(*) FROM runs"), (Rows{{"2"}}));
+  // a.sqlite itself, and the two shards its sweep merged into it.
+  EXPECT_EQ(all.query("SELECT count(*) FROM merged_stores"), (Rows{{"3"}}));
+
+  // A merged store holding a store the output has already is refused whole.
+  ASSERT_EQ(agvsim("sweep " + quoted(sweep) + " --db " + quoted(path("b.sqlite")) + " --jobs 1").exit_code, 0);
+  ASSERT_EQ(agvsim("merge " + quoted(path("other.sqlite")) + " " + quoted(path("a.sqlite")) + " " +
+                   quoted(path("b.sqlite")))
+                .exit_code,
+            0);
+  const CliRun nested = agvsim("merge " + quoted(path("all.sqlite")) + " " + quoted(path("other.sqlite")));
+  EXPECT_EQ(nested.exit_code, 1);
+  EXPECT_NE(nested.err.find("merging it would copy them twice"), std::string::npos) << nested.err;
+  EXPECT_EQ(ResultStore(path("all.sqlite")).query("SELECT count(*) FROM runs"), (Rows{{"2"}}));
+}
+
 }  // namespace
 }  // namespace agvsim::testing

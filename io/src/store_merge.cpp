@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include <bit>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -29,6 +30,20 @@ CREATE TABLE IF NOT EXISTS {}sweep_jobs (
   error TEXT NOT NULL,
   worker INTEGER NOT NULL,
   wall_s REAL NOT NULL
+) STRICT;
+)sql";
+
+// The stores merged into a store, by content hash (docs/sweeps.md "Merging
+// stores"): a store whose content was merged already is skipped, so merging
+// one shard twice copies its runs once. Outside the versioned schema, as
+// sweep_jobs: only merge reads or writes it, reports never do, and a store
+// without it is a valid store (nothing merged into it yet) - a schema
+// version would migrate every store for a table that only merge uses.
+constexpr std::string_view kMergedStoresTable = R"sql(
+CREATE TABLE IF NOT EXISTS {}merged_stores (
+  content_hash TEXT NOT NULL PRIMARY KEY,
+  source TEXT NOT NULL,
+  merged_at TEXT NOT NULL
 ) STRICT;
 )sql";
 
@@ -91,11 +106,63 @@ std::set<std::string> table_names(const sqlite::Database& db, std::string_view s
 bool is_store_constant(const std::string& name) { return name == "student_t"; }
 
 bool is_known_table(const std::string& name) {
-  if (is_store_constant(name)) return true;
+  if (is_store_constant(name) || name == "merged_stores") return true;
   for (const TableIds& t : kTables) {
     if (t.table == name) return true;
   }
   return false;
+}
+
+// FNV-1a 64 (Fowler, Noll, Vo) over every value of every table merge copies:
+// rows hashed one by one and summed, so the hash does not depend on the
+// order SQLite returns them in (tables WITHOUT ROWID have no rowid order).
+// The wall-clock columns (runs.created_at, wall_s) tell apart two runs of
+// one job, so only a copy of the same store hashes the same.
+class ContentHash {
+ public:
+  void bytes(std::string_view data) {
+    for (const char c : data) {
+      hash_ ^= static_cast<unsigned char>(c);
+      hash_ *= kPrime;
+    }
+  }
+  void u64(std::uint64_t value) {
+    for (int i = 0; i < 8; ++i) bytes(std::string_view(reinterpret_cast<const char*>(&value) + i, 1));
+  }
+  std::uint64_t value() const { return hash_; }
+
+ private:
+  static constexpr std::uint64_t kPrime = 1099511628211ULL;
+  std::uint64_t hash_ = 14695981039346656037ULL;
+};
+
+std::string content_hash(const sqlite::Database& db, const std::set<std::string>& shard_tables) {
+  ContentHash total;
+  for (const TableIds& t : kTables) {
+    if (shard_tables.count(std::string(t.table)) == 0) continue;
+    sqlite::Statement rows(db, fmt::format("SELECT * FROM shard.\"{}\"", t.table));
+    std::uint64_t sum = 0, count = 0;
+    while (rows.step("cannot read the shard")) {
+      ContentHash row;
+      for (int c = 0; c < rows.column_count(); ++c) {
+        const int type = rows.column_type(c);
+        row.u64(static_cast<std::uint64_t>(type));
+        if (type == SQLITE_INTEGER) row.u64(static_cast<std::uint64_t>(rows.column_integer(c)));
+        if (type == SQLITE_FLOAT) row.u64(std::bit_cast<std::uint64_t>(rows.column_real(c)));
+        if (type == SQLITE_TEXT || type == SQLITE_BLOB) {
+          const std::string text = rows.column_text(c);
+          row.u64(text.size());
+          row.bytes(text);
+        }
+      }
+      sum += row.value();
+      ++count;
+    }
+    total.bytes(t.table);
+    total.u64(count);
+    total.u64(sum);
+  }
+  return fmt::format("{:016x}", total.value());
 }
 
 struct IdOffsets {
@@ -169,8 +236,31 @@ MergeCounts merge_attached(const sqlite::Database& out, const std::string& shard
     }
   }
   MergeCounts counts;
+  const std::string hash = content_hash(out, shard_tables);
   {
     sqlite::ImmediateTransaction transaction(out);
+    out.execute(fmt::format(kMergedStoresTable, "main."), "cannot create merged_stores");
+    {
+      sqlite::Statement seen(out, "SELECT source, merged_at FROM main.merged_stores WHERE content_hash = ?1");
+      seen.bind_text(1, hash);
+      if (seen.step("cannot read merged_stores")) {
+        counts.skipped.push_back(fmt::format("{}: skipped, its content (hash {}) was merged already from {} at {}",
+                                             shard_path, hash, seen.column_text(0), seen.column_text(1)));
+        return counts;
+      }
+    }
+    if (shard_tables.count("merged_stores") != 0) {
+      // A merged store holding a store OUT has already: its runs are in OUT.
+      sqlite::Statement overlap(out, "SELECT s.content_hash, s.source FROM shard.merged_stores s "
+                                     "JOIN main.merged_stores m ON m.content_hash = s.content_hash LIMIT 1");
+      if (overlap.step("cannot read merged_stores")) {
+        throw StoreError(shard_path, fmt::format("holds the runs of store {} (hash {}), which were merged into {} "
+                                                 "already: merging it would copy them twice",
+                                                 overlap.column_text(1), overlap.column_text(0), out.path()));
+      }
+      out.execute("INSERT INTO main.merged_stores SELECT * FROM shard.merged_stores",
+                  "cannot copy merged_stores from " + shard_path);
+    }
     IdOffsets offsets;
     offsets.run = single_integer(out, "SELECT coalesce(max(run_id), 0) FROM main.runs", "cannot read the last run id");
     offsets.training_run = single_integer(out, "SELECT coalesce(max(id), 0) FROM main.training_runs",
@@ -194,6 +284,11 @@ MergeCounts merge_attached(const sqlite::Database& out, const std::string& shard
       if (t.table == "training_runs") counts.training_runs = copied;
       if (t.table == "sweep_jobs") counts.sweep_jobs = copied;
     }
+    sqlite::Statement record(out, "INSERT INTO main.merged_stores (content_hash, source, merged_at) "
+                                  "VALUES (?1, ?2, strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))");
+    record.bind_text(1, hash);
+    record.bind_text(2, shard_path);
+    record.step("cannot write merged_stores");
     transaction.commit();
   }
   return counts;
@@ -220,6 +315,7 @@ MergeCounts merge_stores(const std::string& out_path, const std::vector<std::str
     total.runs += c.runs;
     total.training_runs += c.training_runs;
     total.sweep_jobs += c.sweep_jobs;
+    total.skipped.insert(total.skipped.end(), c.skipped.begin(), c.skipped.end());
   }
   return total;
 }

@@ -16,6 +16,9 @@ struct MergeCounts {
   std::size_t runs = 0;           // runs rows copied
   std::size_t training_runs = 0;  // training_runs rows copied
   std::size_t sweep_jobs = 0;     // sweep_jobs rows copied (shards of shards)
+  // One line per store skipped because a store of the same content was
+  // merged into the output before (table merged_stores, docs/sweeps.md).
+  std::vector<std::string> skipped;
 };
 
 // Copies every row of `shard_path` into `out_path` (created or migrated like
@@ -24,7 +27,9 @@ struct MergeCounts {
 // run_params training_run) +=
 // max(id) of the output. The shard is only read; one that is missing, not a
 // store, or at another schema version throws StoreError, and a failure
-// leaves the output as it was before this shard.
+// leaves the output as it was before this shard. A shard whose content hash
+// is in the output's merged_stores is skipped (listed in `skipped`); one
+// that holds a store merged into the output already throws StoreError.
 MergeCounts merge_store(const std::string& out_path, const std::string& shard_path);
 // The same for several shards in order, the output opened once; shards
 // merged before a failing one stay merged. Batches are copied with their
