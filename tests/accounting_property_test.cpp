@@ -346,6 +346,36 @@ TEST(AccountingProperty, SumsHoldOnGeneratedRuns) {
   EXPECT_GT(tally.seen["no task done"], 0);
 }
 
+// Seeds of the generator that once stalled, one per cause: each ends with
+// its work done or the shift's clock run out, never stalled or gridlocked.
+TEST(AccountingProperty, OnceStalledSeedsRunToTheirEnd) {
+  struct Once {
+    std::uint64_t seed;
+    const char* cause;
+  };
+  const Once kOnce[] = {
+      {1594102865, "idle stay: an AGV waited for one that turned idle in its way, never nudged"},
+      {1592709121, "soc below low_soc at t = 0: the run ended before the first sample sent them to charge"},
+      {1592804149, "a charger offered while its last user still stood on it: the queue was never served"},
+      {1593944485, "a broken AGV queued for the repair bay stood in the way of the one holding it"},
+  };
+  for (const Once& o : kOnce) {
+    const Case c = make_case(o.seed);
+    const Layout layout = make_grid_warehouse(c.layout);
+    auto policy = make_policy(c.policy, layout, c.seed);
+    Simulation sim(layout, make_tasks(c, layout), c.config, *policy, nullptr, make_dispatcher(c.dispatcher));
+    const RunResult r = sim.run();
+    check_result(c, r);
+    // Or cut off by its max_sim_time (a run of the generator may be).
+    EXPECT_TRUE(r.status == RunStatus::completed || r.status == RunStatus::shift_end ||
+                r.status == RunStatus::sim_time_limit)
+        << to_string(r.status) << " (" << o.cause << "); " << c.describe();
+    std::printf("seed %llu: %s, %zu of %zu tasks, end %.0f s\n", static_cast<unsigned long long>(o.seed),
+                std::string(to_string(r.status)).c_str(), r.tasks_completed, r.tasks.size(), r.end_s);
+    EXPECT_TRUE(r.gridlocks.empty()) << o.cause << "; " << c.describe();
+  }
+}
+
 // The paper's warehouse and its 8-hour shift of orders (30 AGVs) with
 // breakdowns every hour and small batteries: the scale users run.
 TEST(AccountingProperty, SumsHoldOnThePaperShiftWithBreakdowns) {
