@@ -13,6 +13,9 @@ foreach(source IN LISTS fuzz_sources)
   add_executable(${name} "${source}")
   target_link_libraries(${name} PRIVATE agvsim::io agvsim::core agvsim::graph fmt::fmt
                         agvsim::warnings agvsim::options)
+  if(name MATCHES "^model_")  # the model readers load learners through the runner
+    target_link_libraries(${name} PRIVATE agvsim::runner agvsim::policies)
+  endif()
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name} PRIVATE AGVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(agvsim_fuzz_targets ${name})

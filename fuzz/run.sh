@@ -3,13 +3,13 @@
 # each for SECONDS (default 60), starting from the seeds in fuzz/corpus/<target>/.
 # Exits 1 when any target crashed, leaked, timed out or ran out of memory; the
 # input that did it is build/fuzz/artifacts/<target>/crash-* (or leak-, timeout-, oom-).
-# Usage: fuzz/run.sh [SECONDS] [TARGET...]   (targets: layout_csv tasks stock movingai_map movingai_scen)
+# Usage: fuzz/run.sh [SECONDS] [TARGET...]   (targets: layout_csv tasks stock movingai_map movingai_scen model_file model_payload sweep_file)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(layout_csv tasks stock movingai_map movingai_scen)
+((${#targets[@]})) || targets=(layout_csv tasks stock movingai_map movingai_scen model_file model_payload sweep_file)
 
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz --target agvsim_fuzz_targets
@@ -20,8 +20,10 @@ for target in "${targets[@]}"; do
   artifacts=build/fuzz/artifacts/$target
   mkdir -p "$corpus" "$artifacts"
   echo "== $target: ${seconds} s"
-  # -timeout: an input that takes 10 s is a hang; -rss_limit_mb also bounds a single allocation.
-  if ! "build/fuzz/fuzz/${target}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  # -timeout: an input that takes 10 s is a hang; -rss_limit_mb also bounds a single allocation
+  # (512 MiB: far above what any valid input here needs, low enough that a count used for
+  # allocation before it is checked - issue 18's 10 KB model taking 5.4 GB - is a finding).
+  if ! "build/fuzz/fuzz/${target}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=512 -malloc_limit_mb=512 \
        -print_final_stats=1 -artifact_prefix="$artifacts/" "$corpus" "fuzz/corpus/$target" \
        >"build/fuzz/$target.log" 2>&1; then
     failed+=("$target")
