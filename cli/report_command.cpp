@@ -133,11 +133,11 @@ int run_report(const ReportArguments& args) {
   }
   if (sections.empty()) {
     if (args.sections.empty()) {
-      fmt::print("no runs and no training runs in {} match the selection ({})\n", args.db,
-                 selection_text(args.filter));
+      fmt::print("no runs and no training runs in {} match the selection ({})\n", visible_text(args.db),
+                 visible_text(selection_text(args.filter)));
     } else {
-      fmt::print("no rows in {} for {} with the selection ({})\n", args.db, fmt::join(args.sections, ", "),
-                 selection_text(args.filter));
+      fmt::print("no rows in {} for {} with the selection ({})\n", visible_text(args.db),
+                 fmt::join(args.sections, ", "), visible_text(selection_text(args.filter)));
     }
     return kExitOk;
   }

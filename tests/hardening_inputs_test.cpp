@@ -27,7 +27,9 @@ const std::string kHostile = "evil\x01<b>x</b>\x1b[31m";
 
 std::string program() {
   const char* other = std::getenv("AGVSIM_CLI_UNDER_TEST");
-  return quoted(other != nullptr ? other : AGVSIM_CLI_PATH);
+  // The time limit keeps an older build that hangs (a FIFO nobody writes, a
+  // NaN time limit) from hanging the test.
+  return "timeout 120 " + quoted(other != nullptr ? other : AGVSIM_CLI_PATH);
 }
 
 bool has_control_character_but_newline(const std::string& text) {

@@ -29,7 +29,9 @@ const std::string kTiny = std::string(AGVSIM_TEST_DATA_DIR) + "/train/tiny";
 
 std::string program() {
   const char* other = std::getenv("AGVSIM_CLI_UNDER_TEST");
-  return quoted(other != nullptr ? other : AGVSIM_CLI_PATH);
+  // The time limit keeps an older build that hangs (a FIFO nobody writes, a
+  // NaN time limit) from hanging the test.
+  return "timeout 120 " + quoted(other != nullptr ? other : AGVSIM_CLI_PATH);
 }
 
 bool no_partial_file_in(const fs::path& folder) {
@@ -52,7 +54,7 @@ TEST_F(HardeningOutputs, RenderIntoAFifoWritesThroughToItsReader) {
   const fs::path fifo = scratch() / "map.fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const fs::path received = scratch() / "received.svg";
-  const auto rendered = shell("cat " + quoted(fifo.string()) + " > " + quoted(received.string()) + " & " +
+  const auto rendered = shell("timeout 60 cat " + quoted(fifo.string()) + " > " + quoted(received.string()) + " & " +
                               program() + " " + render_to(fifo) + "; status=$?; wait; exit $status");
   ASSERT_EQ(rendered.exit_code, 0) << rendered.err;
   EXPECT_TRUE(fs::is_fifo(fs::symlink_status(fifo))) << "the FIFO was replaced";
