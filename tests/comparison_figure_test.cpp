@@ -119,7 +119,7 @@ TEST_F(ComparisonFigureTest, WriteComparisonFiguresWritesTheFilesAndFollowsTheFi
   write_hand_run(store(), hand_run("A", 1, 10000.0, 2));
   write_hand_run(store(), hand_run("A", 1, 10000.0, 2, [](testing::HandRun& r) { r.scenario = "other"; }));
   const std::string out = (dir_ / "out").string();
-  const auto written = write_comparison_figures(store(), ReportFilter{{}, {}, {"other"}}, out);
+  const auto written = write_comparison_figures(store(), ReportFilter{{}, {}, {"other"}, {}}, out);
   ASSERT_EQ(written.size(), 1U);
   EXPECT_EQ(written[0], (fs::path(out) / ("comparison_other_" + key8("other") + ".svg")).string());
   EXPECT_TRUE(fs::exists(written[0]));

@@ -16,8 +16,9 @@ using Lines = std::vector<std::size_t>;
 
 TEST(LayoutSourceLines, AFolderGivesTheLineOfEveryNodeAndAisleRow) {
   test::ScratchFolder dir;
-  // A blank line and a quoted field over two lines: lines are not row numbers.
-  dir.write("nodes.csv", "id,kind,x_m,y_m,aliases\nP1,park,0,0,\n\nA,waypoint,3,0,\"Dock\"\nB,rack,3,4,\"R\n\"\n");
+  // A blank line: lines are not row numbers. (A quoted field over two lines
+  // would be too, but ids and aliases may not hold a line break.)
+  dir.write("nodes.csv", "id,kind,x_m,y_m,aliases\nP1,park,0,0,\n\nA,waypoint,3,0,\"Dock\"\nB,rack,3,4,\"R\"\n");
   dir.write("edges.csv", "from,to\n\nP1,A\nA,B\n");
   LayoutSourceLines lines;
   const Layout layout = load_layout(dir.path(), {}, &lines);

@@ -249,7 +249,7 @@ TEST_F(ReportViewsTest, PolicyFiltersMatchNamesExactlyWhateverTheyHold) {
   }
   const auto policies = [&store](std::vector<std::string> names) {
     std::vector<std::string> shown;
-    for (const auto& row : policy_comparison_table(store, ReportFilter{std::move(names), {}, {}}).rows) {
+    for (const auto& row : policy_comparison_table(store, ReportFilter{std::move(names), {}, {}, {}}).rows) {
       shown.push_back(row[0]);
     }
     return shown;
@@ -264,7 +264,7 @@ TEST_F(ReportViewsTest, PolicyFiltersMatchNamesExactlyWhateverTheyHold) {
   EXPECT_EQ(only_value(store, "SELECT count(*) FROM runs"), std::to_string(kHostileNames.size()));
 
   // Paired rows only between selected policies.
-  const Table paired = paired_comparison_table(store, ReportFilter{{"it's", "' OR 1=1 --"}, {}, {}});
+  const Table paired = paired_comparison_table(store, ReportFilter{{"it's", "' OR 1=1 --"}, {}, {}, {}});
   ASSERT_EQ(paired.rows.size(), 1U);
   EXPECT_EQ(paired.rows[0][2], "' OR 1=1 --");
   EXPECT_EQ(paired.rows[0][3], "it's");
@@ -277,18 +277,18 @@ TEST_F(ReportViewsTest, RunFiltersSelectExactlyTheseRuns) {
   const auto a1 = write_hand_run(store, hand_run("A", 1, 10000.0, 1));
   write_hand_run(store, hand_run("A", 2, 14000.0, 1));
   const auto b1 = write_hand_run(store, hand_run("B", 1, 20000.0, 1));
-  const Table both = policy_comparison_table(store, ReportFilter{{}, {a1, b1}, {}});
+  const Table both = policy_comparison_table(store, ReportFilter{{}, {a1, b1}, {}, {}});
   ASSERT_EQ(both.rows.size(), 2U);
   EXPECT_EQ(both.rows[0][0], "A");
   EXPECT_EQ(both.rows[0][3], "1");      // runs
   EXPECT_EQ(both.rows[0][6], "10.00");  // energy kJ of run a1 alone
   EXPECT_EQ(both.rows[1][0], "B");
   // Policy and run filters together: both must hold.
-  const Table only_b = policy_comparison_table(store, ReportFilter{{"B"}, {a1, b1}, {}});
+  const Table only_b = policy_comparison_table(store, ReportFilter{{"B"}, {a1, b1}, {}, {}});
   ASSERT_EQ(only_b.rows.size(), 1U);
   EXPECT_EQ(only_b.rows[0][0], "B");
-  EXPECT_TRUE(policy_comparison_table(store, ReportFilter{{"A"}, {b1}, {}}).rows.empty());
-  EXPECT_TRUE(policy_comparison_table(store, ReportFilter{{}, {b1 + 100}, {}}).rows.empty());
+  EXPECT_TRUE(policy_comparison_table(store, ReportFilter{{"A"}, {b1}, {}, {}}).rows.empty());
+  EXPECT_TRUE(policy_comparison_table(store, ReportFilter{{}, {b1 + 100}, {}, {}}).rows.empty());
 }
 
 TEST_F(ReportViewsTest, TrainingSummaryFollowsPolicyAndRunFilters) {
@@ -298,12 +298,12 @@ TEST_F(ReportViewsTest, TrainingSummaryFollowsPolicyAndRunFilters) {
   const auto evaluation = write_hand_run(store, hand_run("qlearning", 2, 5.0, 1, [plain](HandRun& r) {
                                            r.params = {{"training_run", std::to_string(plain)}};
                                          }));
-  const auto by_policy = training_summary_table(store, ReportFilter{{"' OR 1=1 --"}, {}, {}});
+  const auto by_policy = training_summary_table(store, ReportFilter{{"' OR 1=1 --"}, {}, {}, {}});
   ASSERT_EQ(by_policy.rows.size(), 1U);
   // training_run, policy, seed, epsilon, episodes, reward_first10, reward_last10, last_energy_kj, last_tasks, status
   EXPECT_EQ(by_policy.rows[0], (std::vector<std::string>{std::to_string(hostile), "' OR 1=1 --", "1", "0.1", "3",
                                                          "2.00", "2.00", "3.00", "2", "completed"}));
-  const auto by_run = training_summary_table(store, ReportFilter{{}, {evaluation}, {}});
+  const auto by_run = training_summary_table(store, ReportFilter{{}, {evaluation}, {}, {}});
   ASSERT_EQ(by_run.rows.size(), 1U);
   EXPECT_EQ(by_run.rows[0][0], std::to_string(plain));
   EXPECT_EQ(training_summary_table(store, ReportFilter{}).rows.size(), 2U);

@@ -155,7 +155,9 @@ TEST(ShiftEngine, FlatBatteryStopsTheAgvAndIsRecorded) {
   c.battery.capacity_j = 2'000.0;  // 20 s of driving
   c.battery.low_soc = 0.0;
   const auto run = run_shift(s, {order(s, "D1", "R6", 0.0)}, c);
-  EXPECT_EQ(run.result.status, RunStatus::stalled);
+  // Out of events with its order undone behind a flat battery: a gridlock
+  // (the run stopped making progress), never a silent stall.
+  EXPECT_EQ(run.result.status, RunStatus::gridlock);
   ASSERT_EQ(run.result.flat_batteries.size(), 1U);
   EXPECT_EQ(run.result.flat_batteries[0].order, std::optional<std::size_t>(0));
   EXPECT_EQ(run.result.tasks_completed, 0U);

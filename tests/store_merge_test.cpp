@@ -195,8 +195,9 @@ TEST(StoreMerge, SweepJobsAreWrittenAndTravelWithAMerge) {
   EXPECT_EQ(ResultStore(sweep).query("SELECT job, status, error, worker, wall_s FROM sweep_jobs ORDER BY job"),
             (Rows{{"j1", "completed", "", "1", "0.5"}, {"j2", "failed", "no such layout", "2", "0.25"}}));
   EXPECT_EQ(merge_store(out, sweep).sweep_jobs, 2U);
-  EXPECT_EQ(merge_store(out, sweep).sweep_jobs, 2U);
-  EXPECT_EQ(ResultStore(out).query("SELECT count(*) FROM sweep_jobs"), (Rows{{"4"}}));
+  // The same store again is skipped (merged_stores): its jobs are not copied twice.
+  EXPECT_EQ(merge_store(out, sweep).sweep_jobs, 0U);
+  EXPECT_EQ(ResultStore(out).query("SELECT count(*) FROM sweep_jobs"), (Rows{{"2"}}));
 }
 
 }  // namespace
