@@ -396,11 +396,28 @@ namespace {
 // report views). create_report_views only writes when the views are stale,
 // so on a current store it reads and returns; on a stale one its write
 // fails (SQLITE_READONLY).
+// The version and the schema's object count read in one read transaction:
+// read apart, another process's first migration could commit between the
+// two reads, and a new store would look like another program's file
+// (tables but version 0). Returns the version.
+std::int64_t check_schema_snapshot(const sqlite::Database& db) {
+  db.execute("BEGIN", "cannot start a read transaction");
+  std::int64_t version = 0;
+  try {
+    version = read_schema_version(db);
+    check_schema_version(db, version);
+  } catch (...) {
+    sqlite3_exec(db.get(), "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  db.execute("COMMIT", "cannot end a read transaction");
+  return version;
+}
+
 std::optional<sqlite::Database> open_for_reading(const std::string& path) {
   sqlite::Database db(path, sqlite::Access::read_only);
   sqlite3_busy_timeout(db.get(), ResultStore::kBusyTimeoutMs);
-  const std::int64_t version = read_schema_version(db);
-  check_schema_version(db, version);
+  const std::int64_t version = check_schema_snapshot(db);
   if (version < ResultStore::kSchemaVersion) return std::nullopt;
   try {
     create_report_views(db);
@@ -429,7 +446,7 @@ sqlite::Database open_result_store(const std::string& path, StoreAccess access) 
   sqlite::Database db(path);
   sqlite3_busy_timeout(db.get(), ResultStore::kBusyTimeoutMs);
   // Check before changing anything, so a refused file is left as it was.
-  check_schema_version(db, read_schema_version(db));
+  (void)check_schema_snapshot(db);
   // WAL lets readers (reports) run while a sweep writes; the mode is stored in the file.
   sqlite::Statement(db, "PRAGMA journal_mode = WAL").step("cannot switch to the WAL journal");
   db.execute("PRAGMA foreign_keys = ON", "cannot enable foreign keys");
