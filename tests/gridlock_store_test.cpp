@@ -146,22 +146,27 @@ TEST(GridlockStore, ThePolicyComparisonCountsUnfinishedAndGridlockedRuns) {
   EXPECT_EQ(store.query("SELECT count(*) FROM paired_comparison"), (Rows{{"0"}}));
 }
 
-// A file as version 4 wrote it: a finished run and one cut short by the clock.
-void write_version_four_file(const std::string& path) {
+// A file as version 4 wrote it: a finished run and one cut short by the
+// clock, which had finished `cut_short_tasks` tasks (version 4 wrote a
+// makespan of 0 when it had none).
+void write_version_four_file(const std::string& path, int cut_short_tasks = 1) {
+  const std::string cut_short = cut_short_tasks > 0 ? std::to_string(cut_short_tasks) + ", 40.5" : "0, 0.0";
   execute_raw(path, test::kStoreSchemaV1);
   execute_raw(path, test::kStoreSchemaV2Additions);
   execute_raw(path, test::kStoreSchemaV3Additions);
   execute_raw(path, test::kStoreSchemaV4Additions);
-  execute_raw(path,
-              "INSERT INTO runs (policy, scenario, seed, layout, tasks_file, energy_preset, agvs, tasks, "
-              "tasks_completed, makespan_s, end_s, total_energy_j, energy_lower_bound_j, conflicts, "
-              "conflicts_vertex, conflicts_head_on, conflicts_following, deadlocks, wait_s, events, status, "
-              "wall_s, dispatcher) VALUES "
-              "('shortest', 'old', 1, 'l', 't', 'paper', 1, 2, 2, 40.5, 50.5, 1000.0, 800.0, 0, 0, 0, 0, 0, 0.0, "
-              "12, 'completed', 0.1, 'fixed'),"
-              "('shortest', 'old', 2, 'l', 't', 'paper', 1, 2, 1, 40.5, 50.5, 784.0, 1000.0, 0, 0, 0, 0, 0, 0.0, "
-              "12, 'sim_time_limit', 0.1, 'fixed');"
-              "PRAGMA user_version = 4;");
+  const std::string runs =
+      "INSERT INTO runs (policy, scenario, seed, layout, tasks_file, energy_preset, agvs, tasks, "
+      "tasks_completed, makespan_s, end_s, total_energy_j, energy_lower_bound_j, conflicts, "
+      "conflicts_vertex, conflicts_head_on, conflicts_following, deadlocks, wait_s, events, status, "
+      "wall_s, dispatcher) VALUES "
+      "('shortest', 'old', 1, 'l', 't', 'paper', 1, 2, 2, 40.5, 50.5, 1000.0, 800.0, 0, 0, 0, 0, 0, 0.0, "
+      "12, 'completed', 0.1, 'fixed'),"
+      "('shortest', 'old', 2, 'l', 't', 'paper', 1, 2, " +
+      cut_short +
+      ", 50.5, 784.0, 1000.0, 0, 0, 0, 0, 0, 0.0, 12, 'sim_time_limit', 0.1, 'fixed');"
+      "PRAGMA user_version = 4;";
+  execute_raw(path, runs.c_str());
 }
 
 TEST(GridlockStoreMigration, AVersionFourFileGetsNoGridlocksAndARatioOnlyWhereItFinished) {
@@ -225,20 +230,7 @@ namespace {
 TEST(BatchStoreMigration, AnOlderRunWithoutAFinishedTaskHasNoMakespan) {
   ScratchFolder scratch;
   const std::string path = scratch.path("results.db");
-  execute_raw(path, test::kStoreSchemaV1);
-  execute_raw(path, test::kStoreSchemaV2Additions);
-  execute_raw(path, test::kStoreSchemaV3Additions);
-  execute_raw(path, test::kStoreSchemaV4Additions);
-  execute_raw(path,
-              "INSERT INTO runs (policy, scenario, seed, layout, tasks_file, energy_preset, agvs, tasks, "
-              "tasks_completed, makespan_s, end_s, total_energy_j, energy_lower_bound_j, conflicts, "
-              "conflicts_vertex, conflicts_head_on, conflicts_following, deadlocks, wait_s, events, status, "
-              "wall_s, dispatcher) VALUES "
-              "('shortest', 'old', 1, 'l', 't', 'paper', 1, 2, 2, 40.5, 50.5, 1000.0, 800.0, 0, 0, 0, 0, 0, 0.0, "
-              "12, 'completed', 0.1, 'fixed'),"
-              "('shortest', 'old', 2, 'l', 't', 'paper', 1, 2, 0, 0.0, 50.5, 784.0, 1000.0, 0, 0, 0, 0, 0, 0.0, "
-              "12, 'sim_time_limit', 0.1, 'fixed');"
-              "PRAGMA user_version = 4;");
+  write_version_four_file(path, 0);
   ResultStore store(path);
   EXPECT_EQ(store.query("SELECT run_id, makespan_s, batch_id FROM runs ORDER BY run_id"),
             (Rows{{"1", "40.5", ""}, {"2", "", ""}}));

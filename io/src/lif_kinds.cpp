@@ -1,7 +1,8 @@
 // Node kinds of imported LIF nodes (docs/formats.md, "VDA LIF": "Node kinds").
 #include "lif_kinds.hpp"
 
-#include "agvsim/io/csv_table.hpp"
+#include "kinds_file.hpp"
+
 
 #include <fmt/format.h>
 
@@ -51,34 +52,8 @@ std::optional<NodeKind> kind_named(std::string_view text) {
 }
 
 KindRules read_kind_rules(const std::string& path, DiagnosticSink& sink, const CsvLimits& limits) {
-  KindRules rules;
-  auto table = read_csv_table(path, {{"kind"}, {"node", "station", "action"}}, sink, limits);
-  if (!table || !table->header_ok()) return rules;
-  for (std::size_t r = 0; r < table->size(); ++r) {
-    CsvRecord record(*table, r, sink);
-    const auto kind_text = record.word("kind", Presence::required);
-    std::optional<NodeKind> kind;
-    if (kind_text) {
-      kind = parse_node_kind(*kind_text);
-      if (!kind) record.report(fmt::format("unknown node kind '{}'", *kind_text));
-    }
-    int given = 0;
-    for (const char* column : {"node", "station", "action"}) given += record.empty(column) ? 0 : 1;
-    if (given != 1) {
-      record.report("give exactly one of node, station and action");
-      continue;
-    }
-    if (!kind) continue;
-    const auto add = [&](std::unordered_map<std::string, NodeKind>& map, const char* column) {
-      if (record.empty(column)) return;
-      const std::string key(record.text(column));
-      if (!map.emplace(key, *kind).second) record.report(fmt::format("{} '{}' is listed twice", column, key));
-    };
-    add(rules.by_node, "node");
-    add(rules.by_station, "station");
-    add(rules.by_action, "action");
-  }
-  return rules;
+  auto [by_node, by_station, by_action] = read_kinds_file(path, {"node", "station", "action"}, sink, limits);
+  return KindRules{std::move(by_node), std::move(by_station), std::move(by_action)};
 }
 
 NodeKind decide_node_kind(const NodeKindEvidence& evidence, const KindRules& rules) {

@@ -3,7 +3,8 @@
 // "openTCS plant models").
 #include "opentcs_reader.hpp"
 
-#include "agvsim/io/csv_table.hpp"
+#include "kinds_file.hpp"
+
 
 #include <fmt/format.h>
 
@@ -75,33 +76,9 @@ NodeKind strongest(const std::vector<NodeKind>& candidates) {
 }
 
 void read_kind_rules(Reading& reading, const std::string& path) {
-  auto table = read_csv_table(path, {{"kind"}, {"point", "location", "type"}}, reading.errors,
-                              reading.options->limits.csv);
-  if (!table || !table->header_ok()) return;
-  for (std::size_t r = 0; r < table->size(); ++r) {
-    CsvRecord record(*table, r, reading.errors);
-    const auto kind_text = record.word("kind", Presence::required);
-    std::optional<NodeKind> kind;
-    if (kind_text) {
-      kind = parse_node_kind(*kind_text);
-      if (!kind) record.report(fmt::format("unknown node kind '{}'", *kind_text));
-    }
-    int given = 0;
-    for (const char* column : {"point", "location", "type"}) given += record.empty(column) ? 0 : 1;
-    if (given != 1) {
-      record.report("give exactly one of point, location and type");
-      continue;
-    }
-    if (!kind) continue;
-    const auto add = [&](std::unordered_map<std::string, NodeKind>& map, const char* column) {
-      if (record.empty(column)) return;
-      const std::string key(record.text(column));
-      if (!map.emplace(key, *kind).second) record.report(fmt::format("{} '{}' is listed twice", column, key));
-    };
-    add(reading.kinds.by_point, "point");
-    add(reading.kinds.by_location, "location");
-    add(reading.kinds.by_type, "type");
-  }
+  auto [by_point, by_location, by_type] =
+      read_kinds_file(path, {"point", "location", "type"}, reading.errors, reading.options->limits.csv);
+  reading.kinds = KindRules{std::move(by_point), std::move(by_location), std::move(by_type)};
 }
 
 void read_locations(Reading& reading, const pugi::xml_node& model) {

@@ -1,5 +1,7 @@
 #include "agvsim/reports/svg.hpp"
 
+#include "agvsim/io/text_file.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -27,34 +29,6 @@ std::string attributes(const SvgStyle& s) {
   if (!s.dash_array.empty()) out += fmt::format(" stroke-dasharray=\"{}\"", xml_escape(s.dash_array));
   if (!s.marker_mid.empty()) out += fmt::format(" marker-mid=\"url(#{})\"", xml_escape(s.marker_mid));
   return out;
-}
-
-// Length of the valid UTF-8 sequence at text[i], or 0 when it is not one
-// (RFC 3629: no overlong forms, no surrogates, nothing above U+10FFFF).
-std::size_t utf8_sequence_length(std::string_view text, std::size_t i) {
-  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
-  const unsigned char lead = byte(i);
-  if (lead < 0x80) return 1;
-  std::size_t length = 0;
-  unsigned char low = 0x80, high = 0xBF;  // range of the second byte
-  if (lead >= 0xC2 && lead <= 0xDF) {
-    length = 2;
-  } else if (lead >= 0xE0 && lead <= 0xEF) {
-    length = 3;
-    if (lead == 0xE0) low = 0xA0;
-    if (lead == 0xED) high = 0x9F;
-  } else if (lead >= 0xF0 && lead <= 0xF4) {
-    length = 4;
-    if (lead == 0xF0) low = 0x90;
-    if (lead == 0xF4) high = 0x8F;
-  } else {
-    return 0;
-  }
-  if (i + length > text.size() || byte(i + 1) < low || byte(i + 1) > high) return 0;
-  for (std::size_t k = 2; k < length; ++k) {
-    if (byte(i + k) < 0x80 || byte(i + k) > 0xBF) return 0;
-  }
-  return length;
 }
 
 }  // namespace

@@ -25,4 +25,9 @@ namespace agvsim {
 // bad byte. `path` is only used in the message.
 void check_utf8_text(std::string_view text, const std::string& path);
 
+// Length of the valid UTF-8 sequence at text[i] (i < text.size()), or 0 when
+// it is not one (RFC 3629: no overlong forms, no surrogates, nothing above
+// U+10FFFF).
+std::size_t utf8_sequence_length(std::string_view text, std::size_t i);
+
 }  // namespace agvsim
