@@ -41,11 +41,12 @@ CLI::Validator orders_per_seed_validator() {
 }  // namespace
 
 void add_scenario_options(CLI::App& command, RunSpec& spec) {
-  command.add_option("--layout", spec.layout, "Layout folder or MovingAI .map")->capture_default_str();
+  command.add_option("--layout", spec.layout, "Layout: a folder of CSV files, a MovingAI .map, a VDA LIF .lif.json or an openTCS .xml "
+                     "(docs/formats.md)")->capture_default_str();
   auto* tasks = command.add_option("--tasks", spec.tasks, "tasks.csv (or a MovingAI .scen)")->capture_default_str();
   auto* orders = command.add_option("--orders", spec.orders,
                                     "A shift's orders (tasks.csv format with release_s, due_s, priority; see "
-                                    "`agvsim orders generate`)");
+                                    "`agvsim orders generate`), or a LoRR problem .json");
   orders->excludes(tasks);
   command
       .add_option_function<std::string>(

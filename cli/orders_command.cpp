@@ -97,7 +97,8 @@ void add_orders_commands(CLI::App& app, CommandActions& actions) {
   auto* command = orders->add_subcommand(
       "generate",
       "Draw orders arriving as a Poisson process over a shift and write them as a tasks.csv");
-  command->add_option("--layout", args->layout, "Layout folder or MovingAI .map")->capture_default_str();
+  command->add_option("--layout", args->layout, "Layout: a folder of CSV files, a MovingAI .map, a VDA LIF .lif.json or an openTCS .xml "
+                     "(docs/formats.md)")->capture_default_str();
   command->add_option("--hours", args->stream.hours, "Shift length in hours")
       ->required()
       ->check(positive_number());
