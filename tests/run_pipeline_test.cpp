@@ -119,6 +119,9 @@ TEST_F(RunPipelineCli, OrdersPerSeedAreOneScenarioWithDifferentOrders) {
   }
   EXPECT_EQ(store.query("SELECT count(DISTINCT scenario_key), count(DISTINCT tasks_file) FROM runs"),
             (Rows{{"1", "1"}}));
+  // Named and as long as generated: half an hour, not rounded up to the hour.
+  EXPECT_EQ(store.query("SELECT DISTINCT scenario, shift_s FROM runs"),
+            (Rows{{"paper/orders-per-seed:40:0.5", "1800"}}));
   // The orders differ: not the same first release, or not as many.
   EXPECT_EQ(store.query("SELECT count(*) FROM (SELECT DISTINCT tasks, (SELECT min(release_s) FROM tasks t "
                         "WHERE t.run_id = runs.run_id AND t.release_s > 0) FROM runs)"),

@@ -152,7 +152,11 @@ RunScenario load_run_scenario(const RunSpec& spec) {
     s.layout_path = spec.layout;
   }
   const bool shift = is_shift(spec);
-  apply_shift_spec(spec.shift, shift, s.layout_path, s.layout, s.tasks, s.config);
+  ShiftSpec shift_settings = spec.shift;
+  // A generated shift lasts what it was generated for, not its last release
+  // rounded up to the hour (the rule for an orders file).
+  if (spec.orders_per_seed && shift_settings.hours <= 0.0) shift_settings.hours = spec.orders_per_seed->hours;
+  apply_shift_spec(shift_settings, shift, s.layout_path, s.layout, s.tasks, s.config);
   if (lorr) {
     apply_lorr_problem(*lorr, spec, s.config);
   } else {
@@ -191,7 +195,11 @@ PreparedRun prepare(const RunSpec& spec) {
   info.tasks_file = tasks_source(spec);
   info.seed = spec.seed;
   info.energy_preset = spec.energy;
-  info.scenario = spec.scenario.empty() ? default_scenario_name(s.layout_path, info.tasks_file) : spec.scenario;
+  // A generated shift's source is no file name: its "0.25" is not an extension.
+  const std::string default_name = spec.orders_per_seed
+                                       ? default_scenario_name(s.layout_path, "") + "/" + info.tasks_file
+                                       : default_scenario_name(s.layout_path, info.tasks_file);
+  info.scenario = spec.scenario.empty() ? default_name : spec.scenario;
   info.scenario_settings = describe_scenario_settings(s.config, s.agents);
   if (!s.config.start_nodes.empty()) info.scenario_settings.emplace_back("start_nodes", start_nodes_digest(s.config.start_nodes));
   if (!lorr_problem_path(spec).empty()) {
