@@ -7,8 +7,10 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <chrono>
 #include <optional>
 #include <string_view>
+#include <thread>
 
 namespace agvsim {
 
@@ -427,6 +429,24 @@ std::optional<sqlite::Database> open_for_reading(const std::string& path) {
   return db;
 }
 
+// WAL lets readers (reports) run while a sweep writes; the mode is stored in
+// the file. Two processes opening a new store at once (two sweeps, two
+// simulate --db) can both reach the switch while the other holds its lock:
+// SQLite then answers SQLITE_BUSY at once, without the busy handler, so wait
+// here as the busy timeout would.
+void switch_to_write_ahead_log(const sqlite::Database& db) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(ResultStore::kBusyTimeoutMs);
+  constexpr auto kRetryPause = std::chrono::milliseconds(5);
+  while (true) {
+    const int rc = sqlite3_exec(db.get(), "PRAGMA journal_mode = WAL", nullptr, nullptr, nullptr);
+    if (rc == SQLITE_OK) return;
+    if ((rc & 0xff) != SQLITE_BUSY || std::chrono::steady_clock::now() > deadline) {
+      db.fail("cannot switch to the WAL journal");
+    }
+    std::this_thread::sleep_for(kRetryPause);
+  }
+}
+
 }  // namespace
 
 sqlite::Database open_result_store(const std::string& path, StoreAccess access) {
@@ -447,8 +467,7 @@ sqlite::Database open_result_store(const std::string& path, StoreAccess access) 
   sqlite3_busy_timeout(db.get(), ResultStore::kBusyTimeoutMs);
   // Check before changing anything, so a refused file is left as it was.
   (void)check_schema_snapshot(db);
-  // WAL lets readers (reports) run while a sweep writes; the mode is stored in the file.
-  sqlite::Statement(db, "PRAGMA journal_mode = WAL").step("cannot switch to the WAL journal");
+  switch_to_write_ahead_log(db);
   db.execute("PRAGMA foreign_keys = ON", "cannot enable foreign keys");
   migrate(db);
   create_report_views(db);
