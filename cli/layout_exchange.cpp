@@ -49,7 +49,8 @@ std::string kinds_summary(const Layout& layout) {
 
 int import_layout(const ImportArguments& arguments) {
   if (is_opentcs_path(arguments.lif_path)) {
-    return import_opentcs_layout(arguments.lif_path, arguments.output_folder, arguments.options.kinds_file);
+    return import_opentcs_layout(arguments.lif_path, arguments.output_folder, arguments.options.kinds_file,
+                                 {arguments.options.layout_id, arguments.options.robot_type});
   }
   const auto imported = import_lif_file(arguments.lif_path, arguments.options);
   for (const auto& warning : imported.warnings) {
@@ -88,11 +89,13 @@ int export_layout(const ExportArguments& arguments) {
   write_file_atomically(arguments.output_path, export_lif(layout, options));
   std::size_t edges = 0;
   for (const auto& aisle : layout.aisles()) edges += aisle.direction == AisleDirection::both ? 2 : 1;
-  fmt::print("wrote {} (LIF {}, layout '{}', robot type '{}.{}'): {} nodes, {} edges from {} aisles\n",
+  // With `-o -` the LIF document is standard output: what is said about it goes to stderr.
+  std::FILE* status = status_stream_for(arguments.output_path);
+  fmt::print(status, "wrote {} (LIF {}, layout '{}', robot type '{}.{}'): {} nodes, {} edges from {} aisles\n",
              arguments.output_path, to_string(options.version), options.layout_id, kLifRobotManufacturer,
              kLifRobotSeries, layout.node_count(), edges, layout.aisle_count());
   if (!layout.obstacles().empty() || layout.has_explicit_outline()) {
-    fmt::print("note: LIF has no obstacles or outline: {} obstacles{} not exported\n", layout.obstacles().size(),
+    fmt::print(status, "note: LIF has no obstacles or outline: {} obstacles{} not exported\n", layout.obstacles().size(),
                layout.has_explicit_outline() ? " and the outline" : "");
   }
   return kExitOk;

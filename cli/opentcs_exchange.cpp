@@ -107,12 +107,12 @@ int export_opentcs_layout(const std::string& layout_path, const std::string& ver
                         node.kind == NodeKind::repair;
     locations += served ? 1 : 0;
   }
-  fmt::print("wrote {} (openTCS model {} '{}'): {} points, {} paths, {} locations for rack, door, charger and repair "
+  fmt::print(status_stream_for(output_path), "wrote {} (openTCS model {} '{}'): {} points, {} paths, {} locations for rack, door, charger and repair "
              "nodes, aliases as locations\n",
              output_path, to_string(options.version), options.model_name, layout.node_count(), layout.aisle_count(),
              locations);
   if (!layout.obstacles().empty() || layout.has_explicit_outline()) {
-    fmt::print("note: a plant model has no obstacles or outline: {} obstacles{} not exported\n",
+    fmt::print(status_stream_for(output_path), "note: a plant model has no obstacles or outline: {} obstacles{} not exported\n",
                layout.obstacles().size(), layout.has_explicit_outline() ? " and the outline" : "");
   }
   return kExitOk;

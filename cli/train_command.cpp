@@ -7,6 +7,7 @@
 #include "learner_training.hpp"
 #include "number_checks.hpp"
 
+#include "agvsim/io/atomic_file.hpp"
 #include "agvsim/io/input_error.hpp"
 #include "agvsim/policies/registry.hpp"
 #include "agvsim/runner/model_files.hpp"
@@ -63,10 +64,12 @@ int run_train(TrainArguments args) {
   std::unique_ptr<ResultStore> store;
   if (!args.db.empty()) store = std::make_unique<ResultStore>(args.db);
   if (!args.save.empty()) {
-    const std::filesystem::path save(args.save);
-    const auto folder = save.has_parent_path() ? save.parent_path() : std::filesystem::path(".");
-    if (!std::filesystem::is_directory(folder)) {
-      throw InputError(args.save, 0, fmt::format("cannot write the model: folder {} does not exist", folder.string()));
+    // Training prints its progress on standard output: a model there would be mixed into it.
+    if (args.save == "-") throw InputError(args.save, 0, "cannot write the model to standard output: name a file");
+    try {
+      check_output_path(args.save);
+    } catch (const OutputFileError& error) {
+      throw InputError(args.save, 0, fmt::format("cannot write the model: {}", error.reason()));
     }
   }
 

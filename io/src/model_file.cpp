@@ -11,21 +11,15 @@
 // The fingerprint is FNV-1a 64 (Fowler, Noll, Vo) over the layout's content.
 #include "agvsim/io/model_file.hpp"
 
+#include "agvsim/io/atomic_file.hpp"
 #include "agvsim/io/input_error.hpp"
 #include "agvsim/io/text_file.hpp"
 
 #include <fmt/format.h>
 
-#include <unistd.h>
-
 #include <bit>
-#include <cerrno>
 #include <charconv>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <string_view>
-#include <system_error>
 
 namespace agvsim {
 namespace {
@@ -119,36 +113,15 @@ std::uint64_t layout_fingerprint(const Layout& layout) {
 }
 
 void write_model_file(const std::string& path, const ModelHeader& header, const std::string& payload) {
-  const std::filesystem::path target(path);
-  const auto folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(folder)) {
-    fail(path, fmt::format("cannot write the model: folder {} does not exist", folder.string()));
-  }
-  const std::string text =
+  std::string text =
       fmt::format("{} {}\npolicy {}\nlayout_fingerprint {:016x}\nagents {}\npayload_bytes {}\n", kMagic,
                   header.format_version, header.policy, header.layout_fingerprint, header.agents,
                   payload.size());
-  // The process id keeps two agvsim processes writing one model from sharing a temporary.
-  const auto temporary = folder / fmt::format(".{}.{}.partial", target.filename().string(), ::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (out) {
-      out.write(text.data(), static_cast<std::streamsize>(text.size()));
-      out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
-    }
-    if (!out.flush()) {
-      const std::string reason = std::strerror(errno);
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      fail(path, fmt::format("cannot write the model: {}", reason));
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, target, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    fail(path, fmt::format("cannot write the model: {}", error.message()));
+  text += payload;
+  try {
+    write_file_atomically(path, text);
+  } catch (const OutputFileError& error) {
+    fail(path, fmt::format("cannot write the model: {}", error.reason()));
   }
 }
 

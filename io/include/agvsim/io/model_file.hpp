@@ -34,9 +34,12 @@ struct ModelHeader {
 // give equal fingerprints on every machine (no std::hash).
 std::uint64_t layout_fingerprint(const Layout& layout);
 
-// Writes header + payload to a temporary file in the same folder, then
-// renames it over `path`, so a failure never leaves half a model behind.
-// Throws InputError (file name and reason) when it cannot.
+// Writes header + payload by the rule every agvsim output follows
+// (write_file_atomically, atomic_file.hpp): a regular file or a new name is
+// replaced atomically keeping its permission bits, so a failure never leaves
+// half a model behind; a device, FIFO or socket, or a path under /dev or
+// /proc, is written through; a symlink is followed (the link is kept); a link
+// to nothing is refused. Throws InputError (file name and reason) when it cannot.
 void write_model_file(const std::string& path, const ModelHeader& header, const std::string& payload);
 
 struct ModelFile {

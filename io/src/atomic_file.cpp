@@ -1,4 +1,4 @@
-#include "atomic_write.hpp"
+#include "agvsim/io/atomic_file.hpp"
 
 #include <fmt/format.h>
 
@@ -13,15 +13,16 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <utility>
 
-namespace agvsim::cli {
+namespace agvsim {
 
 namespace {
 
 namespace fs = std::filesystem;
 
 [[noreturn]] void fail(const fs::path& path, std::string_view reason) {
-  throw std::runtime_error(fmt::format("cannot write {}: {}", path.string(), reason));
+  throw OutputFileError(path.string(), std::string(reason));
 }
 
 std::optional<struct stat> stat_following_links(const fs::path& path) {
@@ -66,10 +67,10 @@ void write_through(const fs::path& path, std::string_view content) {
   if (::close(descriptor) != 0 && errno != EINTR) fail(path, std::strerror(errno));
 }
 
+// `target`'s folder exists (check_output_path).
 void replace_regular_file(const fs::path& shown, const fs::path& target, std::string_view content,
                           std::optional<mode_t> mode) {
   const auto folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!fs::is_directory(folder)) fail(shown, fmt::format("folder {} does not exist", folder.string()));
   // The process id keeps two agvsim runs writing the same file from sharing a temporary.
   const auto temporary = folder / fmt::format(".{}.{}.partial", target.filename().string(), ::getpid());
   const auto remove_temporary = [&temporary] {
@@ -96,20 +97,37 @@ void replace_regular_file(const fs::path& shown, const fs::path& target, std::st
 
 }  // namespace
 
+OutputFileError::OutputFileError(std::string path, std::string reason)
+    : std::runtime_error(fmt::format("cannot write {}: {}", path, reason)),
+      path_(std::move(path)),
+      reason_(std::move(reason)) {}
+
+void check_output_path(const fs::path& path) {
+  if (path == "-") return;
+  const auto status = stat_following_links(path);
+  if (status && S_ISDIR(status->st_mode)) fail(path, "it is a folder");
+  if ((status && !S_ISREG(status->st_mode)) || under_special_folder(path)) return;
+  if (is_link(path)) {
+    if (!status) fail(path, "it is a symbolic link to nothing");
+    return;  // it names an existing file, so its folder exists
+  }
+  const auto folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  if (!fs::is_directory(folder)) fail(path, fmt::format("folder {} does not exist", folder.string()));
+}
+
 void write_file_atomically(const fs::path& path, std::string_view content) {
   if (path == "-") {
     std::fflush(stdout);  // whatever was printed before comes first
     write_all(STDOUT_FILENO, "standard output", content);
     return;
   }
+  check_output_path(path);
   const auto status = stat_following_links(path);
-  if (status && S_ISDIR(status->st_mode)) fail(path, "it is a folder");
   if ((status && !S_ISREG(status->st_mode)) || under_special_folder(path)) {
     write_through(path, content);
     return;
   }
   if (is_link(path)) {
-    if (!status) fail(path, "it is a symbolic link to nothing");
     std::error_code error;
     const fs::path target = fs::canonical(path, error);
     if (error) fail(path, error.message());
@@ -131,4 +149,4 @@ std::FILE* status_stream_for(const fs::path& output_path) {
   return stdout;
 }
 
-}  // namespace agvsim::cli
+}  // namespace agvsim
