@@ -1,7 +1,8 @@
 // Ids from CSV files name nodes, obstacles and tasks in every output (SVG,
 // HTML, Markdown, the terminal, error messages): a control character would
 // be invisible there, break the document or drive the terminal, so the
-// readers refuse it at its line (issue 18). Private to the io library.
+// readers refuse it at its line (issue 18); the LIF and LoRR readers refuse
+// it at its JSON pointer with the same check (issue 16). Private to the io library.
 #pragma once
 
 #include "agvsim/io/csv_table.hpp"
@@ -9,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace agvsim {
@@ -22,6 +24,12 @@ inline std::optional<std::size_t> first_control_character(std::string_view text)
     if (byte < 0x20U || byte == 0x7FU) return i;
   }
   return std::nullopt;
+}
+
+// "U+0007": how a refusal names the control character at `position` of
+// `text` (JSON readers, whose places are pointers, not byte offsets).
+inline std::string control_character_code(std::string_view text, std::size_t position) {
+  return fmt::format("U+{:04X}", static_cast<unsigned char>(text[position]));
 }
 
 // Reports "`what` holds control character 0xNN at byte K" at the record's line.

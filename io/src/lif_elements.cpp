@@ -51,7 +51,7 @@ std::vector<LifAction> read_action_list(Reading& reading, const Json& property, 
     const std::string at = pointer_child(list_pointer, a);
     const Json& action = (*list)[a];
     if (!reading.check.expect_object(action, at)) continue;
-    const auto type = reading.check.string(action, at, "actionType", true);
+    const auto type = reading.check.id(action, at, "actionType", true);
     if (!type) continue;
     LifAction read{*type, std::nullopt};
     if (const Json* parameters = reading.check.array(action, at, "actionParameters", false)) {
@@ -218,7 +218,7 @@ std::vector<std::string> property_types(Reading& reading, const Json& property, 
   std::vector<std::string> types;
   if (!reading.check.expect_object(property, pointer)) return types;
   if (!reading.format.v2) {
-    if (auto type = reading.check.string(property, pointer, "vehicleTypeId", true)) types.push_back(std::move(*type));
+    if (auto type = reading.check.id(property, pointer, "vehicleTypeId", true)) types.push_back(std::move(*type));
     return types;
   }
   const Json* list = reading.check.array(property, pointer, "mobileRobotTypes", true);
@@ -228,8 +228,8 @@ std::vector<std::string> property_types(Reading& reading, const Json& property, 
   for (std::size_t t = 0; t < list->size(); ++t) {
     const std::string at = pointer_child(list_pointer, t);
     if (!reading.check.expect_object((*list)[t], at)) continue;
-    const auto manufacturer = reading.check.string((*list)[t], at, "manufacturer", true);
-    const auto series = reading.check.string((*list)[t], at, "seriesName", true);
+    const auto manufacturer = reading.check.id((*list)[t], at, "manufacturer", true);
+    const auto series = reading.check.id((*list)[t], at, "seriesName", true);
     if (manufacturer && series) types.push_back(*manufacturer + "." + *series);
   }
   return types;
@@ -290,7 +290,7 @@ void read_nodes(Reading& reading) {
         continue;
       }
       if (!check.expect_object(node, draft.pointer)) continue;
-      const auto id = check.string(node, draft.pointer, "nodeId", true);
+      const auto id = check.id(node, draft.pointer, "nodeId", true);
       const Json* position = check.object(node, draft.pointer, "nodePosition", true);
       const std::string position_at = pointer_child(draft.pointer, "nodePosition");
       const auto x = position ? check.number(*position, position_at, "x", true) : std::nullopt;
@@ -331,9 +331,9 @@ void read_edges(Reading& reading) {
       EdgeDraft draft;
       draft.pointer = pointer_child(list_at, e);
       if (!check.expect_object(edge, draft.pointer)) continue;
-      const auto id = check.string(edge, draft.pointer, "edgeId", true);
-      const auto start = check.string(edge, draft.pointer, "startNodeId", true);
-      const auto end = check.string(edge, draft.pointer, "endNodeId", true);
+      const auto id = check.id(edge, draft.pointer, "edgeId", true);
+      const auto start = check.id(edge, draft.pointer, "startNodeId", true);
+      const auto end = check.id(edge, draft.pointer, "endNodeId", true);
       std::string property_at;
       const Json* property =
           property_for_type(reading, edge, draft.pointer, reading.format.edge_properties(), &property_at);
@@ -416,8 +416,8 @@ void read_stations(Reading& reading) {
       const std::string at = pointer_child(list_at, s);
       const Json& station = (*stations)[s];
       if (!check.expect_object(station, at)) continue;
-      const auto id = check.string(station, at, "stationId", true);
-      const auto type = reading.format.v2 ? check.string(station, at, "stationType", false) : std::nullopt;
+      const auto id = check.id(station, at, "stationId", true);
+      const auto type = reading.format.v2 ? check.id(station, at, "stationType", false) : std::nullopt;
       const Json* members = check.array(station, at, "interactionNodeIds", true);
       if (!id || members == nullptr) continue;
       const std::string members_at = pointer_child(at, "interactionNodeIds");
@@ -434,6 +434,7 @@ void read_stations(Reading& reading) {
           check.error(pointer_child(members_at, m), fmt::format("expected a string, got {}", type_name(member)));
           continue;
         }
+        if (!check.check_id(member.get_ref<const std::string&>(), pointer_child(members_at, m))) continue;
         const auto it = reading.node_by_id.find(member.get<std::string>());
         if (it == reading.node_by_id.end()) {
           check.error(pointer_child(members_at, m), fmt::format("unknown node '{}'", member.get<std::string>()));

@@ -54,8 +54,8 @@ std::optional<int> major_version(const std::string& version) {
 
 void add_layout(Reading& reading, const Json& layout, const std::string& at, const std::string& origin) {
   if (!reading.check.expect_object(layout, at)) return;
-  const auto id = reading.check.string(layout, at, "layoutId", true);
-  const auto level = reading.check.string(layout, at, "layoutLevelId", false);
+  const auto id = reading.check.id(layout, at, "layoutId", true);
+  const auto level = reading.check.id(layout, at, "layoutLevelId", false);
   if (id) reading.layouts.push_back({&layout, at, *id, level.value_or(""), origin});
 }
 
@@ -74,7 +74,7 @@ void list_layouts(Reading& reading, const Json& document) {
   for (std::size_t o = 0; o < origins->size(); ++o) {
     const std::string at = pointer_child("/origins", o);
     if (!check.expect_object((*origins)[o], at)) continue;
-    const auto origin = check.string((*origins)[o], at, "originId", true);
+    const auto origin = check.id((*origins)[o], at, "originId", true);
     const Json* layouts = check.array((*origins)[o], at, "layouts", true);
     if (!origin || layouts == nullptr) continue;
     for (std::size_t l = 0; l < layouts->size(); ++l) {

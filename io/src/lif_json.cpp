@@ -1,6 +1,8 @@
 // JSON pointers for LIF diagnostics, and the lines they point at.
 #include "lif_json.hpp"
 
+#include "id_text.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -225,6 +227,20 @@ std::optional<std::string> JsonChecker::string(const Json& parent, const std::st
     return std::nullopt;
   }
   return value->get<std::string>();
+}
+
+std::optional<std::string> JsonChecker::id(const Json& parent, const std::string& pointer, std::string_view key,
+                                           bool required) {
+  auto text = string(parent, pointer, key, required);
+  if (text && !check_id(*text, pointer_child(pointer, key))) return std::nullopt;
+  return text;
+}
+
+bool JsonChecker::check_id(std::string_view id, const std::string& pointer) {
+  const auto position = first_control_character(id);
+  if (!position) return true;
+  error(pointer, fmt::format("the id holds a control character ({})", control_character_code(id, *position)));
+  return false;
 }
 
 std::optional<double> JsonChecker::number(const Json& parent, const std::string& pointer, std::string_view key,

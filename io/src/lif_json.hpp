@@ -43,6 +43,12 @@ class JsonChecker {
   const Json* array(const Json& parent, const std::string& pointer, std::string_view key, bool required);
   std::optional<std::string> string(const Json& parent, const std::string& pointer, std::string_view key,
                                     bool required);
+  // A string that names something (a node, an edge, a layout...): refused
+  // at its pointer when it holds a control character (id_text.hpp), as the
+  // CSV readers refuse one at its line.
+  std::optional<std::string> id(const Json& parent, const std::string& pointer, std::string_view key, bool required);
+  // False (reported at `pointer`) when `id` holds a control character.
+  bool check_id(std::string_view id, const std::string& pointer);
   // A finite JSON number.
   std::optional<double> number(const Json& parent, const std::string& pointer, std::string_view key, bool required);
   std::optional<bool> boolean(const Json& parent, const std::string& pointer, std::string_view key, bool required);

@@ -4,6 +4,8 @@
 // their count and may carry '#' comment lines (the 2026 files do).
 #include "agvsim/io/lorr_io.hpp"
 
+#include "id_text.hpp"
+
 #include "agvsim/graph/connectivity.hpp"
 #include "agvsim/io/csv.hpp"
 #include "agvsim/io/input_error.hpp"
@@ -44,6 +46,15 @@ std::vector<NumberedLine> data_lines(std::string_view text) {
   return lines;
 }
 
+// `text` quoted back in a message, or, when it holds a control character
+// (invisible there, or driving the terminal), that character's code instead.
+std::string quoted(std::string_view text) {
+  if (const auto position = first_control_character(text)) {
+    return fmt::format("text holding a control character ({})", control_character_code(text, *position));
+  }
+  return fmt::format("'{}'", text);
+}
+
 // Splits "1,2, 3" or "1 2 3" into its fields.
 std::vector<std::string_view> location_fields(std::string_view text) {
   std::vector<std::string_view> fields;
@@ -69,7 +80,7 @@ class GridCells {
   std::optional<NodeIndex> node(std::string_view field, std::string& why) const {
     const auto location = parse_integer(field);
     if (!location || *location < 0) {
-      why = fmt::format("location '{}' is not a whole number >= 0", field);
+      why = fmt::format("location {} is not a whole number >= 0", quoted(field));
       return std::nullopt;
     }
     if (*location >= width_ * height_) {
@@ -94,7 +105,7 @@ std::size_t declared_count(const std::string& path, const std::vector<NumberedLi
   const auto count = parse_integer(lines.front().text);
   if (!count || *count < 0) {
     throw InputError(path, lines.front().number,
-                     fmt::format("expected the number of {}, got '{}'", what, lines.front().text));
+                     fmt::format("expected the number of {}, got {}", what, quoted(lines.front().text)));
   }
   const auto count_size = static_cast<std::size_t>(*count);
   if (lines.size() - 1 < count_size) {
@@ -207,6 +218,10 @@ ProblemMembers read_problem_members(const std::string& path) {
       sink.add(path, 0, fmt::format("/{}: missing (a path relative to the problem file)", key));
     } else if (!it->is_string() || it->get<std::string>().empty()) {
       sink.add(path, 0, fmt::format("/{}: expected a file path, got {}", key, it->dump()));
+    } else if (const auto position = first_control_character(it->get_ref<const std::string&>())) {
+      // The name is shown in every diagnostic about that file.
+      sink.add(path, 0, fmt::format("/{}: the file name holds a control character ({})", key,
+                                    control_character_code(it->get_ref<const std::string&>(), *position)));
     } else {
       out = (std::filesystem::path(path).parent_path() / it->get<std::string>()).string();
     }
