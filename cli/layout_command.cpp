@@ -9,6 +9,7 @@
 #include "layout_findings.hpp"
 #include "number_checks.hpp"
 
+#include "agvsim/core/simulation.hpp"
 #include "agvsim/graph/connectivity.hpp"
 #include "agvsim/graph/grid_warehouse.hpp"
 #include "agvsim/io/input_error.hpp"
@@ -101,15 +102,31 @@ void print_summary(const std::string& path, const Layout& layout) {
              obstacle_kinds.empty() ? "" : fmt::format(" ({})", join_counts(obstacle_kinds)));
 }
 
+// Where the fleet starts, as simulate starts it: at the park spots, at each
+// AGV's first load node (a layout without parks), or at the .scen start cells
+// (a MovingAI run, parks or not: run_pipeline's start_at_scen_cells).
+enum class FleetStart { parks, first_load, scen_cells };
+
+FleetStart fleet_start_of(const Layout& layout, const std::string& tasks_path) {
+  if (tasks_path.ends_with(".scen")) return FleetStart::scen_cells;
+  return layout.nodes_of_kind(NodeKind::park).empty() ? FleetStart::first_load : FleetStart::parks;
+}
+
 // Prints the connectivity line; false when some node cannot be reached from the
 // parks, each of the first such nodes then named on stderr (with its line when
-// `source` is given).
-bool check_connectivity(const Layout& layout, const LayoutSourceLines* source = nullptr) {
+// `source` is given). A MovingAI run does not start at the parks: each AGV's
+// tasks are checked from its start cell instead (check_task_plan).
+bool check_connectivity(const Layout& layout, FleetStart start, const LayoutSourceLines* source = nullptr) {
   const auto strong = strong_component_count(layout);
   const auto weak = weak_component_count(layout);
   const auto parks = layout.nodes_of_kind(NodeKind::park);
   std::string line = fmt::format("connectivity: {} strongly connected component{}, {} weakly", strong,
                                  strong == 1 ? "" : "s", weak);
+  if (start == FleetStart::scen_cells) {
+    fmt::print("{}; the AGVs start at their .scen start cells, not at parks: reachability from parks not checked\n",
+               line);
+    return true;
+  }
   if (parks.empty()) {
     fmt::print("{}; no park nodes, reachability from parks not checked\n", line);
     return true;
@@ -139,11 +156,14 @@ bool check_connectivity(const Layout& layout, const LayoutSourceLines* source = 
   return false;
 }
 
-void print_tasks(const std::vector<Task>& tasks, bool parks) {
+void print_tasks(const std::vector<Task>& tasks, FleetStart start) {
   std::map<std::string, std::size_t> by_type;
   for (const auto& t : tasks) ++by_type[std::string(to_string(t.type))];
+  const char* from = start == FleetStart::parks        ? "from the parks"
+                     : start == FleetStart::scen_cells ? "from its AGV's .scen start cell"
+                                                       : "(unload from load)";
   fmt::print("tasks: {} checked ({}), every endpoint exists and is reachable {}\n", tasks.size(),
-             join_counts(by_type), parks ? "from the parks" : "(unload from load)");
+             join_counts(by_type), from);
 }
 
 // The tasks as `simulate --tasks FILE [--agvs N]` reads them: a .scen keeps
@@ -156,12 +176,14 @@ TaskSource read_tasks(const std::string& path, const Layout& layout, std::size_t
 }
 
 void print_fleet(const TaskPlanCheck& check, std::size_t agvs, const std::vector<Finding>& errors,
-                 bool parks) {
+                 FleetStart start) {
   const std::string fleet = fmt::format("fleet: {} AGVs ({})", check.fleet,
                                         agvs ? "--agvs" : "one per task, as simulate --tasks");
   if (errors.empty()) {
-    fmt::print("{}; every AGV's tasks chain from {} and back\n", fleet,
-               parks ? "its park spot" : "its first load node");
+    const char* home = start == FleetStart::parks        ? "its park spot"
+                       : start == FleetStart::scen_cells ? "its .scen start cell"
+                                                         : "its first load node";
+    fmt::print("{}; every AGV's tasks chain from {} and back\n", fleet, home);
   } else {
     fmt::print("{}; {} problem{} simulate would refuse\n", fleet, errors.size(), errors.size() == 1 ? "" : "s");
   }
@@ -172,16 +194,24 @@ int validate(const ValidateArguments& arguments) {
   LayoutSourceLines source;
   const auto layout = load_layout(path, {}, &source);
   print_summary(path, layout);
-  const bool connected = check_connectivity(layout, &source);
+  const FleetStart start = fleet_start_of(layout, arguments.layout.tasks_path);
+  const bool connected = check_connectivity(layout, start, &source);
   std::vector<Finding> errors;
-  const bool parks = !layout.nodes_of_kind(NodeKind::park).empty();
   if (!arguments.layout.tasks_path.empty()) {
     const auto tasks = read_tasks(arguments.layout.tasks_path, layout, arguments.agvs);
-    print_tasks(tasks.tasks, parks);
-    const auto check = check_task_plan(layout, tasks.tasks, arguments.agvs);
+    print_tasks(tasks.tasks, start);
+    // A .scen entry's start cell is its task's load node; AGV i runs entry i.
+    std::vector<NodeIndex> start_cells;
+    if (start == FleetStart::scen_cells) {
+      const std::size_t fleet = arguments.agvs ? arguments.agvs : fleet_size_for(tasks.tasks);
+      for (std::size_t i = 0; i < fleet && i < tasks.tasks.size(); ++i) {
+        start_cells.push_back(tasks.tasks[i].load_nodes.front());
+      }
+    }
+    const auto check = check_task_plan(layout, tasks.tasks, arguments.agvs, start_cells);
     errors = task_plan_errors(check, tasks, source);
-    print_fleet(check, arguments.agvs, errors, parks);
-  } else if (arguments.agvs > 0 && parks) {
+    print_fleet(check, arguments.agvs, errors, start);
+  } else if (arguments.agvs > 0 && start == FleetStart::parks) {
     // Without tasks only the park spots can be held against the fleet.
     const auto check = check_task_plan(layout, {}, arguments.agvs);
     errors = task_plan_errors(check, TaskSource{}, source);
@@ -236,7 +266,7 @@ int generate(const GenerateArguments& arguments) {
              arguments.agvs, config.block_rows, config.block_columns, config.park_count,
              config.door_count, config.charger_count, config.repair_count);
   print_summary(arguments.output_folder, layout);
-  return check_connectivity(layout) ? kExitOk : kExitInvalidInput;
+  return check_connectivity(layout, FleetStart::parks) ? kExitOk : kExitInvalidInput;
 }
 
 }  // namespace

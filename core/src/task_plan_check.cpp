@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <set>
+#include <stdexcept>
 
 namespace agvsim {
 namespace {
@@ -84,6 +85,15 @@ void choose_park_spots(const Layout& layout, const std::vector<Task>& tasks, std
   }
 }
 
+// Homes given as start nodes: the engine's own check (home_nodes_for) decides.
+void take_start_nodes(const Layout& layout, const std::vector<NodeIndex>& start_nodes, TaskPlanCheck& check) {
+  try {
+    check.homes = home_nodes_for(layout, {}, check.fleet, start_nodes);
+  } catch (const std::invalid_argument& refusal) {
+    check.problems.push_back({std::nullopt, refusal.what()});
+  }
+}
+
 // One AGV's tasks in release order, each leg along aisle directions.
 void chain_tasks(const Layout& layout, const std::vector<Task>& tasks, std::size_t agv,
                  const std::vector<std::size_t>& own, ReachabilityCache& reach, bool parks, TaskPlanCheck& check) {
@@ -141,7 +151,8 @@ void chain_all(const Layout& layout, const std::vector<Task>& tasks, bool parks,
 
 }  // namespace
 
-TaskPlanCheck check_task_plan(const Layout& layout, const std::vector<Task>& tasks, std::size_t agv_count) {
+TaskPlanCheck check_task_plan(const Layout& layout, const std::vector<Task>& tasks, std::size_t agv_count,
+                              const std::vector<NodeIndex>& start_nodes) {
   TaskPlanCheck check;
   check.fleet = agv_count ? agv_count : fleet_size_for(tasks);
   for (std::size_t t = 0; t < tasks.size(); ++t) {
@@ -152,12 +163,14 @@ TaskPlanCheck check_task_plan(const Layout& layout, const std::vector<Task>& tas
   }
   if (check.fleet == 0) return check;
   const std::size_t parks = layout.nodes_of_kind(NodeKind::park).size();
-  if (parks > 0) {
+  if (!start_nodes.empty()) {
+    take_start_nodes(layout, start_nodes, check);
+  } else if (parks > 0) {
     choose_park_spots(layout, tasks, parks, check);
   } else {
     choose_start_nodes(layout, tasks, check);
   }
-  if (!check.homes.empty()) chain_all(layout, tasks, parks > 0, check);
+  if (!check.homes.empty()) chain_all(layout, tasks, parks > 0 && start_nodes.empty(), check);
   // Fleet-wide problems first, then by task.
   auto order = [](const TaskPlanProblem& p) { return p.task ? *p.task + 1 : 0; };
   std::stable_sort(check.problems.begin(), check.problems.end(),

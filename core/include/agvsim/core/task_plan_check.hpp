@@ -34,6 +34,10 @@ struct TaskPlanCheck {
 // the park spots (pinned on the first task needing an AGV without a spot), on
 // a layout without park spots an AGV without a task or two AGVs starting on
 // one node, a task no route of its AGV reaches, an AGV that cannot get home.
-TaskPlanCheck check_task_plan(const Layout& layout, const std::vector<Task>& tasks, std::size_t agv_count = 0);
+// start_nodes, when given, are the homes (SimulationConfig::start_nodes, as a
+// MovingAI run's .scen start cells): parks are then not homes, and the nodes
+// are checked as the engine checks them (one per AGV, distinct).
+TaskPlanCheck check_task_plan(const Layout& layout, const std::vector<Task>& tasks, std::size_t agv_count = 0,
+                              const std::vector<NodeIndex>& start_nodes = {});
 
 }  // namespace agvsim
