@@ -1,5 +1,7 @@
 #include "agvsim/io/result_store.hpp"
 
+#include "agvsim/io/process_owner.hpp"
+
 #include "result_schema.hpp"
 #include "row_writer.hpp"
 #include "run_rows.hpp"
@@ -11,7 +13,6 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include <unistd.h>
 
 #include <algorithm>
 #include <iterator>
@@ -98,6 +99,7 @@ std::int64_t ResultStore::begin_training_run(const TrainingRunInfo& info) {
   Connection& c = *connection_;
   const RowConversion to(kTrainingRunsTable, path());
   using R = TrainingRunRow;
+  const ProcessOwner owner = this_process();
   const TrainingRunRow row{
       .policy = info.policy,
       .seed = to.count(&R::seed, info.seed),
@@ -108,6 +110,8 @@ std::int64_t ResultStore::begin_training_run(const TrainingRunInfo& info) {
       .status = "running",
       .actions = empty_as_null(info.actions),
       .reward_kind = empty_as_null(info.reward_kind),
+      .pid = owner.pid,
+      .host = owner.host,
   };
   sqlite::ImmediateTransaction transaction(c.db);
   c.training_runs.insert(row);
@@ -206,12 +210,14 @@ void ResultStore::finish_training_run(std::int64_t training_run, const std::stri
 std::int64_t ResultStore::begin_batch(const BatchInfo& info) {
   Connection& c = *connection_;
   const RowConversion to(kBatchesTable, path());
+  const ProcessOwner owner = this_process();
   const BatchRow row{
       .kind = info.kind,
       .name = info.name,
       .status = "running",
       .planned_runs = to.count(&BatchRow::planned_runs, info.planned_runs),
-      .pid = static_cast<std::int64_t>(::getpid()),
+      .pid = owner.pid,
+      .host = owner.host,
   };
   sqlite::ImmediateTransaction transaction(c.db);
   c.batches.insert(row);

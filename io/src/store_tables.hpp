@@ -65,7 +65,8 @@ inline constexpr auto kRunsTable = table<RunRow>(
     column("work_lower_bound_j", &RunRow::work_lower_bound_j),
     column("energy_ratio", &RunRow::energy_ratio),
     column("scenario_key", &RunRow::scenario_key),
-    column("batch_id", &RunRow::batch_id));
+    column("batch_id", &RunRow::batch_id),
+    column("energy_lower_bound_tight_j", &RunRow::energy_lower_bound_tight_j));
 
 inline constexpr auto kRunParamsTable = table<RunParamRow>(
     "run_params",
@@ -253,7 +254,8 @@ inline constexpr auto kBatchesTable = table<BatchRow>(
     column("planned_runs", &BatchRow::planned_runs),
     column("started_at", &BatchRow::started_at, ColumnRole::store_clock),
     column("finished_at", &BatchRow::finished_at),
-    column("pid", &BatchRow::pid));
+    column("pid", &BatchRow::pid),
+    column("host", &BatchRow::host));
 
 inline constexpr auto kTrainingRunsTable = table<TrainingRunRow>(
     "training_runs",
@@ -269,7 +271,9 @@ inline constexpr auto kTrainingRunsTable = table<TrainingRunRow>(
     column("status", &TrainingRunRow::status),
     column("best_after_episodes", &TrainingRunRow::best_after_episodes),
     column("actions", &TrainingRunRow::actions),
-    column("reward_kind", &TrainingRunRow::reward_kind));
+    column("reward_kind", &TrainingRunRow::reward_kind),
+    column("pid", &TrainingRunRow::pid),
+    column("host", &TrainingRunRow::host));
 
 inline constexpr auto kTrainingEpisodesTable = table<StoredEpisodeRow>(
     "training_episodes",

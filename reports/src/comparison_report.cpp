@@ -4,6 +4,7 @@
 // added to a view moves no cell of a table.
 #include "agvsim/reports/comparison_report.hpp"
 
+#include "agvsim/io/process_owner.hpp"
 #include "agvsim/io/report_views.hpp"
 
 #include "query_cells.hpp"
@@ -89,6 +90,15 @@ void add_spread_cells(std::vector<std::string>& row, const NamedRow& r, std::str
 bool any_shift(const std::vector<NamedRow>& rows, std::string_view shift_count_column) {
   return std::any_of(rows.begin(), rows.end(),
                      [&](const NamedRow& r) { return cell_integer(r[shift_count_column]) > 0; });
+}
+
+// A training run's status; a `running` one whose process is gone (killed:
+// nobody left to set its status) says so.
+std::string training_status(const NamedRow& r) {
+  ProcessOwner owner;
+  if (r["pid"]) owner.pid = cell_integer(r["pid"]);
+  if (r["host"]) owner.host = cell_text(r["host"]);
+  return shown_status(cell_text(r["status"]), owner);
 }
 
 // The group's label: name, key and, for a batch that did not complete, the batch.
@@ -230,7 +240,7 @@ Table training_summary_table(const ResultStore& store, const ReportFilter& filte
       "SELECT c.training_run, c.policy, c.seed, c.epsilon, b.episodes, "
       "(SELECT avg(f.reward) FROM curves f WHERE f.training_run = c.training_run AND f.episode < b.first + 10) "
       "AS reward_first10, c.reward_avg10 AS reward_last10, c.energy_j AS last_energy_j, "
-      "c.tasks_completed AS last_tasks, tr.status "
+      "c.tasks_completed AS last_tasks, tr.status, tr.pid, tr.host "
       "FROM curves c JOIN bounds b ON b.training_run = c.training_run AND c.episode = b.last "
       "JOIN training_runs tr ON tr.id = c.training_run ORDER BY c.training_run",
       c.sql);
@@ -239,7 +249,7 @@ Table training_summary_table(const ResultStore& store, const ReportFilter& filte
     table.rows.push_back({cell_text(r["training_run"]), cell_text(r["policy"]), cell_text(r["seed"]),
                           cell_text(r["epsilon"]), cell_text(r["episodes"]), fixed(r["reward_first10"], 2),
                           fixed(r["reward_last10"], 2), fixed(r["last_energy_j"], 2, kPerKilo),
-                          cell_text(r["last_tasks"]), cell_text(r["status"])});
+                          cell_text(r["last_tasks"]), training_status(r)});
   }
   return table;
 }

@@ -60,6 +60,7 @@ struct RunRow {
   std::optional<double> energy_ratio;
   std::optional<std::string> scenario_key;
   std::optional<std::int64_t> batch_id;
+  std::optional<double> energy_lower_bound_tight_j;  // NULL: not computed (version 7, dispatched orders)
   bool operator==(const RunRow&) const = default;
 };
 
@@ -264,6 +265,7 @@ struct BatchRow {
   std::string started_at;
   std::optional<std::string> finished_at;
   std::optional<std::int64_t> pid;
+  std::optional<std::string> host;  // of the process pid; NULL before version 8
   bool operator==(const BatchRow&) const = default;
 };
 
@@ -281,6 +283,8 @@ struct TrainingRunRow {
   std::optional<std::int64_t> best_after_episodes;
   std::optional<std::string> actions;
   std::optional<std::string> reward_kind;
+  std::optional<std::int64_t> pid;   // the training process; NULL before version 8
+  std::optional<std::string> host;
   bool operator==(const TrainingRunRow&) const = default;
 };
 
