@@ -66,6 +66,12 @@ void add_scenario_options(CLI::App& command, RunSpec& spec) {
   command.add_option("--energy", spec.energy, "Energy model")
       ->check(CLI::IsMember({"paper", "physical"}))
       ->capture_default_str();
+  command
+      .add_option("--motion", spec.motion,
+                  "Motion preset: paper (the physical model: 1 m/s, 1 rad/s, 10 s to load and to unload) or grid "
+                  "(unit-time grid moves: a cell and a 90-degree turn per second, errands done on arrival) "
+                  "(default: grid for a LoRR problem, paper otherwise)")
+      ->check(CLI::IsMember({"paper", "grid"}));
   command.add_option("--max-sim-time", spec.max_sim_time_s,
                      fmt::format("Simulated-time limit (per episode when training), s (default: {} s for a "
                                  "learner on tasks, {} s otherwise)",

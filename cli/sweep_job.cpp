@@ -28,6 +28,7 @@ RunSpec run_spec_for(const SweepJob& job) {
   if (job.params.mtbf_h) spec.shift.mtbf_h = *job.params.mtbf_h;
   if (job.params.battery_kwh) spec.shift.battery.capacity_j = *job.params.battery_kwh * kJoulesPerKwh;
   spec.energy = job.params.energy.value_or("paper");
+  spec.motion = job.params.motion.value_or("");
   spec.max_sim_time_s = job.params.max_sim_time_s;
   if (job.params.epsilon) spec.training.options.epsilon = *job.params.epsilon;
   if (is_learning_policy(job.policy)) spec.training.episodes = job.episodes.value_or(kDefaultEpisodes);

@@ -31,7 +31,7 @@ TEST(SweepFile, ReadsEveryColumnAndResolvesPathsAgainstTheFilesFolder) {
       "job,layout,tasks,orders,policy,dispatcher,seed,episodes,params\n"
       "a,../paper,../paper/tasks.csv,,shortest,,1,,\n"
       "b,/abs/layout,,shift.csv,qlearning,fifo-nearest,7,20,agvs=5;hours=2;energy=physical;max_sim_time=900;"
-      "battery_kwh=1.5;mtbf_h=8;epsilon=0.05\n",
+      "battery_kwh=1.5;mtbf_h=8;epsilon=0.05;motion=grid\n",
       "data/sweeps/s.csv");
   ASSERT_EQ(jobs.size(), 2U);
   EXPECT_EQ(jobs[0].line, 2U);
@@ -44,6 +44,7 @@ TEST(SweepFile, ReadsEveryColumnAndResolvesPathsAgainstTheFilesFolder) {
   EXPECT_FALSE(jobs[0].episodes);
   EXPECT_FALSE(jobs[0].params.agvs);
   EXPECT_FALSE(jobs[0].params.epsilon);
+  EXPECT_FALSE(jobs[0].params.motion);
 
   const SweepJob& b = jobs[1];
   EXPECT_EQ(b.line, 3U);
@@ -60,6 +61,7 @@ TEST(SweepFile, ReadsEveryColumnAndResolvesPathsAgainstTheFilesFolder) {
   EXPECT_EQ(b.params.battery_kwh, 1.5);
   EXPECT_EQ(b.params.mtbf_h, 8.0);
   EXPECT_EQ(b.params.epsilon, 0.05);
+  EXPECT_EQ(b.params.motion, "grid");
 }
 
 TEST(SweepFile, OptionalColumnsMayBeLeftOutAndColumnsComeInAnyOrder) {
@@ -116,7 +118,9 @@ TEST(SweepFile, ParamsErrorsNameTheirLineKeyAndValue) {
             (std::vector<std::string>{"sweeps/s.csv:2: params: agvs='0' is not a positive integer"}));
   EXPECT_EQ(errors_of(header + "a,l,t,p,1,agvs=2;speed=3\n"),
             (std::vector<std::string>{"sweeps/s.csv:2: params: unknown key 'speed' (known: agvs, hours, energy, "
-                                      "max_sim_time, battery_kwh, mtbf_h, epsilon, orders_per_seed)"}));
+                                      "motion, max_sim_time, battery_kwh, mtbf_h, epsilon, orders_per_seed)"}));
+  EXPECT_EQ(errors_of(header + "a,l,t,p,1,motion=fast\n"),
+            (std::vector<std::string>{"sweeps/s.csv:2: params: motion='fast' is not paper or grid"}));
   EXPECT_EQ(errors_of(header + "a,l,t,p,1,hours\n"),
             (std::vector<std::string>{"sweeps/s.csv:2: params: 'hours' is not key=value"}));
   EXPECT_EQ(errors_of(header + "a,l,t,p,1,hours=1;hours=2\n"),

@@ -50,6 +50,9 @@ void parse_param(std::string_view item, SweepParams& p, DiagnosticSink& sink, co
   } else if (key == "energy") {
     if (value != "paper" && value != "physical") return bad("paper or physical");
     p.energy = value;
+  } else if (key == "motion") {
+    if (value != "paper" && value != "grid") return bad("paper or grid");
+    p.motion = value;
   } else if (key == "epsilon") {
     const auto v = parse_double(value);
     if (!v || *v < 0.0 || *v > 1.0) return bad("a number in [0, 1]");
@@ -71,8 +74,8 @@ void parse_param(std::string_view item, SweepParams& p, DiagnosticSink& sink, co
     (key == "hours" ? p.hours : key == "max_sim_time" ? p.max_sim_time_s : p.battery_kwh) = v;
   } else {
     sink.add(file, line,
-             fmt::format("params: unknown key '{}' (known: agvs, hours, energy, max_sim_time, battery_kwh, "
-                         "mtbf_h, epsilon, orders_per_seed)",
+             fmt::format("params: unknown key '{}' (known: agvs, hours, energy, motion, max_sim_time, "
+                         "battery_kwh, mtbf_h, epsilon, orders_per_seed)",
                          key));
   }
 }

@@ -61,6 +61,9 @@ void check_spec(const RunSpec& spec) {
   if (!parse_energy_preset(spec.energy)) {
     throw std::invalid_argument(fmt::format("unknown energy model '{}' (known: paper, physical)", spec.energy));
   }
+  if (!spec.motion.empty() && spec.motion != "paper" && spec.motion != "grid") {
+    throw std::invalid_argument(fmt::format("unknown motion preset '{}' (known: paper, grid)", spec.motion));
+  }
   if (spec.shift.battery.low_soc >= spec.shift.battery.target_soc) {
     throw std::invalid_argument(fmt::format("low SoC {} must be below target SoC {}: a charge would never end above it",
                                             spec.shift.battery.low_soc, spec.shift.battery.target_soc));
@@ -113,13 +116,18 @@ void start_at_scen_cells(const RunSpec& spec, const RunScenario& s, SimulationCo
   for (std::size_t i = 0; i < fleet && i < s.tasks.size(); ++i) config.start_nodes.push_back(s.tasks[i].load_nodes.front());
 }
 
-// A LoRR instance: its team at its agent cells, unit-time grid motion, and
+// Whether the run drives with grid_unit_time_motion: --motion grid, or a
+// LoRR problem unless --motion paper says otherwise.
+bool grid_motion(const RunSpec& spec) {
+  return spec.motion.empty() ? !lorr_problem_path(spec).empty() : spec.motion == "grid";
+}
+
+// A LoRR instance: its team at its agent cells, and
 // (as a shift) LoRR's simulationTime in time steps, 5000 as the start kit's
 // default, unless --hours or --max-sim-time say otherwise.
 void apply_lorr_problem(const LorrProblem& problem, const RunSpec& spec, SimulationConfig& config) {
   config.agv_count = problem.team_size;
   config.start_nodes = problem.starts;
-  config.motion = grid_unit_time_motion();
   if (is_shift(spec) && spec.shift.hours <= 0.0) config.shift_s = spec.max_sim_time_s.value_or(kLorrDefaultSteps);
 }
 
@@ -162,6 +170,7 @@ RunScenario load_run_scenario(const RunSpec& spec) {
   } else {
     start_at_scen_cells(spec, s, s.config);
   }
+  if (grid_motion(spec)) s.config.motion = grid_unit_time_motion();
   s.dispatcher = !spec.shift.dispatch.empty() ? spec.shift.dispatch : (shift ? "fifo-nearest" : "fixed");
   (void)make_dispatcher(s.dispatcher);  // an unknown name fails before any training
   s.config.energy.preset = *parse_energy_preset(spec.energy);
@@ -202,7 +211,7 @@ PreparedRun prepare(const RunSpec& spec) {
   info.scenario = spec.scenario.empty() ? default_name : spec.scenario;
   info.scenario_settings = describe_scenario_settings(s.config, s.agents);
   if (!s.config.start_nodes.empty()) info.scenario_settings.emplace_back("start_nodes", start_nodes_digest(s.config.start_nodes));
-  if (!lorr_problem_path(spec).empty()) {
+  if (grid_motion(spec)) {  // the name LoRR runs have always stored, so they keep pooling
     info.scenario_settings.emplace_back("motion", "grid-unit-time");
   }
   if (spec.orders_per_seed) info.tasks_generator = generator_description(*spec.orders_per_seed);

@@ -24,6 +24,7 @@ struct SweepParams {
   std::optional<std::size_t> agvs;
   std::optional<double> hours;
   std::optional<std::string> energy;  // "paper" | "physical"
+  std::optional<std::string> motion;  // "paper" | "grid"; unset: as the run's --motion default
   std::optional<double> max_sim_time_s;  // key max_sim_time
   std::optional<double> battery_kwh;
   std::optional<double> mtbf_h;

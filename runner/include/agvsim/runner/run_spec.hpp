@@ -72,6 +72,10 @@ struct RunSpec {
   std::string policy = "dstar-lite";
   std::uint64_t seed = 1;
   std::string energy = "paper";  // EnergyPreset name
+  // Motion preset: "paper" (the physical model, MotionConfig's defaults) or
+  // "grid" (grid_unit_time_motion: unit-time cell moves and 90-degree turns);
+  // empty: grid for a LoRR problem, paper otherwise.
+  std::string motion;
   std::string scenario;          // name in the store; empty: default_scenario_name
   std::string model;             // a learner's trained parameters, evaluated greedily
   LearnerTraining training;
