@@ -8,11 +8,13 @@
 #include "agvsim/io/input_error.hpp"
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/opentcs_io.hpp"
+#include "agvsim/io/zones_io.hpp"
 
 #include <fmt/format.h>
 
 #include <filesystem>
 #include <optional>
+#include <utility>
 
 namespace agvsim::cli {
 namespace {
@@ -54,7 +56,14 @@ std::string vehicles_csv(const OpenTcsFleet& fleet) {
 }  // namespace
 
 int import_opentcs_layout(const std::string& model_path, const std::string& output_folder,
-                          const std::string& kinds_file) {
+                          const std::string& kinds_file, const LifOnlyOptions& lif_only) {
+  for (const auto& [option, value] : {std::pair{"--layout-id", &lif_only.layout_id},
+                                      std::pair{"--robot-type", &lif_only.robot_type}}) {
+    if (value->empty()) continue;
+    fmt::print(stderr, "agvsim: {} applies to LIF files only; {} is an openTCS plant model (one plant, no vehicle "
+               "types): leave it out\n", option, model_path);
+    return kExitUsage;
+  }
   OpenTcsImportOptions options;
   options.kinds_file = kinds_file;
   const auto imported = import_opentcs_file(model_path, options);
@@ -67,6 +76,11 @@ int import_opentcs_layout(const std::string& model_path, const std::string& outp
   write_layout_folder(layout, output_folder);
   const auto folder = std::filesystem::path(output_folder);
   write_file_atomically(folder / "opentcs_blocks.csv", blocks_csv(imported));
+  if (imported.zones.empty()) {
+    write_zones_file(layout, imported.zones, output_folder);  // removes a stale zones.csv
+  } else {
+    write_file_atomically(folder / kZonesFileName, zones_csv(layout, imported.zones));
+  }
   write_file_atomically(folder / "opentcs_vehicles.csv", vehicles_csv(imported.fleet));
   fmt::print("imported {} (openTCS model {} '{}'): {} nodes ({}), {} aisles ({} two-way, {} one-way) from {} points, "
              "{} paths, {} locations{}\n",
@@ -84,8 +98,11 @@ int import_opentcs_layout(const std::string& model_path, const std::string& outp
                options_text);
   }
   if (!imported.blocks.empty()) {
-    fmt::print("blocks: {} (in opentcs_blocks.csv; agvsim does not enforce them, see docs/formats.md)\n",
-               imported.blocks.size());
+    std::size_t single = 0;
+    for (const auto& zone : imported.zones) single += zone.rule == ZoneRule::single_vehicle ? 1 : 0;
+    fmt::print("blocks: {}, as {} traffic zones in zones.csv ({} single_vehicle, {} same_direction) that the "
+               "safety layer enforces; as written in opentcs_blocks.csv\n",
+               imported.blocks.size(), imported.zones.size(), single, imported.zones.size() - single);
   }
   fmt::print("wrote {}\n", output_folder);
   return kExitOk;

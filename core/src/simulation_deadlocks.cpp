@@ -29,7 +29,11 @@ void SimulationEngine::detect_deadlock(std::size_t agv) {
   rec.time_s = now_s();
   rec.agvs = chain;
   rec.node = agvs_[agv].motion.node;
-  const ResolverAnswer answer = resolver_->resolve(chain, *this);
+  ResolverAnswer answer = resolver_->resolve(chain, *this);
+  if (answer.resolution && answer.resolution->kind == ResolutionKind::rotate && !zones_admit(*answer.resolution)) {
+    // Rare: two of the cycle would enter one zone at once. They wait and try again.
+    answer = ResolverAnswer{std::nullopt, false, "the rotation would break a traffic zone's rule"};
+  }
   if (!answer.resolution) {
     rec.resolution = answer.why.empty() ? "none" : answer.why;
     result_.deadlocks.push_back(rec);
@@ -70,6 +74,20 @@ void SimulationEngine::detect_deadlock(std::size_t agv) {
   }
 }
 
+bool SimulationEngine::zones_admit(const Resolution& r) const {
+  if (!safety_.has_zones()) return true;
+  // The rotation on a copy of the safety layer, step by step as rotate does it.
+  SafetyLayer trial = safety_;
+  for (const ClearingMove& m : r.moves) trial.release_node(m.agv, agvs_[m.agv].motion.node);
+  for (const ClearingMove& m : r.moves) {
+    const AgvRuntime& a = agvs_[m.agv];
+    const auto man = maneuver_to(*layout_, a.motion.node, a.motion.heading_rad, m.path.front());
+    if (!man || trial.check(m.agv, a.motion.node, man->arc)) return false;
+    trial.begin_move(m.agv, a.motion.node, man->arc);
+  }
+  return true;
+}
+
 void SimulationEngine::rotate(const Resolution& r) {
   // Everybody leaves its node at once: hand each node over to the AGV behind
   // before any move is granted (rotation_of checked the timing).
@@ -78,6 +96,7 @@ void SimulationEngine::rotate(const Resolution& r) {
     finish_pending(m.agv);
     safety_.release_node(m.agv, agvs_[m.agv].motion.node);
   }
+  wake_all(safety_.take_zone_waiters());
   for (const ClearingMove& m : r.moves) {
     AgvRuntime& a = agvs_[m.agv];
     const auto man = maneuver_to(*layout_, a.motion.node, a.motion.heading_rad, m.path.front());
@@ -140,8 +159,7 @@ bool SimulationEngine::continue_back_off(std::size_t agv) {
     set_activity(agv, AgvActivity::waiting);
     a.wait.waiting_for = refusal->blocker;
     a.wait.waiting_to = m->arc.to;
-    if (refusal->aisle != kNoAisle) safety_.wait_for_aisle(agv, refusal->aisle);
-    else safety_.wait_for_node(agv, refusal->node);
+    safety_.wait_for(agv, *refusal);
     emit(TraceKind::wait_begin, agv, a.motion.node, m->arc.to, m->arc.aisle);
     if (!a.wait.decide_scheduled) {  // patience runs out even if nobody wakes it
       a.wait.decide_scheduled = true;

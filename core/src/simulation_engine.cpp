@@ -30,7 +30,7 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
       resolver_(resolver ? std::move(resolver) : make_default_resolver()),
       dispatcher_(dispatcher ? std::move(dispatcher) : make_dispatcher("fixed")),
       energy_(config_.energy),
-      safety_(layout),
+      safety_(layout, config_.zones),
       cul_de_sacs_(find_cul_de_sacs(layout)),
       stock_(layout, config_.stock),
       distances_(layout) {
@@ -101,7 +101,8 @@ bool SimulationEngine::lane_open(std::size_t agv, NodeIndex to) const {
   const auto arc = layout_->arc_between(agvs_.at(agv).motion.node, to);
   if (!arc) return false;
   const auto refusal = safety_.check(agv, agvs_[agv].motion.node, *arc);
-  return !refusal || refusal->aisle == kNoAisle;
+  // A zone that would refuse even with the node free closes the lane too.
+  return (!refusal || refusal->aisle == kNoAisle) && !safety_.zone_refusal(agv, agvs_[agv].motion.node, *arc);
 }
 
 bool SimulationEngine::can_move(std::size_t agv, NodeIndex to) const {

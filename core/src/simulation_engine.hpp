@@ -155,6 +155,8 @@ class SimulationEngine final : public WorldView {
   // Deadlocks and the watchdog (simulation_deadlocks.cpp).
   void detect_deadlock(std::size_t agv);
   void rotate(const Resolution& r);
+  // The rotation leaves every traffic zone's rule kept (always, without zones).
+  bool zones_admit(const Resolution& r) const;
   // Sends agv along `path` to a refuge (claimed for it); `record` is the
   // deadlock to close when it gets there; at the refuge it waits for the
   // `yield_to` AGVs to drive past.

@@ -206,8 +206,7 @@ void SimulationEngine::start_wait(std::size_t agv, const Arc& arc, const Refusal
   set_activity(agv, AgvActivity::waiting);
   a.wait.waiting_for = refusal.blocker;
   a.wait.waiting_to = arc.to;
-  if (refusal.aisle != kNoAisle) safety_.wait_for_aisle(agv, refusal.aisle);
-  else safety_.wait_for_node(agv, refusal.node);
+  safety_.wait_for(agv, refusal);
   emit(TraceKind::wait_begin, agv, a.motion.node, arc.to, arc.aisle);
   nudge_if_idle(refusal.blocker);
   serve_bay_blockers();
@@ -279,6 +278,7 @@ void SimulationEngine::on_clear_origin(std::size_t agv, NodeIndex node) {
   // In a rotation the node was handed over to the AGV behind at the start.
   if (safety_.holder(node) == agv) safety_.release_node(agv, node);
   wake_all(safety_.take_node_waiters(node));
+  wake_all(safety_.take_zone_waiters());
 }
 
 void SimulationEngine::on_arrive(std::size_t agv) {
@@ -286,6 +286,7 @@ void SimulationEngine::on_arrive(std::size_t agv) {
   const Maneuver m = *a.motion.move;
   safety_.end_move(agv, a.motion.move_from, m.arc);
   wake_all(safety_.take_aisle_waiters(m.arc.aisle));
+  wake_all(safety_.take_zone_waiters());
   const double duration = drive_duration_s(config_.motion, m.arc.length_m, a.motion.move_speed_mps);
   AgvRecord& r = result_.agvs[agv];
   r.moving_s += duration;

@@ -35,7 +35,83 @@ void overlaps(std::vector<Interval>& list, const std::string& where, Clash clash
   }
 }
 
+// One AGV's stay in a zone.
+struct ZoneStay {
+  double begin_s = 0.0;
+  double end_s = kOpenEnd;
+  std::size_t agv = 0;
+  AisleIndex entry_aisle = kNoAisle;  // kNoAisle: placed there
+  int entry_direction = 0;
+};
+
+void check_zone(const Layout& layout, const TrafficZone& zone, const std::vector<TraceEvent>& trace,
+                std::vector<TraceViolation>& out) {
+  std::vector<char> node_in(layout.node_count(), 0), aisle_in(layout.aisle_count(), 0);
+  for (NodeIndex n : zone.nodes) node_in.at(n) = 1;
+  for (AisleIndex a : zone.aisles) aisle_in.at(a) = 1;
+  std::map<std::size_t, std::size_t> open;  // AGV -> its stay in `stays`
+  std::vector<ZoneStay> stays;
+  const auto inside_now = [&](std::size_t agv) { return open.count(agv) > 0; };
+  const auto leave = [&](std::size_t agv, double time_s) {
+    stays[open.at(agv)].end_s = time_s;
+    open.erase(agv);
+  };
+  for (const TraceEvent& e : trace) {
+    bool inside = false;
+    if (e.kind == TraceKind::place) {
+      inside = node_in[e.node] != 0;
+    } else if (e.kind == TraceKind::depart) {
+      inside = node_in[e.to_node] != 0 || aisle_in[e.aisle] != 0;
+    } else if (e.kind == TraceKind::arrive) {
+      inside = node_in[e.node] != 0;
+    } else {
+      continue;
+    }
+    if (!inside) {
+      if (inside_now(e.agv)) leave(e.agv, e.time_s);
+      continue;
+    }
+    if (inside_now(e.agv)) continue;
+    ZoneStay stay{e.time_s, kOpenEnd, e.agv};
+    if (e.kind == TraceKind::depart) {
+      stay.entry_aisle = e.aisle;
+      stay.entry_direction = layout.aisle(e.aisle).from == e.node ? 0 : 1;
+    }
+    open[e.agv] = stays.size();
+    stays.push_back(stay);
+  }
+  // An entry while another AGV is inside (a stay begun earlier, or at the
+  // same instant but first in the trace, not yet over): refused by
+  // single_vehicle, and by same_direction when both entered and by different
+  // ways. Stays are in trace order, so those still open are few (one per AGV).
+  std::vector<const ZoneStay*> active;
+  for (const ZoneStay& entry : stays) {
+    std::erase_if(active, [&](const ZoneStay* s) { return s->end_s <= entry.begin_s; });
+    active.push_back(&entry);
+    if (entry.entry_aisle == kNoAisle) continue;
+    for (const ZoneStay* other_stay : active) {
+      const ZoneStay& other = *other_stay;
+      if (other.agv == entry.agv) continue;
+      const bool same_way = other.entry_aisle == entry.entry_aisle && other.entry_direction == entry.entry_direction;
+      if (zone.rule == ZoneRule::same_direction && (other.entry_aisle == kNoAisle || same_way)) continue;
+      out.push_back({entry.begin_s, other.agv, entry.agv,
+                     fmt::format("AGV {} enters {} zone '{}' at {:.3f} s while AGV {} is inside{}", entry.agv + 1,
+                                 to_string(zone.rule), zone.id, entry.begin_s, other.agv + 1,
+                                 zone.rule == ZoneRule::same_direction ? " having entered another way" : "")});
+    }
+  }
+}
+
 }  // namespace
+
+std::vector<TraceViolation> validate(const Layout& layout, const std::vector<TraceEvent>& trace,
+                                     const std::vector<TrafficZone>& zones) {
+  auto out = validate(layout, trace);
+  for (const TrafficZone& zone : zones) check_zone(layout, zone, trace, out);
+  std::stable_sort(out.begin(), out.end(),
+                   [](const TraceViolation& a, const TraceViolation& b) { return a.time_s < b.time_s; });
+  return out;
+}
 
 std::vector<TraceViolation> validate(const Layout& layout, const std::vector<TraceEvent>& trace) {
   std::vector<TraceViolation> out;

@@ -6,6 +6,7 @@
 #include "agvsim/graph/geometry.hpp"
 #include "agvsim/io/csv_table.hpp"
 #include "agvsim/io/input_error.hpp"
+#include "agvsim/io/zones_io.hpp"
 
 #include "id_text.hpp"
 
@@ -374,6 +375,11 @@ Layout load_layout_folder(const std::string& folder, const LayoutLimits& limits,
   if (draft.outline) layout.set_outline(*draft.outline);
   check_geometry(layout, draft, sink);
   sink.throw_if_any();
+  // A folder with a bad zones.csv is refused like one with a bad edges.csv
+  // (load_layout_with_zones returns the zones).
+  if (const auto zones = file_in(folder, kZonesFileName); std::filesystem::exists(zones, ec)) {
+    read_zones_file(zones, layout, limits.csv);
+  }
   if (lines != nullptr) {
     lines->nodes_file = draft.nodes_file;
     lines->edges_file = draft.edges_file;

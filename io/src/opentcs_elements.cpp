@@ -134,6 +134,7 @@ void read_locations(Reading& reading, const pugi::xml_node& model) {
         continue;
       }
       auto& draft = reading.points[point->second];
+      reading.location_points[*name].push_back(static_cast<NodeIndex>(point->second));
       // A link's own operations narrow the type's for that point.
       std::vector<std::string> operations;
       for (const auto& operation : link.children("allowedOperation")) operations.emplace_back(operation.attribute("name").value());
@@ -194,6 +195,49 @@ std::vector<OpenTcsBlock> read_blocks(Reading& reading, const pugi::xml_node& mo
     blocks.push_back(std::move(block));
   }
   return blocks;
+}
+
+std::vector<TrafficZone> zones_of_blocks(Reading& reading, const std::vector<OpenTcsBlock>& blocks,
+                                         const Layout& layout) {
+  std::vector<TrafficZone> zones;
+  for (const auto& block : blocks) {
+    TrafficZone zone{block.name,
+                     block.type == "SINGLE_VEHICLE_ONLY" ? ZoneRule::single_vehicle : ZoneRule::same_direction,
+                     {},
+                     {}};
+    const auto add_node = [&zone](NodeIndex n) {
+      if (std::find(zone.nodes.begin(), zone.nodes.end(), n) == zone.nodes.end()) zone.nodes.push_back(n);
+    };
+    const auto warn = [&](const std::string& message) {
+      reading.warnings.push_back({reading.file, block.line, fmt::format("<block name=\"{}\">: {}", block.name, message)});
+    };
+    for (const auto& member : block.members) {
+      if (const auto point = reading.point_by_name.find(member); point != reading.point_by_name.end()) {
+        add_node(static_cast<NodeIndex>(point->second));
+      } else if (const auto path = reading.path_ends.find(member); path != reading.path_ends.end()) {
+        const auto [source, destination] = path->second;
+        auto arc = layout.arc_between(source, destination);
+        if (!arc) arc = layout.arc_between(destination, source);
+        if (!arc) {
+          warn(fmt::format("member path '{}' is no aisle (it cannot be driven): the zone goes without it", member));
+        } else if (std::find(zone.aisles.begin(), zone.aisles.end(), arc->aisle) == zone.aisles.end()) {
+          zone.aisles.push_back(arc->aisle);
+        }
+      } else if (const auto location = reading.location_points.find(member);
+                 location != reading.location_points.end()) {
+        for (NodeIndex n : location->second) add_node(n);
+      } else {
+        warn(fmt::format("member location '{}' is linked to no point: the zone goes without it", member));
+      }
+    }
+    if (zone.nodes.empty() && zone.aisles.empty()) {
+      warn("no member is a point, path or linked location agvsim drives on: it constrains nothing and "
+           "gives no traffic zone");
+      continue;
+    }
+    zones.push_back(std::move(zone));
+  }
+  return zones;
 }
 
 OpenTcsFleet read_vehicles(Reading& reading, const pugi::xml_node& model) {

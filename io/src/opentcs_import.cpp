@@ -20,6 +20,8 @@
 
 #include "agvsim/io/text_file.hpp"
 
+#include "id_text.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -51,10 +53,24 @@ void Reading::warning(const pugi::xml_node& element, const std::string& message)
   warnings.push_back({file, line(element), fmt::format("{}: {}", describe(element), message)});
 }
 
+namespace {
+std::string printable(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20U || byte == 0x7FU) out += fmt::format("\\u{:04X}", byte);
+    else out += c;
+  }
+  return out;
+}
+}  // namespace
+
 std::string describe(const pugi::xml_node& element) {
   const auto name = element.attribute("name");
-  if (name) return fmt::format("<{} name=\"{}\">", element.name(), name.value());
-  if (const auto point = element.attribute("point")) return fmt::format("<{} point=\"{}\">", element.name(), point.value());
+  if (name) return fmt::format("<{} name=\"{}\">", element.name(), printable(name.value()));
+  if (const auto point = element.attribute("point")) {
+    return fmt::format("<{} point=\"{}\">", element.name(), printable(point.value()));
+  }
   return fmt::format("<{}>", element.name());
 }
 
@@ -68,6 +84,16 @@ std::optional<std::string> text_attribute(Reading& reading, const pugi::xml_node
   if (required && *attribute.value() == '\0') {
     reading.error(element, fmt::format("attribute '{}' is empty", name));
     return std::nullopt;
+  }
+  // Names become node ids and aliases, shown in every output: the CSV
+  // readers' rule (id_text.hpp) holds for them too.
+  if (std::string_view(name) == "name") {
+    const std::string_view value = attribute.value();
+    if (const auto position = first_control_character(value)) {
+      reading.error(element, fmt::format("the name holds a control character (U+{:04X})",
+                                         static_cast<unsigned char>(value[*position])));
+      return std::nullopt;
+    }
   }
   return std::string(attribute.value());
 }
@@ -194,6 +220,7 @@ std::optional<PathDraft> read_path(Reading& reading, const pugi::xml_node& eleme
   path.name = *name;
   path.source = static_cast<NodeIndex>(reading.point_by_name.at(*source));
   path.destination = static_cast<NodeIndex>(reading.point_by_name.at(*destination));
+  reading.path_ends.emplace(path.name, std::pair{path.source, path.destination});
   path.forward_mps = metres(*forward);
   path.reverse_mps = metres(*reverse);
   path.unlimited = opentcs::property(element, kOpenTcsSpeedProperty) == std::optional<std::string>("none");
@@ -374,6 +401,7 @@ OpenTcsImport import_opentcs_text(std::string_view text, const std::string& file
     result.layout.add_aisle(draft.aisle);
     result.lines.aisle_line.push_back(draft.line);
   }
+  result.zones = opentcs::zones_of_blocks(reading, result.blocks, result.layout);
   result.lines.nodes_file = result.lines.edges_file = file;
   result.model_version = *version;
   result.model_name = model.attribute("name").value();

@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace agvsim::opentcs {
@@ -54,6 +55,10 @@ struct Reading {
   std::vector<PointDraft> points;
   std::unordered_map<std::string, std::size_t> point_by_name;
   std::unordered_map<std::string, std::size_t> path_line, location_line;  // by name
+  // Each path's source and destination point, each location's linked
+  // points (indices into `points`, the nodes they become), for the blocks.
+  std::unordered_map<std::string, std::pair<NodeIndex, NodeIndex>> path_ends;
+  std::unordered_map<std::string, std::vector<NodeIndex>> location_points;
   KindRules kinds;
   std::size_t locations = 0;
 
@@ -65,7 +70,8 @@ struct Reading {
   void warning(const pugi::xml_node& element, const std::string& message);
 };
 
-// `<path name="P12">`, as diagnostics name an element.
+// `<path name="P12">`, as diagnostics name an element (a control character
+// in the name shown as \u0007, never written out).
 std::string describe(const pugi::xml_node& element);
 
 // A required (or optional) string attribute; a missing required one is an error.
@@ -87,6 +93,10 @@ void read_kind_rules(Reading& reading, const std::string& path);
 // Location types and locations: kind evidence and aliases of the linked points.
 void read_locations(Reading& reading, const pugi::xml_node& model);
 std::vector<OpenTcsBlock> read_blocks(Reading& reading, const pugi::xml_node& model);
+// The blocks as traffic zones of the layout built from the model; members
+// that became nothing agvsim drives on are warnings.
+std::vector<TrafficZone> zones_of_blocks(Reading& reading, const std::vector<OpenTcsBlock>& blocks,
+                                         const Layout& layout);
 OpenTcsFleet read_vehicles(Reading& reading, const pugi::xml_node& model);
 
 // The kind of a point: the --kinds file, its agvsim:kind property, its

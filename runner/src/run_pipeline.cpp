@@ -4,6 +4,7 @@
 #include "agvsim/core/order_stream.hpp"
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/lorr_io.hpp"
+#include "agvsim/io/zones_io.hpp"
 #include "agvsim/runner/model_files.hpp"
 #include "agvsim/runner/shift_settings.hpp"
 
@@ -142,6 +143,24 @@ std::string start_nodes_digest(const std::vector<NodeIndex>& nodes) {
   return fmt::format("{} nodes fnv1a {:016x}", nodes.size(), hash);
 }
 
+// The same for the traffic zones: ids, rules and members change the runs.
+std::string zones_digest(const std::vector<TrafficZone>& zones) {
+  std::uint64_t hash = 14695981039346656037ULL;
+  const auto mix = [&hash](std::uint64_t value) {
+    hash ^= value;
+    hash *= 1099511628211ULL;
+  };
+  for (const TrafficZone& zone : zones) {
+    for (const char c : zone.id) mix(static_cast<unsigned char>(c));
+    mix(static_cast<std::uint64_t>(zone.rule));
+    for (const NodeIndex n : zone.nodes) mix(n);
+    mix(kNoNode);
+    for (const AisleIndex a : zone.aisles) mix(a);
+    mix(kNoAisle);
+  }
+  return fmt::format("{} zones fnv1a {:016x}", zones.size(), hash);
+}
+
 }  // namespace
 
 RunScenario load_run_scenario(const RunSpec& spec) {
@@ -155,7 +174,7 @@ RunScenario load_run_scenario(const RunSpec& spec) {
     s.layout_path = lorr->map_file;
     s.dropped_errands = lorr->dropped_errands;
   } else {
-    s.layout = load_layout(spec.layout);
+    s.layout = load_layout_with_zones(spec.layout, s.config.zones);
     s.tasks = load_or_generate_tasks(spec, s.layout);
     s.layout_path = spec.layout;
   }
@@ -211,6 +230,7 @@ PreparedRun prepare(const RunSpec& spec) {
   info.scenario = spec.scenario.empty() ? default_name : spec.scenario;
   info.scenario_settings = describe_scenario_settings(s.config, s.agents);
   if (!s.config.start_nodes.empty()) info.scenario_settings.emplace_back("start_nodes", start_nodes_digest(s.config.start_nodes));
+  if (!s.config.zones.empty()) info.scenario_settings.emplace_back("traffic_zones", zones_digest(s.config.zones));
   if (grid_motion(spec)) {  // the name LoRR runs have always stored, so they keep pooling
     info.scenario_settings.emplace_back("motion", "grid-unit-time");
   }
@@ -290,7 +310,7 @@ ExecutedRun execute(PreparedRun& prepared, ResultStore* store, const std::vector
   ExecutedRun run;
   run.result = sim.run();
   run.bound = compare_with_lower_bound(s.layout, s.tasks, run.result, s.config.motion, EnergyModel(s.config.energy));
-  if (prepared.spec.check) run.violations = validate(s.layout, trace.events);
+  if (prepared.spec.check) run.violations = validate(s.layout, trace.events, s.config.zones);
   run.events = std::move(trace.events);
   if (store != nullptr) {
     RunInfo info = prepared.info;

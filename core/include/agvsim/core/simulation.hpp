@@ -21,6 +21,7 @@
 #include "agvsim/core/records.hpp"
 #include "agvsim/core/task.hpp"
 #include "agvsim/core/trace.hpp"
+#include "agvsim/core/traffic_zone.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -97,6 +98,9 @@ struct SimulationConfig {
   // collapses (docs/shifts.md, "Capacity"). Fixed dispatch (the paper: every
   // task given to its AGV up front) ignores it. 0: no limit.
   std::size_t max_agvs_per_bay = 4;
+  // Traffic zones the safety layer enforces (openTCS blocks, a layout
+  // folder's zones.csv; docs/engine.md, "Safety layer"). Empty: none.
+  std::vector<TrafficZone> zones;
 
   // Shifts.
   IdleRule idle = IdleRule::home;

@@ -4,6 +4,7 @@
 // vehicles map to agvsim's nodes, kinds and aisles, and what is not enforced.
 #pragma once
 
+#include "agvsim/core/traffic_zone.hpp"
 #include "agvsim/graph/layout.hpp"
 #include "agvsim/io/input_error.hpp"
 #include "agvsim/io/layout_io.hpp"
@@ -27,9 +28,9 @@ struct OpenTcsImportOptions {
   LayoutLimits limits;
 };
 
-// A block: openTCS's rule for a group of points, paths and locations.
-// agvsim's safety layer has no such zone rule, so blocks are kept as
-// metadata only (docs/formats.md says what is not enforced).
+// A block: openTCS's rule for a group of points, paths and locations, as
+// written in the model. OpenTcsImport::zones are the traffic zones the
+// safety layer enforces for them (docs/formats.md, "openTCS plant models").
 struct OpenTcsBlock {
   std::string name;
   std::string type;  // SINGLE_VEHICLE_ONLY or SAME_DIRECTION_ONLY
@@ -54,6 +55,10 @@ struct OpenTcsImport {
   std::string model_name;
   std::size_t points = 0, paths = 0, locations = 0;
   std::vector<OpenTcsBlock> blocks;
+  // The blocks as traffic zones, in the model's order: a point member is its
+  // node, a path its aisle, a location the nodes of its linked points. A
+  // block left with no member agvsim drives on gives no zone (a warning).
+  std::vector<TrafficZone> zones;
   OpenTcsFleet fleet;
   // What was left out but leaves a valid layout (undrivable paths, locations
   // without links, a length shorter than the straight line), at the element's line.
