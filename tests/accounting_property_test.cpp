@@ -335,10 +335,11 @@ TEST(AccountingProperty, SumsHoldOnGeneratedRuns) {
   // holds its node for good (docs/shifts.md): it keeps its own orders
   // undone and can close the only way to a door, charger or repair bay.
   // Counted exactly, so that a change that strands AGVs some other way, or
-  // strands more of them, fails here.
+  // strands more of them, fails here. (20 while AGVs done with their fixed
+  // tasks still broke down and drove to the repair bay: three of them ran flat so.)
   EXPECT_TRUE(tally.stuck_unexplained.empty()) << tally.stuck_unexplained.size() << " runs stuck without a flat battery:\n"
                                                << fmt::format("{}", fmt::join(tally.stuck_unexplained, "\n"));
-  EXPECT_EQ(tally.seen["stuck behind a flat battery"], 20);
+  EXPECT_EQ(tally.seen["stuck behind a flat battery"], 17);
   // The generator must reach the situations the sums are about.
   EXPECT_GT(tally.seen["with breakdowns"], 10);
   EXPECT_GT(tally.seen["with charges"], 10);
@@ -352,12 +353,16 @@ TEST(AccountingProperty, OnceStalledSeedsRunToTheirEnd) {
   struct Once {
     std::uint64_t seed;
     const char* cause;
+    bool completes = false;  // fixed tasks the run finishes: it must end then, not at its time limit
   };
   const Once kOnce[] = {
       {1594102865, "idle stay: an AGV waited for one that turned idle in its way, never nudged"},
       {1592709121, "soc below low_soc at t = 0: the run ended before the first sample sent them to charge"},
       {1592804149, "a charger offered while its last user still stood on it: the queue was never served"},
-      {1593944485, "a broken AGV queued for the repair bay stood in the way of the one holding it"},
+      {1593944485,
+       "a broken AGV queued for the repair bay stood in the way of the one holding it; then, its tasks done, "
+       "idle AGVs kept breaking down (a failure every 288 s) until the 8-hour limit",
+       true},
   };
   for (const Once& o : kOnce) {
     const Case c = make_case(o.seed);
@@ -373,6 +378,13 @@ TEST(AccountingProperty, OnceStalledSeedsRunToTheirEnd) {
     std::printf("seed %llu: %s, %zu of %zu tasks, end %.0f s\n", static_cast<unsigned long long>(o.seed),
                 std::string(to_string(r.status)).c_str(), r.tasks_completed, r.tasks.size(), r.end_s);
     EXPECT_TRUE(r.gridlocks.empty()) << o.cause << "; " << c.describe();
+    if (!o.completes) continue;
+    EXPECT_EQ(r.status, RunStatus::completed) << o.cause << "; " << c.describe();
+    EXPECT_EQ(r.tasks_completed, r.tasks.size());
+    // Ends once the AGVs are home from the last task: a drive across the small
+    // warehouse and, at worst, one breakdown on the way (response and repair).
+    const double home_bound_s = 600.0 + c.config.breakdowns.response_s + c.config.breakdowns.repair_s;
+    EXPECT_LE(r.end_s, r.makespan_s + home_bound_s) << "makespan " << r.makespan_s << " s; " << c.describe();
   }
 }
 

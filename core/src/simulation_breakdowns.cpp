@@ -11,6 +11,17 @@ namespace agvsim {
 void SimulationEngine::on_failure(std::size_t agv) {
   AgvRuntime& a = agvs_[agv];
   if (a.power.flat || result_.agvs[agv].finished_s) return;  // switched off: nothing to fail
+  // Kept on at rest (charge_parked_after_last_task) with its last task done
+  // in a run of fixed tasks: it works no more, so it wears no more, and its
+  // next failure is not drawn. Else such AGVs broke down and were repaired,
+  // one after the other, until the time limit (issue 18). A shift's idle
+  // AGVs wait for orders to come, and keep failing.
+  const bool no_work_to_come =
+      dispatcher_->uses_fixed_agv() ? tasks_left_[agv] == 0 : orders_finished_ == tasks_.size();
+  if (!config_.shift_s && no_work_to_come && a.status.activity == AgvActivity::idle && a.work.goal == kNoNode &&
+      !a.power.queued_for_charger && !a.power.charge) {
+    return;
+  }
   if (a.status.activity == AgvActivity::moving || a.status.activity == AgvActivity::servicing ||
       a.status.activity == AgvActivity::charging) {
     a.faults.failure_pending = true;  // stops once the move, the loading or the charge is over

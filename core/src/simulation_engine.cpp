@@ -112,6 +112,7 @@ bool SimulationEngine::can_move(std::size_t agv, NodeIndex to) const {
 
 void SimulationEngine::schedule(double time_s, EventKind kind, std::size_t agv,
                                 std::uint32_t value) {
+  if (kind == EventKind::failure) ++failures_queued_;
   queue_.schedule(time_s, priority_of(kind), SimEvent{kind, static_cast<std::uint32_t>(agv), value});
 }
 
@@ -186,6 +187,15 @@ RunResult SimulationEngine::run() {
         end_out_of_events()) {
       break;
     }
+    // Tasks done and every AGV at rest: what is left beside the sample are
+    // failures due to strike idle AGVs (every AGV has one while it is not
+    // switched off). Each would break one down, repair it and draw the next,
+    // until the time limit (issue 18): a run of fixed tasks ends here, as it
+    // would without breakdowns. A shift runs its clock out anyway.
+    if (!config_.shift_s && failures_queued_ > 0 && queue_.size() == failures_queued_ + 1 && all_done() &&
+        !sample_would_act()) {
+      break;
+    }
     const auto e = queue_.pop();
     const std::size_t agv = e.payload.agv;
     switch (e.payload.kind) {
@@ -197,7 +207,10 @@ RunResult SimulationEngine::run() {
       case EventKind::arrive: on_arrive(agv); break;
       case EventKind::service_done: on_service_done(agv); break;
       case EventKind::charge_done: on_charge_done(agv); break;
-      case EventKind::failure: on_failure(agv); break;
+      case EventKind::failure:
+        --failures_queued_;
+        on_failure(agv);
+        break;
       case EventKind::technician_done: on_technician_done(agv); break;
       case EventKind::repair_done: on_repair_done(agv); break;
       case EventKind::sample: on_sample(); break;

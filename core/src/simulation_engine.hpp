@@ -219,6 +219,7 @@ class SimulationEngine final : public WorldView {
   std::size_t orders_finished_ = 0;      // completed or refused
   bool dispatch_scheduled_ = false;
   std::vector<BreakdownStream> failure_streams_;
+  std::size_t failures_queued_ = 0;  // failure events in queue_ (see run(): they keep no finished run going)
   std::vector<AgvRuntime> agvs_;
   std::vector<SimulationObserver*> observers_;
   RunResult result_;
