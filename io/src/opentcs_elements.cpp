@@ -231,8 +231,11 @@ std::vector<TrafficZone> zones_of_blocks(Reading& reading, const std::vector<Ope
       }
     }
     if (zone.nodes.empty() && zone.aisles.empty()) {
-      warn("no member is a point, path or linked location agvsim drives on: it constrains nothing and "
-           "gives no traffic zone");
+      // A block without members constrains nothing in openTCS either: no warning.
+      if (!block.members.empty()) {
+        warn("no member is a point, path or linked location agvsim drives on: it constrains nothing and "
+             "gives no traffic zone");
+      }
       continue;
     }
     zones.push_back(std::move(zone));
