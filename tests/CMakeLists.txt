@@ -52,9 +52,9 @@ endforeach()
 add_test(NAME readme_results
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/scripts/readme_results.sh" $<TARGET_FILE:agvsim>
                  "${PROJECT_SOURCE_DIR}/README.md")
-# The longest test (about 5 min under the sanitizers): a high cost makes ctest
+# The longest test (about 5 min under the sanitizers, 15 on a busy machine): a high cost makes ctest
 # start it first on a fresh build, so the others run beside it.
-set_tests_properties(readme_results PROPERTIES LABELS readme TIMEOUT 900 COST 10000)
+set_tests_properties(readme_results PROPERTIES LABELS readme TIMEOUT 1800 COST 10000)
 
 # find_package(agvsim) from an installed tree builds the examples (tests/scripts/install_consumer.sh).
 add_test(NAME install_consumer
