@@ -1,6 +1,7 @@
 #include "simulation_engine.hpp"
 
 #include "agvsim/core/lower_bound.hpp"
+#include "agvsim/core/turn_aware_lower_bound.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -83,6 +84,9 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
   result_.energy_lower_bound_j =
       fixed ? energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_)
             : order_energy_lower_bound_j(*layout_, tasks_, config_.motion, energy_);
+  result_.energy_lower_bound_tight_j =
+      fixed ? turn_aware_energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_)
+            : turn_aware_order_energy_lower_bound_j(*layout_, tasks_, config_.motion, energy_);
 }
 
 AgvSnapshot SimulationEngine::agv(std::size_t index) const {
@@ -153,9 +157,8 @@ RunResult SimulationEngine::run() {
     a.power.soc_j = config_.battery.initial_soc * config_.battery.capacity_j;
     a.status.state = AgvState::parked;
     result_.agvs[i].home_node = homes_[i];
-    const auto arcs = layout_->arcs_from(a.motion.node);
     // Park spots are spurs: start facing the way out, so leaving needs no turn.
-    if (!arcs.empty()) a.motion.heading_rad = heading_rad_of(*layout_, a.motion.node, arcs.front().to);
+    a.motion.heading_rad = start_heading_rad(*layout_, a.motion.node);
     const bool placed = safety_.place(i, a.motion.node);
     assert(placed && "home nodes are distinct");
     static_cast<void>(placed);

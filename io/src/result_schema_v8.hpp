@@ -8,7 +8,7 @@ namespace agvsim {
 
 // runs.energy_lower_bound_tight_j is the turn-aware bound of core/
 // turn_aware_lower_bound.hpp (NULL where it was not computed: runs of
-// version 7, and dispatched orders). A training run records the process
+// version 7). A training run records the process
 // that owns it (pid, host), so a `running` row whose process is gone (a
 // kill -9) is reported as interrupted; batches had the pid since version 7
 // and get the host. Rows of version 7 have NULL hosts (and training runs

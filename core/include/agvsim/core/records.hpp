@@ -178,8 +178,8 @@ struct RunResult {
   double end_s = 0.0;        // last event
   double total_energy_j = 0.0;
   double energy_lower_bound_j = 0.0;
-  // The turn-aware bound (core/turn_aware_lower_bound.hpp); nullopt where
-  // the engine does not compute it (dispatched orders).
+  // The turn-aware bound (core/turn_aware_lower_bound.hpp), of the same
+  // work as energy_lower_bound_j; nullopt where not computed.
   std::optional<double> energy_lower_bound_tight_j;
   std::size_t tasks_completed = 0;
   std::array<std::size_t, kConflictKindCount> conflicts_by_kind{};

@@ -60,7 +60,7 @@ struct RunRow {
   std::optional<double> energy_ratio;
   std::optional<std::string> scenario_key;
   std::optional<std::int64_t> batch_id;
-  std::optional<double> energy_lower_bound_tight_j;  // NULL: not computed (version 7, dispatched orders)
+  std::optional<double> energy_lower_bound_tight_j;  // NULL: not computed (runs before version 8)
   bool operator==(const RunRow&) const = default;
 };
 
