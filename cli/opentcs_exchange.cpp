@@ -100,9 +100,10 @@ int import_opentcs_layout(const std::string& model_path, const std::string& outp
   if (!imported.blocks.empty()) {
     std::size_t single = 0;
     for (const auto& zone : imported.zones) single += zone.rule == ZoneRule::single_vehicle ? 1 : 0;
-    fmt::print("blocks: {}, as {} traffic zones in zones.csv ({} single_vehicle, {} same_direction) that the "
+    fmt::print("blocks: {}, as {} traffic zone{} in zones.csv ({} single_vehicle, {} same_direction) that the "
                "safety layer enforces; as written in opentcs_blocks.csv\n",
-               imported.blocks.size(), imported.zones.size(), single, imported.zones.size() - single);
+               imported.blocks.size(), imported.zones.size(), imported.zones.size() == 1 ? "" : "s", single,
+               imported.zones.size() - single);
   }
   fmt::print("wrote {}\n", output_folder);
   return kExitOk;

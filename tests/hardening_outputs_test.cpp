@@ -113,12 +113,15 @@ TEST_F(HardeningOutputs, SimulatePastTheFileSizeLimitNamesTheStore) {
 
 // Finding 4: a model that cannot be saved leaves its training run "failed", not "running".
 TEST_F(HardeningOutputs, AFailedModelSaveMarksTheTrainingRunFailed) {
+  // /dev/full takes the path check (a device is written through) and fails
+  // the write itself (ENOSPC), as a full disk would, after the training; a
+  // path refused outright (a folder, a link to nothing) is refused before it.
+  if (!fs::is_character_file("/dev/full")) GTEST_SKIP() << "no /dev/full";
   const fs::path db = scratch() / "t.sqlite";
-  const fs::path folder_in_the_way = scratch() / "model";
-  fs::create_directories(folder_in_the_way);
   const auto trained = run("train --episodes 1 --layout " + quoted(kTiny) + " --tasks " + quoted(kTiny + "/tasks.csv") +
-                           " --db " + quoted(db.string()) + " --save " + quoted(folder_in_the_way.string()));
+                           " --db " + quoted(db.string()) + " --save /dev/full");
   EXPECT_EQ(trained.exit_code, 1) << trained.out << trained.err;
+  EXPECT_NE(trained.err.find("/dev/full: cannot write the model"), std::string::npos) << trained.err;
   const agvsim::ResultStore store(db.string());
   const auto rows = store.query("SELECT status FROM training_runs");
   ASSERT_EQ(rows.size(), 1U);

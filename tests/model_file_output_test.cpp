@@ -7,6 +7,7 @@
 #include "agvsim/io/input_error.hpp"
 
 #include "io_test_files.hpp"
+#include "support/cli_runner.hpp"
 
 #include <gtest/gtest.h>
 #include <fcntl.h>
@@ -95,6 +96,52 @@ TEST(ModelFileOutput, ReplacingAModelKeepsItsPermissionBits) {
   ASSERT_EQ(::stat(path.c_str(), &status), 0);
   EXPECT_EQ(status.st_mode & 07777, 0640U);
   EXPECT_TRUE(file_text(path).ends_with("\nnew"));
+}
+
+// The command refuses such a path before the first episode, not after hours of training.
+class TrainSaveCli : public testing::CliTest {
+ protected:
+  std::string train_to(const fs::path& model) const {
+    const std::string tiny = std::string(AGVSIM_TEST_DATA_DIR) + "/train/tiny";
+    return "train --episodes 1 --layout " + testing::quoted(tiny) + " --tasks " + testing::quoted(tiny + "/tasks.csv") +
+           " --save " + testing::quoted(model.string());
+  }
+};
+
+TEST_F(TrainSaveCli, ALinkToNothingIsRefusedBeforeTraining) {
+  const fs::path link = scratch() / "q.model";
+  fs::create_symlink("missing/real.model", link);
+  const auto run = agvsim(train_to(link));
+  EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
+  EXPECT_NE(run.err.find(link.string() + ": cannot write the model: it is a symbolic link to nothing"),
+            std::string::npos)
+      << run.err;
+  EXPECT_EQ(run.out.find("training"), std::string::npos) << "it trained first: " << run.out;
+}
+
+TEST_F(TrainSaveCli, AFolderIsRefusedBeforeTraining) {
+  const fs::path folder = scratch() / "model";
+  fs::create_directories(folder);
+  const auto run = agvsim(train_to(folder));
+  EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
+  EXPECT_NE(run.err.find(folder.string() + ": cannot write the model: it is a folder"), std::string::npos) << run.err;
+  EXPECT_EQ(run.out.find("training"), std::string::npos) << "it trained first: " << run.out;
+}
+
+TEST_F(TrainSaveCli, StandardOutputIsRefusedSinceTrainingPrintsThere) {
+  const auto run = agvsim(train_to("-"));
+  EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
+  EXPECT_NE(run.err.find("cannot write the model to standard output"), std::string::npos) << run.err;
+}
+
+TEST_F(TrainSaveCli, ALinkToAModelIsFollowedAndKept) {
+  const fs::path target = write("real.model", "an older model");
+  const fs::path link = scratch() / "q.model";
+  fs::create_symlink("real.model", link);
+  const auto run = agvsim(train_to(link));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  EXPECT_EQ(read_model_file(target.string()).header.policy, "qlearning");
 }
 
 }  // namespace

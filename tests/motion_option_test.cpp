@@ -4,6 +4,7 @@
 // key, and absent from every run that keeps its default.
 #include "agvsim/io/scenario_identity.hpp"
 #include "agvsim/runner/run_pipeline.hpp"
+#include "support/cli_runner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -93,6 +94,26 @@ TEST(MotionOption, AnUnknownPresetIsRefusedNamingTheKnownOnes) {
     EXPECT_NE(std::string(e.what()).find("unknown motion preset 'hover' (known: paper, grid)"), std::string::npos)
         << e.what();
   }
+}
+
+class MotionOptionCli : public testing::CliTest {};
+
+TEST_F(MotionOptionCli, SimulateTakesEitherPresetAndRefusesAnyOther) {
+  const std::string scenario = "--layout " + testing::quoted(kTiny) + " --tasks " + testing::quoted(kTiny + "/tasks.csv");
+  const auto paper = agvsim("simulate --policy shortest " + scenario + " --motion paper");
+  const auto grid = agvsim("simulate --policy shortest " + scenario + " --motion grid");
+  EXPECT_EQ(paper.exit_code, 0) << paper.err;
+  EXPECT_EQ(grid.exit_code, 0) << grid.err;
+  // No load and unload time and quarter turns per second: the same tasks take another time.
+  const auto makespan_line = [](const std::string& out) {
+    const auto at = out.find("makespan");
+    return at == std::string::npos ? std::string() : out.substr(at, out.find('\n', at) - at);
+  };
+  ASSERT_FALSE(makespan_line(paper.out).empty()) << paper.out;
+  EXPECT_NE(makespan_line(paper.out), makespan_line(grid.out));
+  const auto unknown = agvsim("simulate --policy shortest " + scenario + " --motion hover");
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.out << unknown.err;
+  EXPECT_NE(unknown.err.find("--motion"), std::string::npos) << unknown.err;
 }
 
 }  // namespace

@@ -215,7 +215,7 @@ TEST_F(OpenTcsBlocksCli, ImportWritesZonesCsvAndSimulateKeepsTheBlock) {
   const auto folder = path("crossing");
   const auto imported = agvsim("layout import " + testing::quoted(model_file) + " -o " + testing::quoted(folder));
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
-  EXPECT_NE(imported.out.find("as 1 traffic zones in zones.csv (1 single_vehicle, 0 same_direction)"),
+  EXPECT_NE(imported.out.find("as 1 traffic zone in zones.csv (1 single_vehicle, 0 same_direction)"),
             std::string::npos)
       << imported.out;
   EXPECT_EQ(testing::read_text(folder + "/zones.csv"),
