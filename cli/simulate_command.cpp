@@ -191,6 +191,13 @@ void add_simulate_commands(CLI::App& app, CommandActions& actions) {
   sim->add_option("--seed", args->spec.seed, "Seed of every random stream of the run")
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}))  // SQLite integers are signed
       ->capture_default_str();
+  sim->add_option("--time-weight", args->spec.training.options.time_weight_j_per_s,
+                  "eco: joules one second of lead time is worth (0: energy alone, time breaks ties)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sim->add_option("--plan-budget", args->spec.training.options.plan_budget_iterations,
+                  "eco: large-neighbourhood-search rounds each time AGVs are planned together (an iteration "
+                  "count, so runs reproduce; default 64)");
   sim->add_option("--db", args->db, "SQLite file to append the run to");
   sim->add_option("--scenario", args->spec.scenario,
                   "Name of the scenario in the store (default: the layout's and the task file's names, "

@@ -62,6 +62,21 @@ void SimulationEngine::assign_order(std::size_t agv, std::size_t t) {
 
 NodeIndex SimulationEngine::choose_endpoint(std::size_t agv,
                                             const std::vector<NodeIndex>& candidates) const {
+  if (candidates.size() > 1 && agvs_[agv].work.task) {
+    // The policy may choose (eco: by energy); the phase is already the new one.
+    const AgvRuntime& a = agvs_[agv];
+    const Task& task = tasks_[*a.work.task];
+    const bool loading = a.work.phase == TaskPhase::to_load;
+    const double payload_kg = task.payload_kg.value_or(config_.energy.default_payload_kg);
+    const EndpointChoice choice{agv, a.work.phase, candidates,
+                                loading ? std::span<const NodeIndex>(task.unload_nodes)
+                                        : std::span<const NodeIndex>(&homes_[agv], 1),
+                                loading ? 0.0 : payload_kg, loading ? payload_kg : 0.0, this};
+    if (const auto chosen = policy_->choose_endpoint(choice)) {
+      assert(std::find(candidates.begin(), candidates.end(), *chosen) != candidates.end());
+      if (std::find(candidates.begin(), candidates.end(), *chosen) != candidates.end()) return *chosen;
+    }
+  }
   // Fewest AGVs already heading there, then the nearest in a straight line.
   const Point here = layout_->node(agvs_[agv].motion.node).position;
   NodeIndex best = candidates.front();

@@ -1,6 +1,7 @@
 #include "agvsim/policies/registry.hpp"
 
 #include "agvsim/policies/dstar_lite_policy.hpp"
+#include "agvsim/policies/eco_policy.hpp"
 #include "agvsim/policies/maddpg_policy.hpp"
 #include "agvsim/policies/q_learning_policy.hpp"
 #include "agvsim/policies/reserve_policy.hpp"
@@ -77,6 +78,15 @@ std::unique_ptr<RoutingPolicy> make_planner(std::string_view, const Layout& layo
   return std::make_unique<Policy>(layout);
 }
 
+std::unique_ptr<RoutingPolicy> make_eco(std::string_view, const Layout& layout, std::uint64_t seed,
+                                        const LearnerOptions& options) {
+  EcoPolicyConfig config;
+  config.seed = seed;
+  config.time_weight_j_per_s = options.time_weight_j_per_s;
+  if (options.plan_budget_iterations) config.plan_budget_iterations = *options.plan_budget_iterations;
+  return std::make_unique<EcoPolicy>(layout, config);
+}
+
 std::unique_ptr<RoutingPolicy> make_learner(std::string_view name, const Layout& layout, std::uint64_t seed,
                                             const LearnerOptions& options) {
   return make_learning_policy(name, layout, seed, options);
@@ -103,6 +113,10 @@ std::vector<PolicyInfo> list_policies() {
        "prioritised planning in a space-time reservation table with safe intervals (Silver 2005; Phillips & "
        "Likhachev 2011)",
        false, kPlannerSeed, &make_planner<ReservePolicy>},
+      {"eco",
+       "energy-minimising fleet planner: safe-interval plans costed in joules, whole-fleet improvement by "
+       "large neighbourhood search (Li et al. 2021)",
+       false, "the large neighbourhood search's random neighbourhoods", &make_eco},
   };
 }
 
@@ -141,12 +155,12 @@ bool is_learning_policy(std::string_view name) {
 }
 
 std::unique_ptr<RoutingPolicy> make_policy(std::string_view name, const Layout& layout,
-                                           std::uint64_t seed) {
+                                           std::uint64_t seed, const LearnerOptions& options) {
   const PolicyInfo* p = find_policy(name);
   if (p == nullptr) {
     throw std::invalid_argument("unknown policy '" + std::string(name) + "' (known: " + policy_names_text() + ")");
   }
-  return p->make(name, layout, seed, LearnerOptions{});
+  return p->make(name, layout, seed, options);
 }
 
 }  // namespace agvsim

@@ -61,6 +61,7 @@ struct SafeIntervalPlanner::Search {
     double parent_depart_s = 0.0;   // decision time of the move parent -> this
     double parent_cleared_s = 0.0;  // the parent's node released by that move
     double moving_s = 0.0;          // turning and driving since the start
+    double extra_j = 0.0;           // energy objective: moves' energy beyond standing
     bool closed = false;            // expanded, or dominated by a better label
   };
   struct OpenEntry {
@@ -191,8 +192,45 @@ std::optional<TimedPlan> SafeIntervalPlanner::plan(const PlanRequest& request,
   // Cost = arrival + moving_weight * time in motion; each second still to
   // drive adds at least 1 + moving_weight, so the heuristic stays consistent.
   const double weight = config_.moving_weight;
-  const auto heuristic_s = [&](NodeIndex n) { return (1.0 + weight) * distance_m[n] / top_speed_mps; };
-  const auto cost_s = [weight](const Search::State& st) { return st.arrive_s + weight * st.moving_s; };
+  //
+  // Energy objective: cost = (P_stop + time weight) * elapsed + the moves'
+  // energy beyond standing. A metre costs at least drive_j(1 m) at the top
+  // speed (both presets draw more at a lower speed, and kinetic energy only
+  // adds) plus the time weight's share, so that heuristic is consistent too.
+  const std::optional<PlanEnergy>& energy = request.energy;
+  const double standing_w =
+      energy ? energy->model.stationary_power_w() + energy->time_weight_j_per_s : 0.0;
+  double metre_j = 0.0;
+  if (energy) {
+    metre_j = kForever_s;
+    for (const double v : {motion_.max_speed_mps, motion_.max_reverse_speed_mps}) {
+      if (v > 0.0) {
+        metre_j = std::min(metre_j, energy->model.drive_j(1.0, v, energy->payload_kg, false) +
+                                        energy->time_weight_j_per_s / v);
+      }
+    }
+  }
+  const auto heuristic_s = [&](NodeIndex n) {
+    return energy ? metre_j * distance_m[n] : (1.0 + weight) * distance_m[n] / top_speed_mps;
+  };
+  const double start_s = request.start_s;
+  const auto cost_s = [&](const Search::State& st) {
+    return energy ? standing_w * (st.arrive_s - start_s) + st.extra_j
+                  : st.arrive_s + weight * st.moving_s;
+  };
+  // A move's energy beyond standing still for as long, as the engine books it
+  // (core/src/simulation_moves.cpp).
+  const bool accelerate = motion_.acceleration_mps2 > 0.0;
+  const auto move_extra_j = [&](const TimedMove& m) {
+    if (!energy) return 0.0;
+    const double turn_j =
+        m.turn_s > 0.0 ? energy->model.turn_j(m.maneuver.turn_rad, motion_.max_turn_rate_radps,
+                                              energy->payload_kg)
+                       : 0.0;
+    const double speed = cruise_speed_mps(motion_, m.maneuver.arc, m.maneuver.reverse);
+    const double drive_j = energy->model.drive_j(m.maneuver.arc.length_m, speed, energy->payload_kg, accelerate);
+    return turn_j + drive_j - energy->model.stationary_power_w() * (m.turn_s + m.drive_s);
+  };
 
   Search& search = *search_;
   using State = Search::State;
@@ -204,7 +242,8 @@ std::optional<TimedPlan> SafeIntervalPlanner::plan(const PlanRequest& request,
   };
   // K dominates L when it is there no later and has moved no longer: K can
   // wait until L's arrival and then do whatever L does, at no higher cost.
-  const auto dominates = [weight](const State& k, const State& l) {
+  const auto dominates = [&](const State& k, const State& l) {
+    if (energy) return k.arrive_s <= l.arrive_s && k.extra_j <= l.extra_j;
     return k.arrive_s <= l.arrive_s && (weight == 0.0 || k.moving_s <= l.moving_s);
   };
   const auto offer = [&](const State& s) {
@@ -257,6 +296,7 @@ std::optional<TimedPlan> SafeIntervalPlanner::plan(const PlanRequest& request,
         TimedPlan plan = search.trace(top.state);
         plan.goal_held_until_s = s.arrive_s + request.goal_hold_s;
         plan.goal_heading_rad = s.heading_rad;
+        if (energy) plan.cost_j = cost_s(s);
         return plan;
       }
       continue;  // the engine starts the service on arrival: no passing through
@@ -272,6 +312,7 @@ std::optional<TimedPlan> SafeIntervalPlanner::plan(const PlanRequest& request,
       const auto opposite = one_lane ? table.aisle_passages(arc.aisle, arc.to)
                                      : std::span<const Reservation>{};
       const double move_s = move->turn_s + move->drive_s;
+      const double extra_j = move_extra_j(*move);
       search.touch(arc.to, table, agv);
       const std::vector<TimeInterval>& there = search.intervals[arc.to];
       for (std::uint32_t j = 0; j < there.size(); ++j) {
@@ -297,6 +338,7 @@ std::optional<TimedPlan> SafeIntervalPlanner::plan(const PlanRequest& request,
         next.parent_depart_s = depart_s;
         next.parent_cleared_s = cleared_s;
         next.moving_s = s.moving_s + move_s;
+        next.extra_j = s.extra_j + extra_j;
         offer(next);
       }
     }

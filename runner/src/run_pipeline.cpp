@@ -215,7 +215,8 @@ PreparedRun prepare(const RunSpec& spec) {
     p.learner = learner.get();
     p.policy = std::move(learner);
   } else {
-    p.policy = make_policy(spec.policy, s.layout, spec.seed);
+    // The planners' options (eco's --time-weight, --plan-budget) ride along.
+    p.policy = make_policy(spec.policy, s.layout, spec.seed, spec.training.options);
   }
   RunInfo& info = p.info;
   info.policy = spec.policy;

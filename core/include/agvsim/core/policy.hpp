@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string_view>
 
 namespace agvsim {
@@ -111,6 +112,20 @@ struct Transition {
   bool truncated = false;
 };
 
+// A task names several nodes for one end (the paper's six doors): the engine
+// asks the policy which one the AGV goes to, when the AGV sets off for it.
+struct EndpointChoice {
+  std::size_t agv = 0;
+  TaskPhase phase = TaskPhase::idle;  // to_load: choosing a load node; loaded: an unload node
+  std::span<const NodeIndex> candidates;
+  // Where the AGV goes from the chosen node: the task's unload nodes after a
+  // load, its home after an unload (the engine's guess: another task may come).
+  std::span<const NodeIndex> then_to;
+  double payload_kg = 0.0;       // carried on the way to the chosen node
+  double then_payload_kg = 0.0;  // carried from it on to then_to
+  const WorldView* world = nullptr;  // non-owning; valid during the call
+};
+
 class RoutingPolicy {
  public:
   virtual ~RoutingPolicy() = default;
@@ -118,6 +133,9 @@ class RoutingPolicy {
   virtual void start_run(const WorldView& /*world*/) {}
   virtual Decision decide(const DecisionContext& context) = 0;
   virtual void observe(const Transition& /*transition*/) {}
+  // One of choice.candidates, or nullopt for the engine's own choice (the
+  // fewest AGVs bound there, then the nearest in a straight line).
+  virtual std::optional<NodeIndex> choose_endpoint(const EndpointChoice& /*choice*/) { return std::nullopt; }
   virtual void end_run(const WorldView& /*world*/) {}
 };
 

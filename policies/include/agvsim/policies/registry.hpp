@@ -5,6 +5,7 @@
 #include "agvsim/policies/learning_policy.hpp"
 #include "agvsim/policies/route_reward.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -15,7 +16,8 @@
 namespace agvsim {
 
 
-// Options the learners share; each learner's own config keeps its defaults.
+// Options the learners share, and the planners' few (eco's, at the end); each
+// policy's own config keeps its defaults.
 enum class LearnerActions : std::uint8_t { route, paper };
 std::string_view to_string(LearnerActions actions);
 std::optional<LearnerActions> parse_learner_actions(std::string_view text);
@@ -32,6 +34,10 @@ struct LearnerOptions {
   // One table / actor and critic for the whole fleet; unset: the mode's
   // default (route: shared; paper: one per AGV, as the paper).
   std::optional<bool> share_parameters;
+  // eco only (eco_policy.hpp): joules a second of lead time is worth, and the
+  // large neighbourhood search's rounds per planning (unset: its default).
+  double time_weight_j_per_s = 0.0;
+  std::optional<std::size_t> plan_budget_iterations;
 };
 
 // One row of the policy table: everything `agvsim policies`, --help, error
@@ -57,7 +63,7 @@ std::string learning_policy_names_text();
 std::vector<std::string> policy_names();
 // Throws std::invalid_argument naming the known policies when `name` is unknown.
 std::unique_ptr<RoutingPolicy> make_policy(std::string_view name, const Layout& layout,
-                                           std::uint64_t seed);
+                                           std::uint64_t seed, const LearnerOptions& options = {});
 // True for the policies that learn (qlearning, maddpg, eps-maddpg).
 bool is_learning_policy(std::string_view name);
 // A fresh (untrained) learner; throws std::invalid_argument for other names.

@@ -22,6 +22,7 @@
 // from t_d to t_a. Every hold and passage is padded by the safety margin.
 #pragma once
 
+#include "agvsim/core/energy_model.hpp"
 #include "agvsim/core/motion.hpp"
 #include "agvsim/graph/shortest_path.hpp"
 #include "agvsim/policies/reservation_table.hpp"
@@ -72,8 +73,23 @@ struct TimedPlan {
   // kForever_s when it parks there.
   double goal_held_until_s = kForever_s;
   double goal_heading_rad = 0.0;  // on arrival at the goal
+  // With PlanRequest::energy: the plan's energy from its start to its
+  // arrival (driving, turning, standing), plus the time weight's share; 0
+  // otherwise.
+  double cost_j = 0.0;
   NodeIndex goal() const { return steps.empty() ? kNoNode : steps.back().node; }
   double arrival_s() const { return steps.empty() ? kForever_s : steps.back().arrive_s; }
+};
+
+// An energy objective for one search (the `eco` policy): the cost of a plan
+// is the energy the run's model charges for it, with the payload this leg
+// carries, plus time_weight_j_per_s for every second until the arrival.
+// Standing costs the stationary power, a move its turn and drive energy;
+// moving_weight is then ignored.
+struct PlanEnergy {
+  EnergyModel model;
+  double payload_kg = 0.0;
+  double time_weight_j_per_s = 0.0;
 };
 
 struct PlanRequest {
@@ -89,6 +105,8 @@ struct PlanRequest {
   // of other AGVs: it stands there, so theirs cannot come true (see
   // ReservationTable::reserve_standing); false keeps to them.
   bool stand_until_leaving = false;
+  // Minimise this energy instead of the time cost of SafeIntervalConfig.
+  std::optional<PlanEnergy> energy = std::nullopt;
 };
 
 // The move from `at` (with a heading) to the neighbour `to`, timed as the
