@@ -13,10 +13,12 @@
 // 2. Batch: of the rest, the first max(free AGVs, ceil(batch_factor x free
 //    AGVs)) orders in the engine's order (highest priority, then oldest) are
 //    matched to the free AGVs by min_cost_assignment with cost empty_trip_j +
-//    loaded_trip_j; unreachable pairs are forbidden. The assignment serves as
-//    many orders as it can and, among those, the cheapest set: the loaded
-//    trip does not depend on the AGV, but it decides which batch orders go
-//    now when the batch has more orders than free AGVs. The batch bound keeps
+//    loaded_trip_j + expected_wait_j, the full energy model (driving with
+//    and without payload, turns, standing: DispatchCosts); unreachable pairs
+//    are forbidden. The assignment serves as many orders as it can and,
+//    among those, the cheapest set: the loaded trip and the waiting do not
+//    depend on the AGV, but they decide which batch orders go now when the
+//    batch has more orders than free AGVs. The batch bound keeps
 //    the optimisation small and keeps young cheap orders from overtaking the
 //    whole queue.
 #include "agvsim/core/assignment.hpp"
@@ -107,7 +109,10 @@ class EnergyDispatcher final : public Dispatcher {
     if (batch.empty() || free_vehicles.empty()) return;
 
     std::vector<double> loaded_j(batch.size());
-    for (std::size_t c = 0; c < batch.size(); ++c) loaded_j[c] = costs.loaded_trip_j(waiting[batch[c]]);
+    for (std::size_t c = 0; c < batch.size(); ++c) {
+      const double loaded = costs.loaded_trip_j(waiting[batch[c]]);
+      loaded_j[c] = loaded >= kUnreachable ? kUnreachable : loaded + costs.expected_wait_j(waiting[batch[c]]);
+    }
     std::vector<std::vector<double>> energy_j(free_vehicles.size(),
                                               std::vector<double>(batch.size()));
     for (std::size_t r = 0; r < free_vehicles.size(); ++r) {

@@ -29,21 +29,29 @@ struct DispatchOrder {
 struct DispatchVehicle {
   std::size_t agv = 0;
   NodeIndex node = kNoNode;
+  double heading_rad = 0.0;  // which way it faces (the first turn of its trip depends on it)
 };
 
-// Trip costs the dispatcher may ask for. The engine answers from cached
-// shortest-route distances (never a fresh search per question) and the
-// energy model at cruise speed; kUnreachableCost when there is no route.
+// Trip costs the dispatcher may ask for. The engine answers from caches
+// (never a fresh search per question): route distances, and energies under
+// the run's energy model at cruise speed with the turns of a turn-aware
+// route (core/src/dispatch_trip_energy.hpp); kUnreachableCost when there
+// is no route.
 class DispatchCosts {
  public:
   static constexpr double kUnreachableCost = 1e300;
   virtual ~DispatchCosts() = default;
   // Route length from where the vehicle stands to the order's pickup.
   virtual double empty_trip_m(const DispatchVehicle& vehicle, const DispatchOrder& order) const = 0;
-  // Energy of that empty trip.
+  // Energy of that empty trip: driving, the turn from the vehicle's heading
+  // and the turns on the way.
   virtual double empty_trip_j(const DispatchVehicle& vehicle, const DispatchOrder& order) const = 0;
-  // Energy of driving the order's goods from pickup to drop-off.
+  // Energy of driving the order's goods from pickup to drop-off, turns included.
   virtual double loaded_trip_j(const DispatchOrder& order) const = 0;
+  // Standing energy the order is expected to cost whoever serves it:
+  // loading, unloading and the unloadings queued at its drop-off before it
+  // (docs/dispatch.md says what is and is not modelled). 0 by default.
+  virtual double expected_wait_j(const DispatchOrder& /*order*/) const { return 0.0; }
 };
 
 struct Assignment {
