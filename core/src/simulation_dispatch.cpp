@@ -7,8 +7,9 @@
 
 namespace agvsim {
 
-// Trip costs from the engine's distance cache and energy model, at cruise
-// speed (the dispatcher compares trips; it does not predict their conflicts).
+// Trip costs from the engine's distance cache (metres) and turn-aware energy
+// cache (joules), at cruise speed (the dispatcher compares trips; it does not
+// predict their conflicts).
 class EngineDispatchCosts final : public DispatchCosts {
  public:
   explicit EngineDispatchCosts(const SimulationEngine& engine) : e_(&engine) {}
@@ -21,28 +22,49 @@ class EngineDispatchCosts final : public DispatchCosts {
     }
     return best;
   }
+  // With the turns: the engine's first maneuver from the AGV's heading, then
+  // the turn-aware route (dispatch_trip_energy.hpp).
   double empty_trip_j(const DispatchVehicle& v, const DispatchOrder& o) const override {
-    const double d = empty_trip_m(v, o);
-    return d >= kUnreachableCost ? kUnreachableCost : trip_j(d, 0.0);
+    double best = kUnreachableCost;
+    for (NodeIndex c : e_->tasks_[o.order].load_nodes) {
+      const double j = e_->trip_energy_.trip_j(v.node, v.heading_rad, c, 0.0);
+      if (std::isfinite(j)) best = std::min(best, j);
+    }
+    return best;
   }
+  // From whatever heading the AGV arrives with (no first turn).
   double loaded_trip_j(const DispatchOrder& o) const override {
     const Task& task = e_->tasks_[o.order];
+    const double payload = task.payload_kg.value_or(e_->config_.energy.default_payload_kg);
     double best = kUnreachableCost;
     for (NodeIndex p : task.load_nodes) {
       for (NodeIndex q : task.unload_nodes) {
-        const double d = e_->distances_.distance_m(p, q);
-        if (std::isfinite(d)) best = std::min(best, d);
+        const double j = e_->trip_energy_.trip_j(p, std::nullopt, q, payload);
+        if (std::isfinite(j)) best = std::min(best, j);
       }
     }
-    const double payload = task.payload_kg.value_or(e_->config_.energy.default_payload_kg);
-    return best >= kUnreachableCost ? kUnreachableCost : trip_j(best, payload);
+    return best;
+  }
+  // Standing while loading and unloading, and while the AGVs already bound
+  // for the order's drop-off node unload before it (one unloading each):
+  // the waiting that can be told now. Refused moves, bay admission and
+  // conflicts on the way are not predicted.
+  double expected_wait_j(const DispatchOrder& o) const override {
+    const Task& task = e_->tasks_[o.order];
+    const MotionConfig& m = e_->config_.motion;
+    double standing_s = m.load_duration_s + m.unload_duration_s;
+    if (task.unload_nodes.size() == 1) {
+      const NodeIndex drop = task.unload_nodes.front();
+      for (const AgvRuntime& a : e_->agvs_) {
+        const bool bound_there = a.work.task && e_->tasks_[*a.work.task].unload_nodes.size() == 1 &&
+                                 e_->tasks_[*a.work.task].unload_nodes.front() == drop;
+        if (bound_there) standing_s += m.unload_duration_s;
+      }
+    }
+    return e_->energy_.stationary_j(standing_s);
   }
 
  private:
-  double trip_j(double length_m, double payload_kg) const {
-    const MotionConfig& m = e_->config_.motion;
-    return e_->energy_.drive_j(length_m, m.max_speed_mps, payload_kg, m.acceleration_mps2 > 0.0);
-  }
   const SimulationEngine* e_;
 };
 
@@ -76,7 +98,7 @@ void SimulationEngine::on_dispatch() {
   if (waiting_.empty()) return;
   std::vector<DispatchVehicle> idle;
   for (std::size_t i = 0; i < agvs_.size(); ++i) {
-    if (available(i)) idle.push_back({i, agvs_[i].motion.node});
+    if (available(i)) idle.push_back({i, agvs_[i].motion.node, agvs_[i].motion.heading_rad});
   }
   if (idle.empty()) return;
   std::vector<DispatchOrder> orders;

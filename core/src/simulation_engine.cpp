@@ -34,7 +34,8 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
       safety_(layout, config_.zones),
       cul_de_sacs_(find_cul_de_sacs(layout)),
       stock_(layout, config_.stock),
-      distances_(layout) {
+      distances_(layout),
+      trip_energy_(layout, config_.motion, energy_) {
   const std::size_t fleet = config_.agv_count ? config_.agv_count : fleet_size_for(tasks_);
   homes_ = home_nodes_for(layout, tasks_, fleet, config_.start_nodes);
   parks_ = SpotPool(sorted_by_id(layout, layout.nodes_of_kind(NodeKind::park)));

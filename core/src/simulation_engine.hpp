@@ -13,6 +13,7 @@
 #pragma once
 
 #include "agv_runtime.hpp"
+#include "dispatch_trip_energy.hpp"
 #include "distance_cache.hpp"
 #include "spot_pool.hpp"
 
@@ -201,6 +202,7 @@ class SimulationEngine final : public WorldView {
   std::vector<std::uint32_t> bay_demand_;  // scratch of admissible_orders: AGVs bound per bay
   RackStock stock_;
   mutable DistanceCache distances_;
+  mutable DispatchTripEnergy trip_energy_;  // the energy dispatcher's trips with turns
   EventQueue<SimEvent> queue_;
   std::vector<NodeIndex> homes_;
   // Each spot is held by one AGV at a time. A park spot by the AGV heading
