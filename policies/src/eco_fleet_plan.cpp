@@ -86,6 +86,7 @@ bool EcoPolicy::plan_chain(const LegRequest& leg, double now_s, bool may_stand_o
   fresh.leg_since_s = p.leg_since_s;
   fresh.leg_patience_s = p.leg_patience_s;
   fresh.patience_set = p.goal == leg.goal && p.patience_set;
+  fresh.paused_for = p.paused_for;
   p = std::move(fresh);
   const double service = service_s(leg.phase);
   const double hold_s = service == kForever_s ? kForever_s : service + config_.departure_window_s;

@@ -141,6 +141,10 @@ Decision EcoPolicy::decide(const DecisionContext& ctx) {
   if (!follows_plan(p, ctx, now_s)) {
     const LegRequest leg{ctx.agv, ctx.node, ctx.heading_rad, ctx.phase, ctx.goal, ctx.payload_kg};
     const bool repair = p.plan && p.goal == ctx.goal;
+    if (!repair && ctx.refused_to == kNoNode && config_.group_pause_s > 0.0 && p.paused_for != ctx.goal) {
+      p.paused_for = ctx.goal;
+      return Decision::halt_until(now_s + config_.group_pause_s);
+    }
     std::vector<LegRequest> group;
     if (!repair) group = waiting_for_plans(*ctx.world, leg);
     if (group.empty()) {

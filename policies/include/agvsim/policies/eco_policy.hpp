@@ -25,8 +25,9 @@
 // doors) eco picks the one its energy estimate favours (choose_endpoint)
 // instead of the engine's spread over the doors.
 //
-// The fleet: whenever AGVs need plans at one moment (the paper's 30 all set
-// off at t = 0) they are planned together: first in an order chosen for
+// The fleet: whenever AGVs need plans at one moment they are planned
+// together (the engine asks each AGV as it dispatches it, so AGVs dispatched
+// together plan in dispatch order unless group_pause_s holds them): first in an order chosen for
 // energy (the most expensive unhindered chain first, since delays cost it
 // the most turning around others), then plan_budget_iterations rounds of
 // MAPF-LNS: a random group of neighbourhood_size AGVs of the set gives up
@@ -67,6 +68,15 @@ struct EcoPolicyConfig {
   // time even with iterations left (then, and only then, a run depends on the
   // machine's speed). 0: no cap.
   double plan_budget_s = 5.0;
+  // An AGV with a new goal waits this long before it plans. The engine asks
+  // each AGV as it assigns it a task, so AGVs dispatched at one instant (the
+  // paper's 30 at t = 0) plan one by one in dispatch order; after a pause the
+  // first to decide plans them all as one group. 0 (off) by default: on the
+  // paper scenario a 1 ms pause planned the 30 as one group and LNS lowered
+  // their planned energy, but the runs came out no cheaper (677.3 +- 17.1 kJ
+  // over seeds 1-5 against 678.4 +- 1.6) with a longer makespan (492 s
+  // against 430 s) and more refusals (21 against 6).
+  double group_pause_s = 0.0;
   // AGVs replanned together in one LNS round.
   std::size_t neighbourhood_size = 4;
   // Seed of the LNS stream (the registry passes the run's seed).
@@ -141,6 +151,7 @@ class EcoPolicy final : public RoutingPolicy {
     double leg_patience_s = 0.0;
     bool unplanned_leg = false;
     bool patience_set = false;  // the bound was stretched by the leg's first plan
+    NodeIndex paused_for = kNoNode;  // the goal it paused for (group_pause_s)
   };
 
   // eco_policy.cpp: following, repair, fallback.
