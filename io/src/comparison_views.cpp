@@ -114,6 +114,15 @@ std::string state_share(std::string_view states) {
 
 }  // namespace
 
+// A run's energy over the tight bound (runs.energy_lower_bound_tight_j) when
+// it finished every task (as compare_with_lower_bound decides it) and is not
+// below the bound; NULL otherwise: a run cut short has no tight bound of the
+// work it did, and runs before version 8 have none at all.
+constexpr std::string_view kTightRatio =
+    "CASE WHEN status = 'completed' AND tasks_completed >= tasks AND orders_refused = 0 "
+    "AND energy_lower_bound_tight_j > 0 AND total_energy_j >= energy_lower_bound_tight_j "
+    "THEN total_energy_j / energy_lower_bound_tight_j END";
+
 // Runs that did not finish (a gridlock, a time limit) still count in the
 // means, but unfinished_runs and gridlocked_runs say how many there were, so
 // a table never mixes them in silently; runs.energy_ratio is NULL for a run
@@ -126,7 +135,8 @@ std::string policy_comparison_sql(std::string_view runs_condition) {
          dispatcher, seed, tasks_completed, total_energy_j, makespan_s, lead_mean_s,
          conflicts_vertex, conflicts_head_on, conflicts_following, deadlocks,
          CASE WHEN tasks_completed > 0 THEN total_energy_j / tasks_completed END AS energy_per_task_j,
-         energy_ratio, gridlocks, gridlock_s, status = 'gridlock' AS gridlocked,
+         energy_ratio, {tight_ratio} AS energy_ratio_tight,
+         gridlocks, gridlock_s, status = 'gridlock' AS gridlocked,
          status NOT IN ('completed', 'shift_end') AS unfinished,
          {orders_per_hour} AS orders_per_hour, {lead_p50} AS lead_p50, {lead_p95} AS lead_p95,
          {energy_per_order} AS energy_per_order,
@@ -150,7 +160,8 @@ std::string policy_comparison_sql(std::string_view runs_condition) {
          avg(makespan_s) AS makespan_mean_s, avg(lead_mean_s) AS lead_mean_s,
          avg(conflicts_vertex) AS conflicts_vertex_mean, avg(conflicts_head_on) AS conflicts_head_on_mean,
          avg(conflicts_following) AS conflicts_following_mean, avg(deadlocks) AS deadlocks_mean,
-         avg(energy_ratio) AS energy_ratio_mean, sum(unfinished) AS unfinished_runs,
+         avg(energy_ratio) AS energy_ratio_mean, avg(energy_ratio_tight) AS energy_ratio_tight_mean,
+         count(energy_ratio_tight) AS energy_ratio_tight_runs, sum(unfinished) AS unfinished_runs,
          sum(gridlocked) AS gridlocked_runs, avg(gridlocks) AS gridlocks_mean, avg(gridlock_s) AS gridlock_s_mean,
          count(DISTINCT round(total_energy_j, 6)) AS energy_outcomes{aggregates},
          min(batch_id) AS batch_id, min(batch_status) AS batch_status
@@ -163,7 +174,7 @@ SELECT g.policy, g.scenario, g.dispatcher, g.runs, g.seeds, g.tasks_completed_me
        g.makespan_mean_s, g.lead_mean_s, g.conflicts_vertex_mean, g.conflicts_head_on_mean,
        g.conflicts_following_mean, g.deadlocks_mean, g.energy_ratio_mean, g.unfinished_runs, g.gridlocked_runs,
        g.gridlocks_mean, g.gridlock_s_mean, g.scenario_key, g.energy_outcomes{outputs},
-       g.batch_id, g.batch_status
+       g.batch_id, g.batch_status, g.energy_ratio_tight_mean, g.energy_ratio_tight_runs
 FROM grouped g
 LEFT JOIN student_t te ON te.df = min(g.runs - 1, {max_df})
 LEFT JOIN student_t tt ON tt.df = min(g.energy_per_task_runs - 1, {max_df})
@@ -176,7 +187,7 @@ ORDER BY g.scenario, g.batch_id IS NOT NULL, g.batch_id, g.dispatcher, g.policy)
       fmt::arg("blocked_share", state_share("'blocked'")), fmt::arg("batch_id", kApartBatchId),
       fmt::arg("batch_status", kApartBatchStatus), fmt::arg("deviations", deviations(shift)),
       fmt::arg("aggregates", aggregates(shift)), fmt::arg("outputs", outputs(shift, "runs")),
-      fmt::arg("max_df", kStudentTMaxDf));
+      fmt::arg("tight_ratio", kTightRatio), fmt::arg("max_df", kStudentTMaxDf));
 }
 
 std::string paired_comparison_sql(std::string_view runs_condition) {

@@ -92,6 +92,15 @@ bool any_shift(const std::vector<NamedRow>& rows, std::string_view shift_count_c
                      [&](const NamedRow& r) { return cell_integer(r[shift_count_column]) > 0; });
 }
 
+// Energy over the tight bound (mean over the finished runs that have one);
+// a group without any (runs stored before schema version 8, or none
+// finished) shows its ratio over the present bound, labelled so.
+std::string tight_ratio(const NamedRow& r) {
+  if (cell_integer(r["energy_ratio_tight_runs"]) > 0) return fixed(r["energy_ratio_tight_mean"], 3);
+  const std::string present = fixed(r["energy_ratio_mean"], 3);
+  return present.empty() ? present : present + " (present lb)";
+}
+
 // A training run's status; a `running` one whose process is gone (killed:
 // nobody left to set its status) says so.
 std::string training_status(const NamedRow& r) {
@@ -122,8 +131,8 @@ Table policy_comparison_table(const ResultStore& store, const ReportFilter& filt
   Table table{"Policies compared (mean, sample sd, 95% CI half-width over runs)",
               {"policy", "scenario", "dispatcher", "runs", "seeds", "tasks", "energy_kj", "energy_sd_kj",
                "energy_ci95_kj", "kj_per_task", "kj_per_task_sd", "kj_per_task_ci95", "makespan_s", "lead_s",
-               "vertex", "head_on", "following", "deadlocks", "energy_per_lb", "unfinished", "gridlocked",
-               "gridlocks", "gridlock_s", "energy_outcomes"},
+               "vertex", "head_on", "following", "deadlocks", "energy_per_lb", "energy_per_tight_lb", "unfinished",
+               "gridlocked", "gridlocks", "gridlock_s", "energy_outcomes"},
               {}};
   const QueryResult result = store.query_table(policy_comparison_sql(c.sql), c.params);
   const std::vector<NamedRow> rows = named_rows(result);
@@ -159,6 +168,7 @@ Table policy_comparison_table(const ResultStore& store, const ReportFilter& filt
                                  fixed(r["conflicts_following_mean"], 1),
                                  fixed(r["deadlocks_mean"], 1),
                                  fixed(r["energy_ratio_mean"], 3),
+                                 tight_ratio(r),
                                  cell_text(r["unfinished_runs"]),
                                  cell_text(r["gridlocked_runs"]),
                                  fixed(r["gridlocks_mean"], 1),
