@@ -132,7 +132,7 @@ TEST_F(ShiftComparisonViewsTest, ScenariosWithoutAShiftHaveNullShiftKpis) {
                           "FROM policy_comparison"),
             (Rows{{"0", "", "", "", "0", "", "", "", "0", "", ""}}));
   const Table table = policy_comparison_table(store(), ReportFilter{});
-  EXPECT_EQ(table.header.size(), 24U) << "no shift scenario: the table as before the shift KPIs";
+  EXPECT_EQ(table.header.size(), 25U) << "no shift scenario: the table as before the shift KPIs";
 }
 
 TEST_F(ShiftComparisonViewsTest, IdenticalShiftsOverSeedsAreOneOutcome) {
@@ -163,14 +163,14 @@ TEST_F(ShiftComparisonViewsTest, ReportTableShowsShiftKpisWithTheirIntervals) {
   write_policy_a(store());
   const Table table = policy_comparison_table(store(), ReportFilter{});
   ASSERT_EQ(table.rows.size(), 1U);
-  const std::vector<std::string> shift_headers(table.header.begin() + 24, table.header.end());
+  const std::vector<std::string> shift_headers(table.header.begin() + 25, table.header.end());
   EXPECT_EQ(shift_headers,
             (std::vector<std::string>{"orders_per_hour", "orders_per_hour_sd", "orders_per_hour_ci95", "lead_p50_s",
                                       "lead_p50_sd_s", "lead_p50_ci95_s", "lead_p95_s", "lead_p95_sd_s",
                                       "lead_p95_ci95_s", "kj_per_order", "kj_per_order_sd", "kj_per_order_ci95",
                                       "utilisation_pct", "utilisation_sd_pct", "utilisation_ci95_pct", "blocked_pct",
                                       "blocked_sd_pct", "blocked_ci95_pct"}));
-  const std::vector<std::string> cells(table.rows[0].begin() + 24, table.rows[0].end());
+  const std::vector<std::string> cells(table.rows[0].begin() + 25, table.rows[0].end());
   const Spread energy = spread_of({1.0, 1.5, 0.8});  // kJ per order
   const Spread utilisation = spread_of({2000.0 / 36.0, 2700.0 / 36.0, 900.0 / 36.0});  // %
   EXPECT_EQ(cells[0], "2.0");
