@@ -11,6 +11,7 @@
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/lif_io.hpp"
 #include "agvsim/io/opentcs_io.hpp"
+#include "agvsim/io/zones_io.hpp"
 
 #include <fmt/format.h>
 
@@ -76,7 +77,8 @@ int export_layout(const ExportArguments& arguments) {
   if (arguments.format == "opentcs") {
     return export_opentcs_layout(arguments.layout_path, arguments.opentcs_version, arguments.output_path);
   }
-  const auto layout = load_layout(arguments.layout_path);
+  std::vector<TrafficZone> zones;  // only to say they are left out: LIF has no zones
+  const auto layout = load_layout_with_zones(arguments.layout_path, zones);
   LifExportOptions options;
   options.version = arguments.lif_version == "2.0.0" ? LifVersion::v2_0_0 : LifVersion::v1_0_0;
   // The folder's name says which layout this is, as a layoutId should.
@@ -97,6 +99,10 @@ int export_layout(const ExportArguments& arguments) {
   if (!layout.obstacles().empty() || layout.has_explicit_outline()) {
     fmt::print(status, "note: LIF has no obstacles or outline: {} obstacles{} not exported\n", layout.obstacles().size(),
                layout.has_explicit_outline() ? " and the outline" : "");
+  }
+  if (!zones.empty()) {
+    fmt::print(stderr, "note: LIF has no traffic zones: {} zone{} of {} not exported (openTCS blocks keep them: "
+               "--format opentcs)\n", zones.size(), zones.size() == 1 ? "" : "s", arguments.layout_path);
   }
   return kExitOk;
 }

@@ -111,8 +111,9 @@ int import_opentcs_layout(const std::string& model_path, const std::string& outp
 
 int export_opentcs_layout(const std::string& layout_path, const std::string& version,
                           const std::string& output_path) {
-  const auto layout = load_layout(layout_path);
   OpenTcsExportOptions options;
+  // A folder's zones.csv (or a model's blocks) goes out as blocks.
+  const auto layout = load_layout_with_zones(layout_path, options.zones);
   options.version = version == "6.0.0" ? OpenTcsVersion::v6_0_0 : OpenTcsVersion::v7_0_0;
   // The folder's name says which plant this is, as a model name should.
   auto name = std::filesystem::path(layout_path).lexically_normal().filename().string();
@@ -129,6 +130,9 @@ int export_opentcs_layout(const std::string& layout_path, const std::string& ver
              "nodes, aliases as locations\n",
              output_path, to_string(options.version), options.model_name, layout.node_count(), layout.aisle_count(),
              locations);
+  if (!options.zones.empty()) {
+    fmt::print(status_stream_for(output_path), "traffic zones: {} as blocks\n", options.zones.size());
+  }
   if (!layout.obstacles().empty() || layout.has_explicit_outline()) {
     fmt::print(status_stream_for(output_path), "note: a plant model has no obstacles or outline: {} obstacles{} not exported\n",
                layout.obstacles().size(), layout.has_explicit_outline() ? " and the outline" : "");

@@ -1,8 +1,9 @@
 // `agvsim layout import MODEL.xml` / `layout export --format opentcs` as a
 // user runs them: openTCS's sample models imported, validated and rendered;
 // the paper warehouse through models 6.0.0 and 7.0.0 (valid against
-// openTCS's schemas) and back, simulated the same; refusals on stderr with
-// their element and line.
+// openTCS's schemas) and back, simulated the same; a folder's traffic zones
+// out as blocks and back, and the LIF export saying it has none; refusals on
+// stderr with their element and line.
 #include "support/cli_runner.hpp"
 
 #include <gtest/gtest.h>
@@ -51,6 +52,9 @@ TEST_F(OpenTcsCli, TheSampleModelsImportValidateAndRender) {
         << imported.out;
     EXPECT_TRUE(contains(imported.out, "--agvs 1 --low-soc 0.25 --target-soc 0.9")) << imported.out;
     EXPECT_TRUE(contains(imported.err, ".sample.xml:141: warning: <location name=\"Location-0002\">")) << imported.err;
+    // Block-0002 has no members: it constrains nothing in openTCS either, so
+    // leaving it out loses nothing and is no warning (it was a 4th one).
+    EXPECT_FALSE(contains(imported.err, "Block-0002")) << imported.err;
     EXPECT_TRUE(contains(read_text(folder + "/opentcs_blocks.csv"), "Block-0001,SINGLE_VEHICLE_ONLY,Point-0013\n"));
     // The sample is openTCS's parser test, not a plant: its one-way paths
     // lead nowhere, so validate finds nodes no park reaches (exit 1).
@@ -109,6 +113,66 @@ TEST_F(OpenTcsCli, ThePaperWarehouseGoesThroughBothVersionsAndSimulatesTheSame) 
     EXPECT_EQ(outcome(simulated.out), outcome(baseline.out));
     EXPECT_FALSE(outcome(simulated.out).empty());
   }
+}
+
+// A corridor a - b - c - d with a park spot at each end; a zone of each rule.
+const char* const kZonedModel =
+    "<?xml version=\"1.0\"?>\n<model version=\"7.0.0\" name=\"t\">\n"
+    "<point name=\"P1\" positionX=\"-2000\" positionY=\"0\" positionZ=\"0\" type=\"PARK_POSITION\"/>\n"
+    "<point name=\"a\" positionX=\"0\" positionY=\"0\" positionZ=\"0\" type=\"HALT_POSITION\"/>\n"
+    "<point name=\"b\" positionX=\"2000\" positionY=\"0\" positionZ=\"0\" type=\"HALT_POSITION\"/>\n"
+    "<point name=\"c\" positionX=\"4000\" positionY=\"0\" positionZ=\"0\" type=\"HALT_POSITION\"/>\n"
+    "<point name=\"d\" positionX=\"6000\" positionY=\"0\" positionZ=\"0\" type=\"HALT_POSITION\"/>\n"
+    "<point name=\"P2\" positionX=\"8000\" positionY=\"0\" positionZ=\"0\" type=\"PARK_POSITION\"/>\n"
+    "<path name=\"p1\" sourcePoint=\"P1\" destinationPoint=\"a\" maxVelocity=\"1000\" maxReverseVelocity=\"1000\"/>\n"
+    "<path name=\"ab\" sourcePoint=\"a\" destinationPoint=\"b\" maxVelocity=\"1000\" maxReverseVelocity=\"1000\"/>\n"
+    "<path name=\"bc\" sourcePoint=\"b\" destinationPoint=\"c\" maxVelocity=\"1000\" maxReverseVelocity=\"1000\"/>\n"
+    "<path name=\"cd\" sourcePoint=\"c\" destinationPoint=\"d\" maxVelocity=\"1000\" maxReverseVelocity=\"1000\"/>\n"
+    "<path name=\"p2\" sourcePoint=\"d\" destinationPoint=\"P2\" maxVelocity=\"1000\" maxReverseVelocity=\"1000\"/>\n"
+    "<block name=\"mid\" type=\"SINGLE_VEHICLE_ONLY\"><member name=\"b\"/><member name=\"bc\"/></block>\n"
+    "<block name=\"end\" type=\"SAME_DIRECTION_ONLY\"><member name=\"cd\"/><member name=\"d\"/></block>\n"
+    "</model>\n";
+
+TEST_F(OpenTcsCli, AFoldersZonesGoOutAsBlocksAndComeBackTheSame) {
+  const auto model = path("zoned.xml");
+  std::ofstream(model) << kZonedModel;
+  const auto folder = path("zoned");
+  ASSERT_EQ(agvsim("layout import " + quoted(model) + " -o " + quoted(folder)).exit_code, 0);
+  const auto zones = read_text(folder + "/zones.csv");
+  ASSERT_TRUE(contains(zones, "mid,single_vehicle,b,,\n")) << zones;
+  const bool have_xmllint = std::system("command -v xmllint >/dev/null 2>&1") == 0;
+  for (const std::string version : {"6.0.0", "7.0.0"}) {
+    SCOPED_TRACE(version);
+    const auto file = path("zoned-" + version + ".xml");
+    const auto exported = agvsim("layout export " + quoted(folder) + " --format opentcs --opentcs-version " + version +
+                                 " -o " + quoted(file));
+    ASSERT_EQ(exported.exit_code, 0) << exported.err;
+    EXPECT_TRUE(contains(exported.out, "traffic zones: 2 as blocks")) << exported.out;
+    EXPECT_TRUE(contains(read_text(file), "<block name=\"mid\" type=\"SINGLE_VEHICLE_ONLY\">")) << read_text(file);
+    const auto xsd = kStandards + "/model-" + version + ".xsd";
+    if (have_xmllint && fs::exists(xsd)) {
+      EXPECT_EQ(shell("xmllint --noout --schema " + quoted(xsd) + " " + quoted(file)).exit_code, 0);
+    }
+    const auto again = path("again-" + version);
+    const auto imported = agvsim("layout import " + quoted(file) + " -o " + quoted(again));
+    ASSERT_EQ(imported.exit_code, 0) << imported.err;
+    EXPECT_TRUE(imported.err.empty()) << imported.err;
+    // The exported paths are named "b --- c": the same aisles, written by their ends.
+    EXPECT_EQ(read_text(again + "/zones.csv"), zones);
+  }
+}
+
+TEST_F(OpenTcsCli, LifExportSaysItLeavesTheZonesOut) {
+  const auto model = path("zoned.xml");
+  std::ofstream(model) << kZonedModel;
+  const auto folder = path("zoned");
+  ASSERT_EQ(agvsim("layout import " + quoted(model) + " -o " + quoted(folder)).exit_code, 0);
+  const auto exported = agvsim("layout export " + quoted(folder) + " --format lif -o " + quoted(path("z.lif.json")));
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  EXPECT_TRUE(contains(exported.err, "note: LIF has no traffic zones: 2 zones of")) << exported.err;
+  const auto plain = agvsim("layout export " + quoted(kPaper) + " --format lif -o " + quoted(path("p.lif.json")));
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_FALSE(contains(plain.err, "traffic zones")) << plain.err;
 }
 
 TEST_F(OpenTcsCli, RefusalsNameTheElementAndLine) {

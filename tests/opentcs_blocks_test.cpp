@@ -3,7 +3,8 @@
 // location as its linked points), a run on the model keeps them; zones.csv
 // carries them in a layout folder (round trip, refusals at their line);
 // openTCS names with control characters are refused; `layout import` of a
-// model writes zones.csv and refuses the LIF-only options.
+// model writes zones.csv and refuses the LIF-only options; zones go out as
+// blocks (valid against the XSDs) and come back the same.
 #include "io_test_files.hpp"
 #include "support/cli_runner.hpp"
 #include "support/scenario_builder.hpp"
@@ -17,8 +18,11 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace agvsim {
@@ -206,6 +210,79 @@ TEST(ZonesCsv, EveryRefusalNamesItsLine) {
   EXPECT_EQ(lines.size(), 9u);
   // The folder with it is refused as a whole, like one with a bad edges.csv.
   EXPECT_FALSE(diagnostics_of([&] { load_layout(dir.path()); }).empty());
+}
+
+// A zone by what names it in any layout: its rule, node ids and aisle ends.
+struct ZoneByNames {
+  std::string id;
+  ZoneRule rule;
+  std::set<std::string> nodes;
+  std::set<std::pair<std::string, std::string>> aisles;
+  bool operator==(const ZoneByNames&) const = default;
+};
+
+std::vector<ZoneByNames> by_names(const Layout& layout, const std::vector<TrafficZone>& zones) {
+  std::vector<ZoneByNames> out;
+  for (const TrafficZone& zone : zones) {
+    ZoneByNames named{zone.id, zone.rule, {}, {}};
+    for (NodeIndex n : zone.nodes) named.nodes.insert(layout.node(n).id);
+    for (AisleIndex a : zone.aisles) {
+      named.aisles.emplace(layout.node(layout.aisle(a).from).id, layout.node(layout.aisle(a).to).id);
+    }
+    out.push_back(std::move(named));
+  }
+  return out;
+}
+
+bool xmllint_accepts(const std::string& file, const std::string& xsd) {
+  return std::system(("xmllint --noout --schema '" + xsd + "' '" + file + "' >/dev/null 2>&1").c_str()) == 0;
+}
+
+TEST(OpenTcsBlocks, ZonesGoOutAsValidBlocksAndComeBackTheSame) {
+  // Every kind of member: points, a two-way path, a location (its point),
+  // and a one-way path.
+  const std::string text = model(
+      point("A", 0, 0) + point("B", 2000, 0) + point("C", 4000, 0) + point("D", 6000, 0) + path("A", "B") +
+      path("B", "C") + path("C", "D") +
+      "<path name=\"back\" sourcePoint=\"D\" destinationPoint=\"A\" maxVelocity=\"1000\" "
+      "maxReverseVelocity=\"0\"/>\n"
+      "<locationType name=\"T\"/>\n"
+      "<location name=\"L\" positionX=\"4000\" positionY=\"1000\" positionZ=\"0\" type=\"T\"><link point=\"C\"/>"
+      "</location>\n"
+      "<block name=\"one\" type=\"SINGLE_VEHICLE_ONLY\"><member name=\"B\"/><member name=\"A --- B\"/>"
+      "<member name=\"L\"/></block>\n"
+      "<block name=\"way\" type=\"SAME_DIRECTION_ONLY\"><member name=\"C --- D\"/><member name=\"back\"/>"
+      "<member name=\"D\"/></block>\n");
+  const auto first = import_opentcs_text(text, "plant.xml");
+  ASSERT_EQ(first.zones.size(), 2u);
+  const auto expected = by_names(first.layout, first.zones);
+  ScratchFolder scratch;
+  const bool have_xmllint = std::system("command -v xmllint >/dev/null 2>&1") == 0;
+  for (const auto version : {OpenTcsVersion::v6_0_0, OpenTcsVersion::v7_0_0}) {
+    SCOPED_TRACE(std::string(to_string(version)));
+    OpenTcsExportOptions options{version, "zoned", first.zones};
+    const auto exported = export_opentcs(first.layout, options);
+    EXPECT_NE(exported.find("<block name=\"one\" type=\"SINGLE_VEHICLE_ONLY\">"), std::string::npos) << exported;
+    EXPECT_NE(exported.find("<block name=\"way\" type=\"SAME_DIRECTION_ONLY\">"), std::string::npos) << exported;
+    const auto file = scratch.write(fmt::format("zoned-{}.xml", to_string(version)), exported);
+    const auto xsd = fmt::format("{}/model-{}.xsd", kStandards, to_string(version));
+    if (have_xmllint && std::filesystem::exists(xsd)) EXPECT_TRUE(xmllint_accepts(file, xsd)) << file;
+    const auto again = import_opentcs_file(file);
+    EXPECT_TRUE(again.warnings.empty()) << again.warnings.front().message;
+    EXPECT_EQ(by_names(again.layout, again.zones), expected);
+  }
+  EXPECT_EQ(export_opentcs(first.layout).find("<block"), std::string::npos) << "no zones, no blocks";
+}
+
+TEST(OpenTcsBlocks, AZoneNamedLikeAPointGetsANameOfItsOwn) {
+  // openTCS names are unique across all elements of a model.
+  const Layout layout = line_layout();
+  OpenTcsExportOptions options;
+  options.zones = {TrafficZone{"B", ZoneRule::single_vehicle, {1}, {}}};
+  const auto imported = import_opentcs_text(export_opentcs(layout, options), "plant.xml");
+  ASSERT_EQ(imported.zones.size(), 1u);
+  EXPECT_EQ(imported.zones[0].id, "B (2)");
+  EXPECT_EQ(imported.zones[0].nodes, std::vector<NodeIndex>{*imported.layout.find("B")});
 }
 
 class OpenTcsBlocksCli : public testing::CliTest {};

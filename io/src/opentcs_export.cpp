@@ -1,7 +1,7 @@
 // Writing an agvsim layout as an openTCS plant model (model 6.0.0 or 7.0.0,
 // valid against openTCS's model-6.0.0.xsd / model-7.0.0.xsd), so that
-// importing it gives the same graph back (docs/formats.md, "openTCS plant
-// models": "Export").
+// importing it gives the same graph (and traffic zones) back
+// (docs/formats.md, "openTCS plant models": "Export").
 #include "agvsim/io/opentcs_io.hpp"
 
 #include <pugixml.hpp>
@@ -65,7 +65,8 @@ constexpr const char* kAliasType = "agvsim alias";
 class ModelWriter {
  public:
   ModelWriter(const Layout& layout, const OpenTcsExportOptions& options)
-      : layout_(layout), v6_(options.version == OpenTcsVersion::v6_0_0) {
+      : layout_(layout), zones_(options.zones), v6_(options.version == OpenTcsVersion::v6_0_0) {
+    check_zones(layout, zones_);
     auto declaration = document_.append_child(pugi::node_declaration);
     set(declaration, "version", "1.0");
     set(declaration, "encoding", "UTF-8");
@@ -86,6 +87,7 @@ class ModelWriter {
     for (NodeIndex n = 0; n < layout_.node_count(); ++n) add_point(n, path_names);
     for (AisleIndex a = 0; a < layout_.aisle_count(); ++a) add_path(a, path_names[a]);
     add_locations();
+    add_blocks(path_names);
     add_visual_layout();
     std::ostringstream out;
     document_.save(out, "    ", pugi::format_default, pugi::encoding_utf8);
@@ -226,6 +228,23 @@ class ModelWriter {
     }
   }
 
+  // A zone's nodes and aisles are the points and paths written for them, so
+  // the import's members (a point as its node, a path as its aisle) give
+  // the same zone. openTCS names are unique across elements: a zone named
+  // like a point gets a numbered name, as paths do.
+  void add_blocks(const std::vector<std::string>& path_names) {
+    for (const TrafficZone& zone : zones_) {
+      auto block = model_.append_child("block");
+      set(block, "name", unique_name(zone.id));
+      const bool single = zone.rule == ZoneRule::single_vehicle;
+      set(block, "type", single ? "SINGLE_VEHICLE_ONLY" : "SAME_DIRECTION_ONLY");
+      for (const NodeIndex n : zone.nodes) set(block.append_child("member"), "name", layout_.node(n).id);
+      for (const AisleIndex a : zone.aisles) set(block.append_child("member"), "name", path_names[a]);
+      // The colours of openTCS's sample model: the editor draws a block with it.
+      set(block.append_child("blockLayout"), "color", single ? "#33CC00" : "#3333FF");
+    }
+  }
+
   void add_visual_layout() {
     auto visual = model_.append_child("visualLayout");
     set(visual, "name", "VLayout");
@@ -244,6 +263,7 @@ class ModelWriter {
   }
 
   const Layout& layout_;
+  const std::vector<TrafficZone>& zones_;
   bool v6_;
   pugi::xml_document document_;
   pugi::xml_node model_;

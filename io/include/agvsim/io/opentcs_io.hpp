@@ -79,11 +79,15 @@ std::string_view to_string(OpenTcsVersion version);
 struct OpenTcsExportOptions {
   OpenTcsVersion version = OpenTcsVersion::v7_0_0;
   std::string model_name = "agvsim layout";
+  // Written as <block> elements whose members are the zone's points and
+  // paths, so that an import gives the same zones back.
+  std::vector<TrafficZone> zones;
 };
 
 // The model XML of a layout: every node as a point, every aisle as one path,
-// rack/door/charger/repair nodes and aliases as locations. Obstacles and the
-// outline have no place in a plant model and are left out.
+// rack/door/charger/repair nodes and aliases as locations, the options'
+// traffic zones as blocks. Obstacles and the outline have no place in a
+// plant model and are left out.
 std::string export_opentcs(const Layout& layout, const OpenTcsExportOptions& options = {});
 
 // The properties agvsim writes where openTCS has no attribute, so that a
