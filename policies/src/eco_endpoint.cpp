@@ -43,8 +43,12 @@ std::optional<NodeIndex> EcoPolicy::choose_endpoint(const EndpointChoice& choice
     for (std::size_t i = 0; i < world.agv_count(); ++i) {
       if (i != choice.agv && world.agv(i).goal == candidate) ++bound_there;
     }
+    // The same objective as the plans: the time weight prices the lead time
+    // (the drive there and the queue) as well.
+    const double queue_total_s = queue_s * static_cast<double>(bound_there);
     const double cost_j = energy_->drive_j(there.length_m, speed_mps, choice.payload_kg, false) + onward_j +
-                          energy_->stationary_j(queue_s * static_cast<double>(bound_there));
+                          energy_->stationary_j(queue_total_s) +
+                          config_.time_weight_j_per_s * (there.length_m / speed_mps + queue_total_s);
     if (cost_j < best_j) {
       best_j = cost_j;
       best = candidate;
