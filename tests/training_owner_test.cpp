@@ -1,6 +1,7 @@
-// A training run whose process was killed (issue 18, finding 4): nobody is
-// left to set its status, so the listing tells from the owner it recorded
-// (pid, host) that it was interrupted instead of showing it `running` for ever.
+// A training run or a batch whose process was killed (issue 18, finding 4):
+// nobody is left to set its status, so the report tells from the owner it
+// recorded (pid, host) that it was interrupted instead of showing it
+// `running` for ever. One check (io/process_owner.hpp) serves both.
 #include "agvsim/io/process_owner.hpp"
 #include "agvsim/io/result_store.hpp"
 #include "support/cli_runner.hpp"
@@ -84,6 +85,45 @@ TEST_F(TrainingOwner, ATrainKilledBySigkillIsListedAsInterrupted) {
   const CliRun report = agvsim("report --db " + quoted(db) + " --section training_runs");
   ASSERT_EQ(report.exit_code, 0) << report.err;
   EXPECT_NE(report.out.find("running (process " + std::to_string(train) + " on " + *this_process().host + " gone)"),
+            std::string::npos)
+      << report.out;
+}
+
+TEST_F(TrainingOwner, AnExperimentKilledBySigkillIsLabelledAsABatchWhoseProcessIsGone) {
+  const std::string db = path("experiment.db");
+  const std::string paper = std::string(AGVSIM_SOURCE_DIR) + "/data/paper";
+  std::vector<std::string> args{AGVSIM_CLI_PATH, "experiment", "--policies", "shortest", "--seeds", "1000",
+                                "--layout",      paper,        "--tasks",    paper + "/tasks.csv", "--db", db};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&files, 2, path("experiment.err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t experiment = 0;
+  ASSERT_EQ(posix_spawn(&experiment, argv[0], &files, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&files);
+  bool stored = false;
+  for (int i = 0; i < 600 && !stored; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!std::filesystem::exists(db)) continue;
+    try {
+      stored = ResultStore(db, StoreAccess::read_only).query("SELECT count(*) FROM runs") != Rows{{"0"}};
+    } catch (const StoreError&) {
+      // not created or migrated yet
+    }
+  }
+  ASSERT_EQ(::kill(experiment, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(experiment, &status, 0), experiment);
+  ASSERT_TRUE(stored) << read_text(path("experiment.err"));
+
+  EXPECT_EQ(ResultStore(db).query("SELECT status, pid FROM batches"), (Rows{{"running", std::to_string(experiment)}}));
+  const CliRun report = agvsim("report --db " + quoted(db) + " --section policy_comparison --columns scenario");
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_NE(report.out.find("(running (process " + std::to_string(experiment) + " on " + *this_process().host +
+                            " gone) batch 1)"),
             std::string::npos)
       << report.out;
 }

@@ -111,9 +111,18 @@ std::string training_status(const NamedRow& r) {
 }
 
 // The group's label: name, key and, for a batch that did not complete, the batch.
-std::string group_label(const NamedRow& r) {
-  return scenario_label(cell_text(r["scenario"]), cell_text(r["scenario_key"]), cell_text(r["batch_id"]),
-                        cell_text(r["batch_status"]));
+// A `running` batch whose process is gone (killed) is labelled so, by the
+// same check as a training run (io/process_owner.hpp).
+std::string group_label(const ResultStore& store, const NamedRow& r) {
+  const std::string batch_id = cell_text(r["batch_id"]);
+  std::string status = cell_text(r["batch_status"]);
+  if (status == "running" && !batch_id.empty()) {
+    const auto owner = store.query("SELECT pid, host FROM batches WHERE batch_id = ?1", {batch_id});
+    if (owner.size() == 1 && !owner[0][0].empty() && !owner[0][1].empty()) {
+      status = shown_status(status, {std::stoll(owner[0][0]), owner[0][1]});
+    }
+  }
+  return scenario_label(cell_text(r["scenario"]), cell_text(r["scenario_key"]), batch_id, status);
 }
 
 }  // namespace
@@ -149,7 +158,7 @@ Table policy_comparison_table(const ResultStore& store, const ReportFilter& filt
     // same runs).
     const Cell& outcomes = r["energy_outcomes"];
     std::vector<std::string> row{cell_text(r["policy"]),
-                                 group_label(r),
+                                 group_label(store, r),
                                  cell_text(r["dispatcher"]),
                                  cell_text(r["runs"]),
                                  cell_text(r["seeds"]),
@@ -196,7 +205,7 @@ Table paired_comparison_table(const ResultStore& store, const ReportFilter& filt
   if (with_shifts) add_spread_headers(table, kShownPairedDiffs);
   for (const NamedRow& r : rows) {
     const Cell& outcomes = r["energy_diff_outcomes"];
-    std::vector<std::string> row{group_label(r),
+    std::vector<std::string> row{group_label(store, r),
                                  cell_text(r["dispatcher"]),
                                  cell_text(r["policy_a"]),
                                  cell_text(r["policy_b"]),
