@@ -15,7 +15,8 @@ double DispatchTripEnergy::metres_per_rad(double payload_kg) const {
 TurnAwareCostToGo& DispatchTripEnergy::field_for(double payload_kg) {
   auto it = fields_.find(payload_kg);
   if (it == fields_.end()) {
-    const TurnPenalty penalty{.per_turn = 0.0, .per_rad = metres_per_rad(payload_kg)};
+    TurnPenalty penalty;
+    penalty.per_rad = metres_per_rad(payload_kg);
     it = fields_.emplace(std::piecewise_construct, std::forward_as_tuple(payload_kg),
                          std::forward_as_tuple(*layout_, penalty))
              .first;
