@@ -6,6 +6,8 @@
 // neighbourhoods, replanned in random order, kept when cheaper.
 #include "agvsim/policies/eco_policy.hpp"
 
+#include "reservation_steps.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <chrono>
@@ -28,16 +30,7 @@ PlanEnergy EcoPolicy::energy_for(double payload_kg) const {
   return PlanEnergy{*energy_, payload_kg, config_.time_weight_j_per_s};
 }
 
-double EcoPolicy::service_s(TaskPhase phase) const {
-  const MotionConfig& motion = planner_->motion();
-  switch (phase) {
-    case TaskPhase::to_load: return motion.load_duration_s;
-    case TaskPhase::loaded: return motion.unload_duration_s;
-    case TaskPhase::returning:
-    case TaskPhase::idle: break;
-  }
-  return kForever_s;  // home: it parks there
-}
+double EcoPolicy::service_s(TaskPhase phase) const { return service_hold_s(planner_->motion(), phase); }
 
 std::optional<TimedPlan> EcoPolicy::search(const PlanRequest& request) {
   auto plan = planner_->plan(request, table_);
@@ -47,33 +40,8 @@ std::optional<TimedPlan> EcoPolicy::search(const PlanRequest& request) {
 }
 
 NodeIndex EcoPolicy::exit_node(NodeIndex from) {
-  // As ReservePolicy::exit_node: the nearest node reached over a wide aisle,
-  // out of the narrow aisle the service node lies in.
   std::optional<NodeIndex>& known = exit_nodes_.at(from);
-  if (known) return *known;
-  const std::size_t n_nodes = layout_->node_count();
-  std::vector<double> dist(2 * n_nodes, kUnreachable);
-  using Entry = std::pair<double, std::size_t>;  // state = node + n_nodes * on_wide
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  dist[from] = 0.0;
-  open.push({0.0, from});
-  known = from;
-  while (!open.empty()) {
-    const auto [d, state] = open.top();
-    open.pop();
-    if (d > dist[state]) continue;
-    if (state >= n_nodes) {
-      known = static_cast<NodeIndex>(state - n_nodes);
-      break;
-    }
-    for (const Arc& arc : layout_->arcs_from(static_cast<NodeIndex>(state))) {
-      const std::size_t next = arc.to + (table_.is_one_lane(arc.aisle) ? 0 : n_nodes);
-      if (d + arc.length_m < dist[next]) {
-        dist[next] = d + arc.length_m;
-        open.push({dist[next], next});
-      }
-    }
-  }
+  if (!known) known = wide_aisle_exit(*layout_, table_, from);
   return *known;
 }
 

@@ -3,6 +3,8 @@
 // plan, repairing it, and driving without one. eco_fleet_plan.cpp plans.
 #include "agvsim/policies/eco_policy.hpp"
 
+#include "reservation_steps.hpp"
+
 #include <algorithm>
 #include <cassert>
 
@@ -82,32 +84,17 @@ bool EcoPolicy::past_patience(AgvPlan& p, const DecisionContext& ctx, double now
 }
 
 void EcoPolicy::break_plans_at(std::size_t agv, NodeIndex node, TimeInterval during) {
-  const double margin_s = config_.planner.safety_margin_s;
-  const TimeInterval padded{during.begin_s - margin_s, during.end_s + margin_s};
-  for (const Reservation& r : table_.node_reservations(node)) {
-    if (r.agv != agv && r.agv < plans_.size() && r.during.overlaps(padded)) plans_[r.agv].broken = true;
+  for (const std::size_t other : agvs_reserved_during(table_, agv, node, during, config_.planner.safety_margin_s)) {
+    if (other < plans_.size()) plans_[other].broken = true;
   }
 }
 
 Decision EcoPolicy::fallback(const DecisionContext& ctx, double now_s) {
-  // As `reserve`: keep later plans off the node it stands on; halt a few
-  // times (the blocker usually leaves after its service), then take the
-  // shortest route's next hop and leave safety to the safety layer.
-  const TimeInterval here = table_.standing_interval(ctx.node, now_s, ctx.agv);
-  table_.reserve_standing(ctx.agv, ctx.node, here);
-  AgvPlan& p = plans_[ctx.agv];
-  if (here.end_s == kForever_s && ctx.refused_to == kNoNode &&
-      p.unplanned_halts < config_.halts_before_fallback) {
-    ++p.unplanned_halts;
-    return Decision::act(Action::halt);
-  }
-  ++stats_.fallbacks;
-  const Route route = routes_.shortest_route(ctx.node, ctx.goal);
-  if (route.nodes.size() < 2) return Decision::act(Action::halt);  // unreachable goal
-  const NodeIndex next = route.nodes[1];
-  const auto gaps = table_.safe_intervals(next, now_s, ctx.agv);
-  if (!gaps.empty() && gaps.front().contains(now_s)) table_.reserve_node(ctx.agv, next, gaps.front());
-  return Decision::go_to(next);
+  // As `reserve` (reservation_steps.hpp).
+  const UnplannedStep step = unplanned_step(table_, routes_, ctx, now_s, plans_[ctx.agv].unplanned_halts,
+                                            config_.halts_before_fallback);
+  stats_.fallbacks += step.fell_back;
+  return step.decision;
 }
 
 Decision EcoPolicy::decide(const DecisionContext& ctx) {

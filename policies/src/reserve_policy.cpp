@@ -1,6 +1,8 @@
 // Prioritised planning (Silver 2005) with SIPP (Phillips & Likhachev 2011).
 #include "agvsim/policies/reserve_policy.hpp"
 
+#include "reservation_steps.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <functional>
@@ -63,47 +65,11 @@ bool ReservePolicy::follows_plan(AgvPlan& p, const DecisionContext& ctx, double 
          now_s + tolerance_s >= steps[p.at].arrive_s;
 }
 
-double ReservePolicy::service_s(TaskPhase phase) const {
-  const MotionConfig& motion = planner_->motion();
-  switch (phase) {
-    case TaskPhase::to_load: return motion.load_duration_s;
-    case TaskPhase::loaded: return motion.unload_duration_s;
-    case TaskPhase::returning:
-    case TaskPhase::idle: break;
-  }
-  return kForever_s;  // home: it parks there
-}
+double ReservePolicy::service_s(TaskPhase phase) const { return service_hold_s(planner_->motion(), phase); }
 
 NodeIndex ReservePolicy::exit_node(NodeIndex from) {
   std::optional<NodeIndex>& known = exit_nodes_.at(from);
-  if (known) return *known;
-  // Dijkstra from `from` over (node, got onto a wide aisle yet); the first
-  // node settled after driving a wide aisle wins.
-  const std::size_t n_nodes = layout_->node_count();
-  std::vector<double> dist(2 * n_nodes, kUnreachable);
-  using Entry = std::pair<double, std::size_t>;  // state = node + n_nodes * on_wide
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  dist[from] = 0.0;
-  open.push({0.0, from});
-  known = from;  // no wide aisle in reach: stay
-  while (!open.empty()) {
-    const auto [d, state] = open.top();
-    open.pop();
-    if (d > dist[state]) continue;
-    const auto node = static_cast<NodeIndex>(state % n_nodes);
-    const bool on_wide = state >= n_nodes;
-    if (on_wide) {
-      known = node;
-      break;
-    }
-    for (const Arc& arc : layout_->arcs_from(node)) {
-      const std::size_t next = arc.to + (table_.is_one_lane(arc.aisle) ? 0 : n_nodes);
-      if (d + arc.length_m < dist[next]) {
-        dist[next] = d + arc.length_m;
-        open.push({dist[next], next});
-      }
-    }
-  }
+  if (!known) known = wide_aisle_exit(*layout_, table_, from);
   return *known;
 }
 
@@ -167,34 +133,17 @@ void ReservePolicy::make_plan(const DecisionContext& ctx, double now_s) {
 }
 
 void ReservePolicy::break_plans_at(std::size_t agv, NodeIndex node, TimeInterval during) {
-  const double margin_s = config_.planner.safety_margin_s;
-  const TimeInterval padded{during.begin_s - margin_s, during.end_s + margin_s};
-  for (const Reservation& r : table_.node_reservations(node)) {
-    if (r.agv != agv && r.agv < plans_.size() && r.during.overlaps(padded)) {
-      plans_[r.agv].broken = true;
-    }
+  for (const std::size_t other : agvs_reserved_during(table_, agv, node, during, config_.planner.safety_margin_s)) {
+    if (other < plans_.size()) plans_[other].broken = true;
   }
 }
 
 Decision ReservePolicy::fallback(const DecisionContext& ctx, double now_s) {
-  // Keep later plans off the node it stands on and the one it heads for, as
-  // long as nobody planned earlier needs them; its next decision releases them.
-  const TimeInterval here = table_.standing_interval(ctx.node, now_s, ctx.agv);
-  table_.reserve_standing(ctx.agv, ctx.node, here);
-  AgvPlan& p = plans_[ctx.agv];
-  if (here.end_s == kForever_s && ctx.refused_to == kNoNode &&
-      p.unplanned_halts < config_.halts_before_fallback) {
-    ++p.unplanned_halts;
-    ++stats_.unplanned_halts;
-    return Decision::act(Action::halt);
-  }
-  ++stats_.fallbacks;
-  const Route route = routes_.shortest_route(ctx.node, ctx.goal);
-  if (route.nodes.size() < 2) return Decision::act(Action::halt);  // unreachable goal
-  const NodeIndex next = route.nodes[1];
-  const auto gaps = table_.safe_intervals(next, now_s, ctx.agv);
-  if (!gaps.empty() && gaps.front().contains(now_s)) table_.reserve_node(ctx.agv, next, gaps.front());
-  return Decision::go_to(next);
+  const UnplannedStep step = unplanned_step(table_, routes_, ctx, now_s, plans_[ctx.agv].unplanned_halts,
+                                            config_.halts_before_fallback);
+  stats_.unplanned_halts += step.halted;
+  stats_.fallbacks += step.fell_back;
+  return step.decision;
 }
 
 bool ReservePolicy::past_patience(AgvPlan& p, const DecisionContext& ctx, double now_s) {
