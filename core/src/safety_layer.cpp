@@ -46,7 +46,9 @@ const std::vector<std::size_t>& SafetyLayer::zones_of_aisle(AisleIndex aisle) co
 bool SafetyLayer::place(std::size_t agv, NodeIndex node) {
   if (node_holder_.at(node) != kFree) return false;
   node_holder_[node] = agv;
-  // Placed inside a zone it is inside, whatever the rule: nobody entered.
+  // Placed inside a zone it is inside, whatever the rule and however many
+  // are placed there: the zone starts occupied by them all, and nobody
+  // else enters until they all left (docs/engine.md, "Safety layer").
   for (std::size_t z : zones_of_node(node)) enter_zone(z, agv, kNoAisle, 0);
   return true;
 }
@@ -94,7 +96,9 @@ std::optional<Refusal> SafetyLayer::zone_refuses(std::size_t zone, std::size_t a
   if (state.rule == ZoneRule::single_vehicle) return refusal;
   // same_direction, as openTCS's SameDirectionBlockModule: an AGV from
   // outside follows the AGVs inside only through the way they came in.
-  if (state.entry_aisle == kNoAisle) return std::nullopt;
+  // AGVs placed inside at the start came in by no way, so nobody follows
+  // them until they all left (whichever way each leaves by, nobody meets it).
+  if (state.entry_aisle == kNoAisle) return refusal;
   if (arc.aisle == state.entry_aisle && direction(from, arc.aisle) == state.entry_direction) return std::nullopt;
   return refusal;
 }

@@ -4,10 +4,46 @@
 // that has stopped getting anywhere.
 #include "simulation_engine.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cassert>
+#include <optional>
+#include <utility>
+#include <vector>
 
 namespace agvsim {
+namespace {
+
+// The world as the engine sees it, except that the moves of a rotation the
+// traffic zones refuse are closed lanes: the resolver, asked again, finds no
+// rotation and plans a back-off to a refuge instead. Without this the cycle
+// would retry the same rotation until the watchdog ends the run.
+class RotationBarredView final : public WorldView {
+ public:
+  RotationBarredView(const WorldView& world, const Resolution& rotation) : world_(world) {
+    for (const ClearingMove& m : rotation.moves) barred_.emplace_back(m.agv, m.path.front());
+  }
+  const Layout& layout() const override { return world_.layout(); }
+  const MotionConfig& motion() const override { return world_.motion(); }
+  const EnergyModel& energy() const override { return world_.energy(); }
+  double now_s() const override { return world_.now_s(); }
+  std::size_t agv_count() const override { return world_.agv_count(); }
+  AgvSnapshot agv(std::size_t index) const override { return world_.agv(index); }
+  std::optional<std::size_t> node_holder(NodeIndex node) const override { return world_.node_holder(node); }
+  bool can_move(std::size_t agv, NodeIndex to) const override { return world_.can_move(agv, to); }
+  bool lane_open(std::size_t agv, NodeIndex to) const override {
+    if (std::find(barred_.begin(), barred_.end(), std::pair{agv, to}) != barred_.end()) return false;
+    return world_.lane_open(agv, to);
+  }
+  double state_of_charge(std::size_t agv) const override { return world_.state_of_charge(agv); }
+
+ private:
+  const WorldView& world_;
+  std::vector<std::pair<std::size_t, NodeIndex>> barred_;
+};
+
+}  // namespace
 
 void SimulationEngine::detect_deadlock(std::size_t agv) {
   // Follow the wait-for chain from the new waiter; each AGV waits for at most one.
@@ -31,8 +67,19 @@ void SimulationEngine::detect_deadlock(std::size_t agv) {
   rec.node = agvs_[agv].motion.node;
   ResolverAnswer answer = resolver_->resolve(chain, *this);
   if (answer.resolution && answer.resolution->kind == ResolutionKind::rotate && !zones_admit(*answer.resolution)) {
-    // Rare: two of the cycle would enter one zone at once. They wait and try again.
-    answer = ResolverAnswer{std::nullopt, false, "the rotation would break a traffic zone's rule"};
+    // Two of the cycle would be inside one zone at once: resolved another
+    // way (a back-off), the zones' rules kept.
+    const RotationBarredView barred(*this, *answer.resolution);
+    answer = resolver_->resolve(chain, barred);
+    constexpr const char* kRefused = "the rotation would break a traffic zone's rule";
+    if (answer.resolution && answer.resolution->kind == ResolutionKind::rotate) {
+      // A resolver that rotates whatever the lanes say: wait and try again.
+      answer = ResolverAnswer{std::nullopt, false, kRefused};
+    } else if (answer.resolution) {
+      answer.resolution->why = fmt::format("{}: {}", kRefused, answer.resolution->why);
+    } else {
+      answer.why = fmt::format("{}; {}", kRefused, answer.why.empty() ? "none" : answer.why);
+    }
   }
   if (!answer.resolution) {
     rec.resolution = answer.why.empty() ? "none" : answer.why;
