@@ -293,7 +293,9 @@ struct Stay {
 };
 
 std::vector<Stay> stays_in(const TrafficZone& zone, const std::vector<TraceEvent>& trace) {
-  const auto member = [&](NodeIndex n) { return std::find(zone.nodes.begin(), zone.nodes.end(), n) != zone.nodes.end(); };
+  const auto member = [&](NodeIndex n) {
+    return std::find(zone.nodes.begin(), zone.nodes.end(), n) != zone.nodes.end();
+  };
   std::vector<Stay> stays;
   std::map<std::size_t, std::size_t> open;
   for (const TraceEvent& e : trace) {
@@ -368,7 +370,8 @@ TEST(TrafficZoneEngine, SameDirectionCorridorTakesFollowersAndHoldsTheOncomingAg
   EXPECT_GE(three.begin_s, std::max(one.end_s, two.end_s)) << "AGV 3 entered only once the zone was empty";
   const auto waited_at_d = [&](const std::vector<TraceEvent>& trace) {
     return std::any_of(trace.begin(), trace.end(), [&](const TraceEvent& e) {
-      return e.kind == TraceKind::wait_begin && e.agv == 2 && e.to_node == corridor.s.at("d") && e.time_s < three.begin_s;
+      return e.kind == TraceKind::wait_begin && e.agv == 2 && e.to_node == corridor.s.at("d") &&
+             e.time_s < three.begin_s;
     });
   };
   EXPECT_TRUE(waited_at_d(zoned.trace)) << "AGV 3 waited at the zone's east end";
