@@ -286,6 +286,15 @@ std::vector<PolicyVariant> choose_variants(const std::vector<std::string>& names
   return chosen;
 }
 
+// Planner options that no chosen policy reads would change nothing: refused,
+// naming the option and the policies that read it.
+void check_planner_options_have_a_reader(const PlannerOptions& options, const std::vector<PolicyVariant>& variants) {
+  const auto reader = std::find_if(variants.begin(), variants.end(),
+                                   [](const PolicyVariant& v) { return reads_planner_options(v.policy); });
+  if (reader != variants.end()) return check_planner_options(reader->policy, options);
+  if (!variants.empty()) check_planner_options(variants.front().policy, options);
+}
+
 struct ExperimentContext {
   const ExperimentArguments& args;
   ResultStore* store;  // null without --db
@@ -303,6 +312,8 @@ RunSpec spec_for(const ExperimentContext& c, const PolicyVariant& v, std::uint64
   // The first seed's trace is stored too, so that the report can draw each
   // policy's routes (the paper's Figure 6); later seeds would only add rows.
   spec.store_trace = seed == 1;
+  // --time-weight and --plan-budget are eco's: the other policies run as ever.
+  if (!reads_planner_options(v.policy)) spec.planner = {};
   if (v.learner) {
     apply_learner_options(c.args.learner, spec.training);
     spec.training.options.epsilon = v.epsilon;
@@ -343,8 +354,11 @@ int run_experiment(ExperimentArguments args) {
   settle_task_source(args.scenario);
   std::vector<PolicyVariant> variants;
   try {
-    const RunScenario scenario = load_run_scenario(args.scenario);  // bad files fail before any run
+    RunSpec files = args.scenario;
+    files.planner = {};  // checked against the chosen policies below
+    const RunScenario scenario = load_run_scenario(files);  // bad files fail before any run
     variants = choose_variants(args.policies, scenario.layout);
+    check_planner_options_have_a_reader(args.scenario.planner, variants);
     RunSpec probe = args.scenario;
     apply_learner_options(args.learner, probe.training);  // a bad curriculum fails now, not after a training
   } catch (const std::invalid_argument& e) {
@@ -378,7 +392,8 @@ int run_experiment(ExperimentArguments args) {
   std::vector<PolicyRows> rows;
   for (const auto& v : variants) {
     PolicyRows r;
-    r.label = v.label;
+    // eco(time_weight=100) as the report views name it: a run under other options is another row.
+    r.label = v.learner ? v.label : policy_label(v.policy, args.scenario.planner);
     rows.push_back(std::move(r));
   }
 
@@ -413,6 +428,7 @@ void add_experiment_command(CLI::App& app, CommandActions& actions) {
       "experiment", "Train and evaluate every learner and run every classical policy over several seeds");
   add_scenario_options(*cmd, args->scenario);
   add_learner_options(*cmd, args->learner);
+  add_planner_options(*cmd, args->scenario);
   cmd->add_option("--scenario", args->scenario.scenario,
                   "Name of the scenario in the store (default: the layout's and the task file's names)");
   cmd->add_option("--seeds", args->seeds, "Seeds 1..N per policy")->check(positive_number())->capture_default_str();

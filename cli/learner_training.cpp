@@ -2,6 +2,7 @@
 
 #include "number_checks.hpp"
 
+#include "agvsim/policies/eco_policy.hpp"
 #include "agvsim/policies/registry.hpp"
 
 #include <fmt/format.h>
@@ -77,6 +78,20 @@ void add_scenario_options(CLI::App& command, RunSpec& spec) {
                                  "learner on tasks, {} s otherwise)",
                                  kLearnerMaxSimTimeS, SimulationConfig{}.max_sim_time_s))
       ->check(positive_number());
+}
+
+void add_planner_options(CLI::App& command, RunSpec& spec) {
+  const EcoPolicyConfig eco;
+  command
+      .add_option("--time-weight", spec.planner.time_weight_j_per_s,
+                  fmt::format("{} only: joules one second of lead time is worth, >= 0 (default {}: energy alone, "
+                              "time breaks ties)",
+                              planner_option_policies_text(), eco.time_weight_j_per_s))
+      ->check(non_negative_number());
+  command.add_option("--plan-budget", spec.planner.plan_budget_iterations,
+                     fmt::format("{} only: large-neighbourhood-search rounds each time AGVs are planned together, "
+                                 "a whole number >= 0 (a count, not seconds, so runs reproduce; default {})",
+                                 planner_option_policies_text(), eco.plan_budget_iterations));
 }
 
 void settle_task_source(RunSpec& spec) {

@@ -23,6 +23,11 @@ RunSpec default_run_spec();
 // --energy, --max-sim-time (per episode for training).
 void add_scenario_options(CLI::App& command, RunSpec& spec);
 
+// --time-weight, --plan-budget: the planners' options (planner_options.hpp),
+// for every command that runs a planner (simulate, experiment); a policy
+// that does not read them refuses them when the run is prepared.
+void add_planner_options(CLI::App& command, RunSpec& spec);
+
 // After parsing: the default tasks give way to --orders or --orders-per-seed.
 void settle_task_source(RunSpec& spec);
 

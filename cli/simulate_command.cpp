@@ -120,8 +120,8 @@ void warn_gridlocks(const RunResult& r, const Layout& layout) {
 
 void print_run_summary(const RunSpec& spec, const RunResult& r, std::size_t task_count,
                        const LowerBoundComparison& bound) {
-  fmt::print("policy {} | dispatch {} | seed {} | energy model {}\n", spec.policy, r.dispatcher, spec.seed,
-             spec.energy);
+  fmt::print("policy {} | dispatch {} | seed {} | energy model {}\n", policy_label(spec.policy, spec.planner),
+             r.dispatcher, spec.seed, spec.energy);
   fmt::print("status           {}\n", to_string(r.status));
   fmt::print("tasks done       {} / {}\n", r.tasks_completed, task_count);
   fmt::print("makespan         {:.1f} s (last AGV parked at {:.1f} s)\n", r.makespan_s, r.end_s);
@@ -191,13 +191,7 @@ void add_simulate_commands(CLI::App& app, CommandActions& actions) {
   sim->add_option("--seed", args->spec.seed, "Seed of every random stream of the run")
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}))  // SQLite integers are signed
       ->capture_default_str();
-  sim->add_option("--time-weight", args->spec.training.options.time_weight_j_per_s,
-                  "eco: joules one second of lead time is worth (0: energy alone, time breaks ties)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  sim->add_option("--plan-budget", args->spec.training.options.plan_budget_iterations,
-                  "eco: large-neighbourhood-search rounds each time AGVs are planned together (an iteration "
-                  "count, so runs reproduce; default 64)");
+  add_planner_options(*sim, args->spec);
   sim->add_option("--db", args->db, "SQLite file to append the run to");
   sim->add_option("--scenario", args->spec.scenario,
                   "Name of the scenario in the store (default: the layout's and the task file's names, "

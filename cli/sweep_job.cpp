@@ -31,6 +31,8 @@ RunSpec run_spec_for(const SweepJob& job) {
   spec.motion = job.params.motion.value_or("");
   spec.max_sim_time_s = job.params.max_sim_time_s;
   if (job.params.epsilon) spec.training.options.epsilon = *job.params.epsilon;
+  spec.planner.time_weight_j_per_s = job.params.time_weight_j_per_s;
+  spec.planner.plan_budget_iterations = job.params.plan_budget_iterations;
   if (is_learning_policy(job.policy)) spec.training.episodes = job.episodes.value_or(kDefaultEpisodes);
   if (job.episodes && !is_learning_policy(job.policy)) spec.training.episodes = *job.episodes;  // refused by prepare
   spec.labels = {{"sweep_job", job.id}};

@@ -118,7 +118,8 @@ TEST(SweepFile, ParamsErrorsNameTheirLineKeyAndValue) {
             (std::vector<std::string>{"sweeps/s.csv:2: params: agvs='0' is not a positive integer"}));
   EXPECT_EQ(errors_of(header + "a,l,t,p,1,agvs=2;speed=3\n"),
             (std::vector<std::string>{"sweeps/s.csv:2: params: unknown key 'speed' (known: agvs, hours, energy, "
-                                      "motion, max_sim_time, battery_kwh, mtbf_h, epsilon, orders_per_seed)"}));
+                                      "motion, max_sim_time, battery_kwh, mtbf_h, epsilon, orders_per_seed, "
+                                      "time_weight, plan_budget)"}));
   EXPECT_EQ(errors_of(header + "a,l,t,p,1,motion=fast\n"),
             (std::vector<std::string>{"sweeps/s.csv:2: params: motion='fast' is not paper or grid"}));
   EXPECT_EQ(errors_of(header + "a,l,t,p,1,hours\n"),

@@ -84,10 +84,14 @@ std::string chosen_runs(std::string_view runs_condition) {
 }
 
 // eps-maddpg runs of different exploration rates are different configurations
-// (the paper compares them), so the views name them "eps-maddpg eps=0.05".
+// (the paper compares them), so the views name them "eps-maddpg eps=0.05";
+// likewise a planner run under options other than its defaults (run_params
+// policy_options, runner/planner_options.hpp): "eco(time_weight=100)".
 constexpr std::string_view kPolicyName =
     "policy || coalesce(' eps=' || (SELECT value FROM run_params p WHERE p.run_id = chosen.run_id "
-    "AND p.key = 'epsilon' AND chosen.policy = 'eps-maddpg'), '')";
+    "AND p.key = 'epsilon' AND chosen.policy = 'eps-maddpg'), '') "
+    "|| coalesce('(' || (SELECT value FROM run_params p WHERE p.run_id = chosen.run_id "
+    "AND p.key = 'policy_options') || ')', '')";
 
 // The scenario a run is compared in: its fingerprint (its label before
 // schema 6) and, when its batch did not complete (interrupted, failed, still

@@ -17,7 +17,12 @@ namespace agvsim {
 
 namespace {
 
-constexpr std::string_view kTaskResults = R"sql(SELECT t.run_id, r.policy, r.scenario, r.dispatcher, r.seed,
+// policy as policy_comparison names it for a planner run under options other
+// than its defaults ("eco(time_weight=100)"), so grouping tasks by policy
+// keeps such runs apart.
+constexpr std::string_view kTaskResults = R"sql(SELECT t.run_id,
+       r.policy || coalesce('(' || (SELECT p.value FROM run_params p WHERE p.run_id = t.run_id
+                                    AND p.key = 'policy_options') || ')', '') AS policy, r.scenario, r.dispatcher, r.seed,
        t.task_index, t.task_id, t.type, t.agv, t.load_name, t.unload_name, t.load, t.unload,
        t.release_s, t.start_s, t.pickup_s, t.complete_s, t.complete_s - t.release_s AS lead_s,
        t.energy_j, t.distance_m, t.wait_s, t.dispatch_wait_s, t.travel_empty_s, t.travel_loaded_s,

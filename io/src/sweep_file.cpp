@@ -61,6 +61,14 @@ void parse_param(std::string_view item, SweepParams& p, DiagnosticSink& sink, co
     const auto v = parse_double(value);
     if (!v || *v < 0.0) return bad("a number >= 0 (0: no breakdowns)");
     p.mtbf_h = v;
+  } else if (key == "time_weight") {
+    const auto v = parse_double(value);
+    if (!v || *v < 0.0) return bad("a number >= 0 (J per s of lead time)");
+    p.time_weight_j_per_s = v;
+  } else if (key == "plan_budget") {
+    const auto v = parse_integer(value);
+    if (!v || *v < 0) return bad("a whole number >= 0");
+    p.plan_budget_iterations = static_cast<std::size_t>(*v);
   } else if (key == "orders_per_seed") {
     // RATE:HOURS (',' separates the file's columns, ';' its params).
     const auto colon = value.find(':');
@@ -75,7 +83,7 @@ void parse_param(std::string_view item, SweepParams& p, DiagnosticSink& sink, co
   } else {
     sink.add(file, line,
              fmt::format("params: unknown key '{}' (known: agvs, hours, energy, motion, max_sim_time, "
-                         "battery_kwh, mtbf_h, epsilon, orders_per_seed)",
+                         "battery_kwh, mtbf_h, epsilon, orders_per_seed, time_weight, plan_budget)",
                          key));
   }
 }

@@ -59,6 +59,7 @@ void check_spec(const RunSpec& spec) {
   if (!policy->learns && spec.training.episodes > 0) {
     throw std::invalid_argument(fmt::format("training episodes given for {}, which does not learn", spec.policy));
   }
+  check_planner_options(spec.policy, spec.planner);
   if (!parse_energy_preset(spec.energy)) {
     throw std::invalid_argument(fmt::format("unknown energy model '{}' (known: paper, physical)", spec.energy));
   }
@@ -93,6 +94,7 @@ KeyValues describe_run(const RunSpec& spec, const RunScenario& scenario) {
     params.emplace_back("actions", std::string(to_string(o.actions)));
     params.emplace_back("reward", std::string(to_string(o.reward)));
   }
+  for (auto& p : planner_option_params(spec.policy, spec.planner)) params.push_back(std::move(p));
   if (is_lorr_problem_path(spec.orders) || is_lorr_problem_path(spec.tasks)) {
     params.emplace_back("lorr_dropped_errands", fmt::format("{}", scenario.dropped_errands));
   }
@@ -215,8 +217,7 @@ PreparedRun prepare(const RunSpec& spec) {
     p.learner = learner.get();
     p.policy = std::move(learner);
   } else {
-    // The planners' options (eco's --time-weight, --plan-budget) ride along.
-    p.policy = make_policy(spec.policy, s.layout, spec.seed, spec.training.options);
+    p.policy = make_policy(spec.policy, s.layout, spec.seed, with_planner_options(spec.training.options, spec.planner));
   }
   RunInfo& info = p.info;
   info.policy = spec.policy;

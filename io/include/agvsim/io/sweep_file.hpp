@@ -30,6 +30,10 @@ struct SweepParams {
   std::optional<double> mtbf_h;
   std::optional<double> epsilon;
   std::optional<SweepOrdersPerSeed> orders_per_seed;
+  // eco's planner options (--time-weight, --plan-budget); a row of another
+  // policy that gives them is refused when it runs.
+  std::optional<double> time_weight_j_per_s;  // key time_weight, J per s of lead time, >= 0
+  std::optional<std::size_t> plan_budget_iterations;  // key plan_budget, a whole number >= 0
 };
 
 struct SweepJob {

@@ -11,6 +11,7 @@
 #include "agvsim/io/scenario_identity.hpp"
 #include "agvsim/policies/registry.hpp"
 #include "agvsim/policies/training.hpp"
+#include "agvsim/runner/planner_options.hpp"
 
 #include <cstdint>
 #include <optional>
@@ -79,6 +80,7 @@ struct RunSpec {
   std::string scenario;          // name in the store; empty: default_scenario_name
   std::string model;             // a learner's trained parameters, evaluated greedily
   LearnerTraining training;
+  PlannerOptions planner;  // eco's --time-weight, --plan-budget (planner_options.hpp)
   std::optional<double> max_sim_time_s;  // unset: default_max_sim_time_s
   double max_wall_time_s = SimulationConfig{}.max_wall_time_s;
   bool check = true;         // run the trace checker on the run
