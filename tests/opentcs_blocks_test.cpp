@@ -266,7 +266,9 @@ TEST(OpenTcsBlocks, ZonesGoOutAsValidBlocksAndComeBackTheSame) {
     EXPECT_NE(exported.find("<block name=\"way\" type=\"SAME_DIRECTION_ONLY\">"), std::string::npos) << exported;
     const auto file = scratch.write(fmt::format("zoned-{}.xml", to_string(version)), exported);
     const auto xsd = fmt::format("{}/model-{}.xsd", kStandards, to_string(version));
-    if (have_xmllint && std::filesystem::exists(xsd)) EXPECT_TRUE(xmllint_accepts(file, xsd)) << file;
+    if (have_xmllint && std::filesystem::exists(xsd)) {
+      EXPECT_TRUE(xmllint_accepts(file, xsd)) << file;
+    }
     const auto again = import_opentcs_file(file);
     EXPECT_TRUE(again.warnings.empty()) << again.warnings.front().message;
     EXPECT_EQ(by_names(again.layout, again.zones), expected);

@@ -81,7 +81,7 @@ struct OpenTcsExportOptions {
   std::string model_name = "agvsim layout";
   // Written as <block> elements whose members are the zone's points and
   // paths, so that an import gives the same zones back.
-  std::vector<TrafficZone> zones;
+  std::vector<TrafficZone> zones = {};
 };
 
 // The model XML of a layout: every node as a point, every aisle as one path,
