@@ -34,7 +34,8 @@ void check_planner_options(std::string_view policy, const PlannerOptions& option
                                             *options.time_weight_j_per_s));
   }
   if (given(options) && !reads_planner_options(policy)) {
-    const char* const name = options.time_weight_j_per_s ? "--time-weight (time_weight)" : "--plan-budget (plan_budget)";
+    const char* const name =
+        options.time_weight_j_per_s ? "--time-weight (time_weight)" : "--plan-budget (plan_budget)";
     throw std::invalid_argument(fmt::format("{} is an option of {} only; policy '{}' does not read it", name,
                                             planner_option_policies_text(), policy));
   }

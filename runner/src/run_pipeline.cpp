@@ -217,7 +217,8 @@ PreparedRun prepare(const RunSpec& spec) {
     p.learner = learner.get();
     p.policy = std::move(learner);
   } else {
-    p.policy = make_policy(spec.policy, s.layout, spec.seed, with_planner_options(spec.training.options, spec.planner));
+    p.policy =
+        make_policy(spec.policy, s.layout, spec.seed, with_planner_options(spec.training.options, spec.planner));
   }
   RunInfo& info = p.info;
   info.policy = spec.policy;
