@@ -84,6 +84,8 @@ TEST(RunSpec, SaysWhatASeedChanges) {
   trained.training.episodes = 2;
   EXPECT_EQ(seed_changes(trained), "training, exploration");
   EXPECT_EQ(seed_changes(paper_spec("qlearning")), "nothing");  // untrained and greedy
+  // eco's neighbourhood search draws from the seed: its seeds are not one outcome.
+  EXPECT_EQ(seed_changes(paper_spec("eco")), "planning search");
 }
 
 TEST(RunPipeline, APreparedRunMayMoveBeforeItRuns) {

@@ -1,5 +1,7 @@
 #include "agvsim/runner/run_spec.hpp"
 
+#include "agvsim/policies/registry.hpp"
+
 #include <string>
 
 namespace agvsim {
@@ -24,6 +26,9 @@ std::string seed_changes(const RunSpec& spec) {
   if (is_learning_policy(spec.policy) && spec.model.empty() && spec.training.episodes > 0) {
     add("training, exploration");
   }
+  // A planner with a random search of its own (eco's neighbourhoods) draws it from the seed.
+  const PolicyInfo* info = find_policy(spec.policy);
+  if (info != nullptr && !info->learns && !info->seed_changes.starts_with("nothing")) add("planning search");
   return changes.empty() ? "nothing" : changes;
 }
 
