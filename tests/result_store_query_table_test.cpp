@@ -56,7 +56,7 @@ TEST_F(QueryTableTest, NamesTheColumnsOfAQueryWithoutRows) {
   EXPECT_TRUE(result.rows.empty());
   ASSERT_GE(result.columns.size(), 2u);
   EXPECT_EQ(result.columns.front(), "policy");
-  EXPECT_EQ(result.columns.back(), "batch_status");
+  EXPECT_EQ(result.columns.back(), "energy_ratio_tight_runs");
   EXPECT_NO_THROW(static_cast<void>(result.column("orders_per_hour_runs")));
   // A column of a table is named as the table names it, without its alias.
   const QueryResult runs = store.query_table("SELECT r.run_id, r.policy FROM runs r");
