@@ -14,11 +14,11 @@ trap 'rm -rf "$scratch"' EXIT
 cd "$scratch"
 
 "$agvsim" experiment --db results.sqlite > experiment.txt 2> experiment.err
-"$agvsim" experiment --orders-per-seed 120,1 --policies shortest,dstar-lite,reserve --db results.sqlite \
+"$agvsim" experiment --orders-per-seed 120,1 --policies shortest,dstar-lite,reserve,eco --db results.sqlite \
   > shifts.txt 2> shifts.err
 {
   "$agvsim" report --db results.sqlite --section policy_comparison --format markdown \
-    --columns policy,scenario,runs,tasks,energy_kj,energy_ci95_kj,makespan_s,energy_per_lb,unfinished,orders_per_hour,orders_per_hour_ci95
+    --columns policy,scenario,runs,tasks,energy_kj,energy_ci95_kj,makespan_s,energy_per_lb,energy_per_tight_lb,unfinished,orders_per_hour,orders_per_hour_ci95
   # On the fixed tasks every pair is one outcome: the first table says it all.
   "$agvsim" report --db results.sqlite --section paired_comparison --format markdown \
     --scenario paper/orders-per-seed:120:1 \
