@@ -85,9 +85,11 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
   result_.energy_lower_bound_j =
       fixed ? energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_)
             : order_energy_lower_bound_j(*layout_, tasks_, config_.motion, energy_);
-  result_.energy_lower_bound_tight_j =
-      fixed ? turn_aware_energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_)
-            : turn_aware_order_energy_lower_bound_j(*layout_, tasks_, config_.motion, energy_);
+  if (config_.tight_lower_bound) {
+    result_.energy_lower_bound_tight_j =
+        fixed ? turn_aware_energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_)
+              : turn_aware_order_energy_lower_bound_j(*layout_, tasks_, config_.motion, energy_);
+  }
 }
 
 AgvSnapshot SimulationEngine::agv(std::size_t index) const {

@@ -13,6 +13,7 @@ namespace {
 EpisodeStats run_episode(const Layout& layout, const std::vector<Task>& tasks, SimulationConfig episode_config,
                          const std::string& dispatcher, LearningPolicy& policy, std::size_t e) {
   const auto started = std::chrono::steady_clock::now();
+  episode_config.tight_lower_bound = false;  // an episode's or evaluation's bound is never read
   Simulation sim(layout, tasks, episode_config, policy, nullptr,
                  dispatcher.empty() ? nullptr : make_dispatcher(dispatcher));
   const RunResult result = sim.run();

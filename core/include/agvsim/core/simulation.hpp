@@ -55,6 +55,10 @@ struct SimulationConfig {
   // Parked AGVs with no more work are switched off: the paper charges energy
   // until an AGV is back at its park spot, not while it waits for the others.
   bool charge_parked_after_last_task = false;
+  // RunResult::energy_lower_bound_tight_j is searched for when set. Its walk
+  // search costs about as much as a whole paper run, so training episodes,
+  // which never read it, leave it out (the evaluations and stored runs keep it).
+  bool tight_lower_bound = true;
   // A wait-for cycle no AGV can back out of ends the run (status
   // unresolvable_deadlock) when unset. Set, its AGVs decide again after this
   // long instead: a learner that caused the gridlock may choose otherwise,
