@@ -101,16 +101,7 @@ Decision EcoPolicy::decide(const DecisionContext& ctx) {
   assert(planner_ && "start_run comes before the first decision");
   const double now_s = ctx.world->now_s();
   if (!fleet_registered_) register_fleet(*ctx.world);
-  if (now_s - last_forget_s_ >= config_.forget_every_s) {
-    table_.forget_before(now_s);
-    last_forget_s_ = now_s;
-  }
-  if (ctx.refused_to != kNoNode) {
-    // A flat or broken AGV stays where it is: plans must go around it.
-    if (const auto holder = immobile_holder(*ctx.world, ctx.refused_to)) {
-      table_.reserve_standing(*holder, ctx.refused_to, {now_s, kForever_s});
-    }
-  }
+  update_table_for_decision(table_, ctx, now_s, last_forget_s_, config_.forget_every_s);
   if (ctx.phase == TaskPhase::loaded) payloads_kg_.at(ctx.agv) = ctx.payload_kg;
   AgvPlan& p = plans_.at(ctx.agv);
   if (past_patience(p, ctx, now_s)) {
@@ -121,9 +112,7 @@ Decision EcoPolicy::decide(const DecisionContext& ctx) {
       table_.release(ctx.agv);
       ++stats_.abandoned_legs;
     }
-    const Route route = routes_.shortest_route(ctx.node, ctx.goal);
-    if (route.nodes.size() < 2) return Decision::act(Action::halt);
-    return Decision::go_to(route.nodes[1]);
+    return shortest_route_hop(routes_, ctx);
   }
   if (!follows_plan(p, ctx, now_s)) {
     const LegRequest leg{ctx.agv, ctx.node, ctx.heading_rad, ctx.phase, ctx.goal, ctx.payload_kg};

@@ -49,6 +49,24 @@ std::vector<std::size_t> agvs_reserved_during(const ReservationTable& table, std
   return agvs;
 }
 
+void update_table_for_decision(ReservationTable& table, const DecisionContext& ctx, double now_s,
+                               double& last_forget_s, double forget_every_s) {
+  if (now_s - last_forget_s >= forget_every_s) {
+    table.forget_before(now_s);
+    last_forget_s = now_s;
+  }
+  if (ctx.refused_to == kNoNode) return;
+  if (const auto holder = immobile_holder(*ctx.world, ctx.refused_to)) {
+    table.reserve_standing(*holder, ctx.refused_to, {now_s, kForever_s});
+  }
+}
+
+Decision shortest_route_hop(RoutePlanner& routes, const DecisionContext& ctx) {
+  const Route route = routes.shortest_route(ctx.node, ctx.goal);
+  if (route.nodes.size() < 2) return Decision::act(Action::halt);
+  return Decision::go_to(route.nodes[1]);
+}
+
 UnplannedStep unplanned_step(ReservationTable& table, RoutePlanner& routes, const DecisionContext& ctx,
                              double now_s, std::size_t& unplanned_halts, std::size_t halts_before_fallback) {
   const TimeInterval here = table.standing_interval(ctx.node, now_s, ctx.agv);

@@ -31,6 +31,17 @@ double service_hold_s(const MotionConfig& motion, TaskPhase phase);
 std::vector<std::size_t> agvs_reserved_during(const ReservationTable& table, std::size_t agv, NodeIndex node,
                                               TimeInterval during, double margin_s);
 
+// At every decision, before planning: drops reservations that have ended
+// (every forget_every_s, tracked in last_forget_s) and, when a move was
+// refused by a flat or broken AGV, reserves its node for good, so plans go
+// around it.
+void update_table_for_decision(ReservationTable& table, const DecisionContext& ctx, double now_s,
+                               double& last_forget_s, double forget_every_s);
+
+// The first hop of the shortest route to the goal (a leg abandoned past its
+// patience is driven so); halt when the goal is unreachable.
+Decision shortest_route_hop(RoutePlanner& routes, const DecisionContext& ctx);
+
 // Without a plan: keep later plans off the node the AGV stands on; halt up
 // to halts_before_fallback times in a row (the blocker usually leaves after
 // its service), then take the shortest route's next hop, reserved when free

@@ -163,16 +163,7 @@ Decision ReservePolicy::decide(const DecisionContext& ctx) {
   assert(planner_ && "start_run comes before the first decision");
   const double now_s = ctx.world->now_s();
   if (!fleet_registered_) register_fleet(*ctx.world);
-  if (now_s - last_forget_s_ >= config_.forget_every_s) {
-    table_.forget_before(now_s);
-    last_forget_s_ = now_s;
-  }
-  if (ctx.refused_to != kNoNode) {
-    // A flat or broken AGV stays where it is: plans must go around it.
-    if (const auto holder = immobile_holder(*ctx.world, ctx.refused_to)) {
-      table_.reserve_standing(*holder, ctx.refused_to, {now_s, kForever_s});
-    }
-  }
+  update_table_for_decision(table_, ctx, now_s, last_forget_s_, config_.forget_every_s);
   AgvPlan& p = plans_.at(ctx.agv);
   if (past_patience(p, ctx, now_s)) {
     if (!p.unplanned_leg) {
@@ -181,9 +172,7 @@ Decision ReservePolicy::decide(const DecisionContext& ctx) {
       table_.release(ctx.agv);
       ++stats_.abandoned_legs;
     }
-    const Route route = routes_.shortest_route(ctx.node, ctx.goal);
-    if (route.nodes.size() < 2) return Decision::act(Action::halt);
-    return Decision::go_to(route.nodes[1]);
+    return shortest_route_hop(routes_, ctx);
   }
   if (!follows_plan(p, ctx, now_s)) {
     if (p.plan && p.goal == ctx.goal) ++stats_.replans;
