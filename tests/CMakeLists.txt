@@ -1,4 +1,5 @@
-# One test program per tests/*_test.cpp, linked against every library; each
+# The tests: each tests/*_test.cpp is a program of its own (or all of them one
+# program, AGVSIM_ONE_TEST_PROGRAM), linked against every library; each
 # GoogleTest case becomes its own ctest entry.
 include(GoogleTest)
 file(GLOB test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
@@ -9,17 +10,10 @@ endif()
 # the layout and with it Boost.Graph) are compiled once into a precompiled
 # header that every test program reuses: about a quarter off each test's
 # compile (5 test files: 41.8 s without, 30.8 s with).
-set(pch_owner "")
-foreach(source IN LISTS test_sources)
-  get_filename_component(name "${source}" NAME_WE)
-  add_executable(${name} "${source}")
-  if(pch_owner STREQUAL "")
-    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <algorithm> <cmath> <filesystem> <fstream>
-                              <optional> <sstream> <string> <vector> <agvsim/graph/layout.hpp>)
-    set(pch_owner ${name})
-  else()
-    target_precompile_headers(${name} REUSE_FROM ${pch_owner})
-  endif()
+set(test_pch <gtest/gtest.h> <algorithm> <cmath> <filesystem> <fstream> <optional> <sstream> <string> <vector>
+             <agvsim/graph/layout.hpp>)
+function(agvsim_add_test_program name)
+  add_executable(${name} ${ARGN})
   # GCC 12 misreads std::string's small-buffer copies as out of bounds or
   # overflowing (GCC bug 105329) in a few tests once their strings are inlined
   # from the precompiled header; the libraries keep both warnings.
@@ -34,7 +28,29 @@ foreach(source IN LISTS test_sources)
     AGVSIM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(${name} agvsim)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
-endforeach()
+endfunction()
+
+if(AGVSIM_ONE_TEST_PROGRAM)
+  # One program for the whole suite (the sanitize preset, so CI): every test
+  # file keeps its cases in an anonymous namespace, so they link together, and
+  # the build makes one link of the libraries with the sanitizers' runtime
+  # instead of one per file. ctest still runs each case in its own process.
+  agvsim_add_test_program(agvsim_tests ${test_sources})
+  target_precompile_headers(agvsim_tests PRIVATE ${test_pch})
+else()
+  # One program per file (daily work): a change to one test relinks only it.
+  set(pch_owner "")
+  foreach(source IN LISTS test_sources)
+    get_filename_component(name "${source}" NAME_WE)
+    agvsim_add_test_program(${name} "${source}")
+    if(pch_owner STREQUAL "")
+      target_precompile_headers(${name} PRIVATE ${test_pch})
+      set(pch_owner ${name})
+    else()
+      target_precompile_headers(${name} REUSE_FROM ${pch_owner})
+    endif()
+  endforeach()
+endif()
 
 # The shipped conflict scenarios (data/scenarios, docs/engine.md "Conflict
 # scenarios"): one ctest entry per scenario folder, running every policy its
