@@ -142,6 +142,17 @@ TEST_F(MovingAiMapErrors, ReportsEveryBadRow) {
   EXPECT_TRUE(has_diagnostic(lines, at(6), "unknown map character '?'"));
 }
 
+TEST_F(MovingAiMapErrors, QuotesAGarbledHeaderLineWithItsControlCharactersAsCodesAndCutShort) {
+  const std::string garbled = "de\x1b[2Jpth " + std::string(500, 'x');
+  const auto lines = problems("type octile\n" + garbled + "\nheight 1\nwidth 1\nmap\n.\n");
+  ASSERT_TRUE(has_diagnostic(lines, at(2), "unknown header line 'deU+001B[2Jpth xxx"));
+  for (const std::string& line : lines) {
+    EXPECT_EQ(line.find('\x1b'), std::string::npos) << "the escape reached the message";
+    EXPECT_LT(line.size(), at(2).size() + 150) << line;
+  }
+  EXPECT_TRUE(has_diagnostic(lines, at(2), "... (510 bytes)"));
+}
+
 TEST(MovingAiScen, EachLineBecomesARelocationFromStartToGoal) {
   const Layout layout = load_movingai_map(kTinyMap);
   const auto tasks = load_movingai_scen(kData + "/tiny.scen", layout);

@@ -32,6 +32,22 @@ inline std::string control_character_code(std::string_view text, std::size_t pos
   return fmt::format("U+{:04X}", static_cast<unsigned char>(text[position]));
 }
 
+// How an error message quotes a line it could not read: control characters
+// as their code (U+0007) and at most `max_bytes` of it, so a binary or
+// garbled file can neither drive the terminal nor flood the message.
+inline std::string quoted_excerpt(std::string_view text, std::size_t max_bytes = 80) {
+  std::string shown;
+  for (std::size_t i = 0; i < text.size() && i < max_bytes; ++i) {
+    if (first_control_character(text.substr(i, 1))) {
+      shown += control_character_code(text, i);
+    } else {
+      shown += text[i];
+    }
+  }
+  if (text.size() > max_bytes) shown += fmt::format("... ({} bytes)", text.size());
+  return shown;
+}
+
 // Reports "`what` holds control character 0xNN at byte K" at the record's line.
 // Returns false when it did.
 inline bool check_no_control_characters(CsvRecord& record, std::string_view what, std::string_view text) {

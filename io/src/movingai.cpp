@@ -12,6 +12,7 @@
 #include "agvsim/io/lorr_io.hpp"
 #include "agvsim/io/task_io.hpp"
 #include "agvsim/io/text_file.hpp"
+#include "id_text.hpp"
 
 #include <fmt/format.h>
 
@@ -106,7 +107,7 @@ std::optional<std::size_t> header_size(const std::string& file, const TextLine& 
                                        std::string_view word, DiagnosticSink& sink) {
   const auto value = parse_integer(word);
   if (!value || *value < 1) {
-    sink.add(file, line.number, fmt::format("'{}' is not a positive whole number", word));
+    sink.add(file, line.number, fmt::format("'{}' is not a positive whole number", quoted_excerpt(word)));
     return std::nullopt;
   }
   return static_cast<std::size_t>(*value);
@@ -125,11 +126,11 @@ MapHeader read_map_header(const std::string& file, const std::vector<TextLine>& 
     if (words.size() != 2) {
       sink.add(file, lines[i].number,
                fmt::format("expected 'type octile', 'height H', 'width W' or 'map', got '{}'",
-                           lines[i].text));
+                           quoted_excerpt(lines[i].text)));
     } else if (words[0] == "type") {
       typed = true;
       if (words[1] != "octile") {
-        sink.add(file, lines[i].number, fmt::format("map type '{}' is not 'octile'", words[1]));
+        sink.add(file, lines[i].number, fmt::format("map type '{}' is not 'octile'", quoted_excerpt(words[1])));
       }
     } else if (words[0] == "height" || words[0] == "width") {
       const bool is_height = words[0] == "height";
@@ -139,7 +140,7 @@ MapHeader read_map_header(const std::string& file, const std::vector<TextLine>& 
       const auto size = header_size(file, lines[i], words[1], sink);
       if (size) (is_height ? header.height : header.width) = *size;
     } else {
-      sink.add(file, lines[i].number, fmt::format("unknown header line '{}'", lines[i].text));
+      sink.add(file, lines[i].number, fmt::format("unknown header line '{}'", quoted_excerpt(lines[i].text)));
     }
   }
   const std::size_t end_line = i < lines.size() ? lines[i].number : 0;
@@ -180,7 +181,7 @@ std::vector<NodeKind> read_cell_kinds(const std::string& map_file, std::size_t h
     const auto y = record.integer("y", Presence::required);
     const auto kind_text = record.word("kind", Presence::required);
     const auto kind = kind_text ? parse_node_kind(*kind_text) : std::nullopt;
-    if (kind_text && !kind) record.report(fmt::format("unknown node kind '{}'", *kind_text));
+    if (kind_text && !kind) record.report(fmt::format("unknown node kind '{}'", quoted_excerpt(*kind_text)));
     if (!x || !y || !kind) continue;
     if (*x < 0 || *y < 0 || static_cast<std::size_t>(*x) >= width || static_cast<std::size_t>(*y) >= height) {
       record.report(fmt::format("cell ({}, {}) is outside the {} x {} map", *x, *y, width, height));
@@ -320,7 +321,7 @@ std::vector<Task> load_movingai_scen(const std::string& path, const Layout& layo
   if (version.size() != 2 || version[0] != "version" ||
       (version[1] != "1" && version[1] != "1.0")) {
     throw InputError(path, lines[i].number,
-                     fmt::format("expected 'version 1', got '{}'", lines[i].text));
+                     fmt::format("expected 'version 1', got '{}'", quoted_excerpt(lines[i].text)));
   }
   const Outline outline = layout.outline();
   bool size_reported = false;
@@ -343,7 +344,7 @@ std::vector<Task> load_movingai_scen(const std::string& path, const Layout& layo
     for (const std::size_t f : kWholeNumberFields) {
       const auto value = parse_integer(fields[f]);
       if (!value || *value < 0) {
-        report(fmt::format("field {} '{}' is not a whole number >= 0", f + 1, fields[f]));
+        report(fmt::format("field {} '{}' is not a whole number >= 0", f + 1, quoted_excerpt(fields[f])));
         ok = false;
       } else {
         numbers[f] = *value;
@@ -351,7 +352,7 @@ std::vector<Task> load_movingai_scen(const std::string& path, const Layout& layo
     }
     const auto optimal = parse_double(fields[8]);
     if (!optimal || *optimal < 0.0) {
-      report(fmt::format("optimal length '{}' is not a finite number >= 0", fields[8]));
+      report(fmt::format("optimal length '{}' is not a finite number >= 0", quoted_excerpt(fields[8])));
       ok = false;
     }
     if (!ok) continue;
