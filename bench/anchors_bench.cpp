@@ -2,16 +2,23 @@
 // printed as one JSON line each, in the same shape as bench/anchors/simpy_shift.py
 // prints them, so the script can divide one by the other.
 //
-//   anchors_bench paper [--policy shortest|dstar-lite]
+//   anchors_bench paper [--policy shortest|dstar-lite] [--orders-out FILE]
 //       the paper warehouse (data/paper), its orders.csv (980 orders), 30 AGVs,
 //       fifo-nearest, 8 h: the model simpy_shift.py rebuilds in SimPy.
+//       --orders-out writes one CSV row per order (who served it, when, how
+//       far), the same columns simpy_shift.py --orders-out writes, so the two
+//       models can be compared order by order (compare_orders.py).
 //   anchors_bench grid --agvs N
 //       the scaling series: grid_warehouse_for_fleet(N), a flat Poisson stream
 //       of 35 orders per AGV (as shift_bench's BM_GridShift), dstar-lite,
 //       fifo-nearest, 8 h; run under /usr/bin/time -v for the peak memory.
 //
 // A plain main, not Google Benchmark's: a shift is one deterministic run and
-// the script wants exactly one JSON line per run.
+// the script wants exactly one JSON line per run. The work done is printed
+// beside the time (node moves, metres driven, orders done) so that the
+// script compares only runs that did the same work. The moves are counted
+// by an observer in a second, untimed run of the same shift: an observer in
+// the timed run would make the engine build every trace event.
 #include "agvsim/core/dispatch.hpp"
 #include "agvsim/core/order_stream.hpp"
 #include "agvsim/core/simulation.hpp"
@@ -26,8 +33,11 @@
 #include <ctime>
 #include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <string>
 #include <string_view>
+#include <optional>
+#include <stdexcept>
 #include <vector>
 
 namespace {
@@ -45,9 +55,42 @@ struct ShiftCase {
   std::size_t agvs = 0;
   std::string policy;
   bool rack_stock = true;
+  std::string orders_out;  // per-order CSV, empty: none
 };
 
-void run_and_print(const ShiftCase& shift) {
+// Completed moves: arrivals at a node (a move the shift's end cuts off is not one).
+class MoveCounter final : public agvsim::SimulationObserver {
+ public:
+  void on_trace(const agvsim::TraceEvent& e) override {
+    if (e.kind == agvsim::TraceKind::arrive) ++moves;
+  }
+  std::uint64_t moves = 0;
+};
+
+double distance_driven_m(const agvsim::RunResult& result) {
+  double total_m = 0.0;
+  for (const agvsim::AgvRecord& agv : result.agvs) total_m += agv.distance_m;
+  return total_m;
+}
+
+void write_orders_csv(const std::string& path, const agvsim::Layout& layout,
+                      const std::vector<agvsim::Task>& orders, const agvsim::RunResult& result) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out << "order,agv,release_s,start_s,pickup_s,complete_s,distance_m,load,unload\n";
+  const auto time_or_empty = [](const std::optional<double>& t) {
+    return t ? std::to_string(*t) : std::string();
+  };
+  for (const agvsim::TaskRecord& t : result.tasks) {
+    out << orders[t.task].id << ',' << (t.agv ? std::to_string(*t.agv + 1) : std::string()) << ','
+        << std::to_string(t.release_s) << ',' << time_or_empty(t.start_s) << ',' << time_or_empty(t.pickup_s)
+        << ',' << time_or_empty(t.complete_s) << ',' << std::to_string(t.distance_m) << ','
+        << (t.load_node != agvsim::kNoNode ? layout.node(t.load_node).id : std::string()) << ','
+        << (t.unload_node != agvsim::kNoNode ? layout.node(t.unload_node).id : std::string()) << '\n';
+  }
+}
+
+agvsim::SimulationConfig config_for(const ShiftCase& shift) {
   agvsim::SimulationConfig config;
   config.agv_count = shift.agvs;
   config.shift_s = kShiftHours * kSecondsPerHour;
@@ -56,7 +99,14 @@ void run_and_print(const ShiftCase& shift) {
   // As shift_bench and `agvsim simulate --orders`: a gridlock decides again after 5 s.
   config.unresolvable_deadlock_retry_s = 5.0;
   config.stock.enabled = shift.rack_stock;
+  // The bounds are a report on the run, not part of simulating it (the
+  // SimPy model computes none): the costly turn-aware one is left out.
+  config.tight_lower_bound = false;
+  return config;
+}
 
+void run_and_print(const ShiftCase& shift) {
+  const agvsim::SimulationConfig config = config_for(shift);
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
   auto policy = agvsim::make_policy(shift.policy, *shift.layout, kSeed);
@@ -67,23 +117,42 @@ void run_and_print(const ShiftCase& shift) {
   // CPU time too: the machine is shared, and wall time counts the waits for a core.
   const double cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
 
+  // The same shift again, untimed, with the move counter: runs reproduce bit
+  // for bit, so its events and metres must be the timed run's.
+  MoveCounter counter;
+  {
+    auto counting_policy = agvsim::make_policy(shift.policy, *shift.layout, kSeed);
+    agvsim::Simulation counting(*shift.layout, shift.orders, config, *counting_policy, nullptr,
+                                agvsim::make_dispatcher("fifo-nearest"));
+    counting.add_observer(counter);
+    const agvsim::RunResult again = counting.run();
+    if (again.events != result.events || distance_driven_m(again) != distance_driven_m(result)) {
+      throw std::runtime_error("the counting run differs from the timed run");
+    }
+  }
+  if (!shift.orders_out.empty()) write_orders_csv(shift.orders_out, *shift.layout, shift.orders, result);
+  const double distance_m = distance_driven_m(result);
+  const auto moves = static_cast<double>(counter.moves);
+
   const auto gridlocks = std::count_if(result.deadlocks.begin(), result.deadlocks.end(),
                                        [](const agvsim::DeadlockRecord& d) { return !d.mover.has_value(); });
   std::printf(
       "{\"side\": \"agvsim\", \"case\": \"%s\", \"policy\": \"%s\", \"agvs\": %zu, \"nodes\": %zu, "
       "\"orders\": %zu, \"orders_done\": %zu, \"events\": %llu, \"wall_s\": %.4f, \"cpu_s\": %.4f, "
-      "\"events_per_s\": %.0f, \"events_per_cpu_s\": %.0f, \"gridlocks\": %td, \"status\": \"%s\", \"sim_end_h\": %.3f}\n",
+      "\"events_per_s\": %.0f, \"events_per_cpu_s\": %.0f, \"moves\": %llu, \"distance_m\": %.1f, "
+      "\"cpu_us_per_move\": %.3f, \"gridlocks\": %td, \"status\": \"%s\", \"sim_end_h\": %.3f}\n",
       shift.name.c_str(), shift.policy.c_str(), shift.agvs, shift.layout->node_count(),
       shift.orders.size(), result.tasks_completed, static_cast<unsigned long long>(result.events),
       wall_s, cpu_s, static_cast<double>(result.events) / wall_s,
-      static_cast<double>(result.events) / cpu_s, gridlocks,
+      static_cast<double>(result.events) / cpu_s, static_cast<unsigned long long>(counter.moves), distance_m,
+      moves > 0 ? 1e6 * cpu_s / moves : 0.0, gridlocks,
       std::string(agvsim::to_string(result.status)).c_str(), result.end_s / kSecondsPerHour);
   std::fflush(stdout);
 }
 
 int usage() {
   std::fprintf(stderr,
-               "usage: anchors_bench paper [--policy shortest|dstar-lite]\n"
+               "usage: anchors_bench paper [--policy shortest|dstar-lite] [--orders-out FILE]\n"
                "       anchors_bench grid --agvs N\n");
   return 2;
 }
@@ -95,10 +164,13 @@ int main(int argc, char** argv) try {
   const std::string_view mode = argv[1];
   std::string policy = "dstar-lite";
   std::size_t agvs = 0;
+  std::string orders_out;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string_view flag = argv[i];
     if (flag == "--policy") {
       policy = argv[i + 1];
+    } else if (flag == "--orders-out") {
+      orders_out = argv[i + 1];
     } else if (flag == "--agvs") {
       agvs = static_cast<std::size_t>(std::strtoull(argv[i + 1], nullptr, 10));
     } else {
@@ -114,7 +186,8 @@ int main(int argc, char** argv) try {
                     .agvs = kPaperFleet,
                     .policy = policy,
                     // The SimPy model keeps no stock, so neither does its counterpart.
-                    .rack_stock = false};
+                    .rack_stock = false,
+                    .orders_out = orders_out};
     run_and_print(shift);
     return 0;
   }

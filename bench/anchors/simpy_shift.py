@@ -3,296 +3,419 @@
 bench/run_anchors.sh compares agvsim's engine with (bench/RESULTS.md, Anchors).
 
 Same inputs as `anchors_bench paper`: data/paper/nodes.csv, edges.csv and
-orders.csv (980 orders), 30 AGVs starting at the first 30 park spots in id
-order, fifo-nearest dispatch, loading and unloading 10 s, cruise speed
-1 m/s (or the edge's limit), an 8-hour shift.
+orders.csv (980 orders), 30 AGVs at the first 30 park spots in id order, an
+8-hour shift. Same rules as the engine with `--policy shortest`, written again
+from docs/engine.md, docs/shifts.md and core/ (not replayed from a trace), so
+that both make the same moves; run_anchors.sh compares the moves, metres
+and orders done of the two before it prints a ratio.
 
-Rules kept from the engine (docs/engine.md, docs/shifts.md):
-- a node holds one AGV: one simpy.Resource(capacity=1) per node. An AGV
-  requests its next node before leaving and releases the node it left once
-  it is following_gap_m (1 m) along the edge, as the engine's clearance does;
-- routes are shortest by length, from a reverse Dijkstra per target node,
-  computed once and cached (next hop and distance for every node), like the
-  engine's distance cache; fifo-nearest uses the same distances;
-- orders are released at release_s into the waiting pool; a dispatch round
-  runs at every release and whenever an AGV becomes free: in pool order each
-  order goes to the free AGV with the shortest route to its pickup;
-- an idle AGV drives home (IdleRule home) and is free on the way: it looks
-  for an order at every node it reaches, as the engine's returning AGVs do.
+- Motion: 1 m/s (or the edge's limit); a turn on the spot at 1 rad/s before
+  an edge; an edge more than 135 degrees behind the heading driven in reverse
+  without turning; loading and unloading 10 s; AGVs start facing out of
+  their park spur.
+- A node holds one AGV: the next node is taken when the move starts (before
+  the turn), the one left is released once the AGV is 1 m along the edge.
+  A refused AGV waits until the node it wanted is released, then decides
+  again (nothing polls). An AGV bound for a bay (door, park spot: a one-node
+  cul-de-sac) does not drive onto its mouth while another AGV is in the bay.
+- Routes: the `shortest` policy's turn-aware A* (1 m per radian turned),
+  planned when a leg starts and again only when the AGV is off its route.
+- Dispatch, fifo-nearest: a round whenever an order is released, an AGV
+  becomes free or an order's bay finishes a service; in release order each
+  order goes to the free AGV with the shortest route to its pickup (ties to
+  the lower index), offered only while its bays have fewer than 4 AGVs bound
+  for them. Free: no order, not backing off, standing at a node (parked,
+  halted or waiting). An AGV on its way home stops at each node it reaches
+  while orders wait, so the round can use it.
+- Deadlocks: a wait that closes a wait-for cycle of waiting AGVs goes to the
+  resolver (anchor_resolver.py: the engine's back-off to a refuge), the AGV
+  backed off stays at its refuge until the others drove past (60 s at most).
 
-Simplifications (why the figures are an anchor, not a replica):
-- no turning on the spot (the engine turns at 1 rad/s), no energy model,
-  no batteries, no rack stock (anchors_bench paper turns stock off too);
-- one-lane two-way aisles are not locked for one direction: only the node
-  resources keep AGVs apart;
-- no D* Lite and no back-off resolver: a request not granted within 5 s
-  (the engine's gridlock retry) is withdrawn; when the wait closes a
-  wait-for cycle (the holder waits, through others, for this AGV) the AGV
-  takes a route that avoids the node it waited for (a plain Dijkstra, not
-  cached) or, with none, steps to any free neighbour and routes from there;
-  otherwise it asks again. Without this the head-on waits at the door spurs
-  of the one-way south corridor stop the shift within the first hour;
-- the pool is a list rather than a simpy.Store, because fifo-nearest picks
-  the AGV for an order, while a Store hands items to whoever asked first.
+Left out, as the benchmark's shift does not use them: energy, batteries,
+chargers, rack stock (anchors_bench paper turns it off), breakdowns, traffic
+zones, one-way locking of one-lane aisles (a node holds one AGV, so on the
+paper layout, whose aisles are single edges, it never refuses a move) and
+the watchdog. anchor_resolver.py names what it leaves out.
 
-Events counted: every SimPy event an AGV or the release process yields
-(each timeout, each node request, each wait for an order), i.e. what the
-simulation schedules on SimPy's heap; SimPy's own internal events
-(process initialisation, request releases) are not counted.
+Events counted: every SimPy event an AGV or the order release yields. A
+move is an arrival at a node; metres include the part of a move the shift's
+end cuts off, as the engine books it.
 
-Prints one JSON line: events, orders done, wall and CPU time, events per second of each.
+Prints one JSON line: moves, metres, orders done, events, wall and CPU time.
 """
 
 import argparse
 import csv
-import heapq
 import json
+import math
 import os
+import sys
 import time
 
 import simpy
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from anchor_layout import Layout, turn_angle_rad  # noqa: E402
+from anchor_resolver import Resolver  # noqa: E402
+
 LOAD_S = 10.0
 UNLOAD_S = 10.0
 CRUISE_MPS = 1.0
+TURN_RADPS = 1.0
 FOLLOWING_GAP_M = 1.0
-RETRY_S = 5.0
+HALT_S = 1.0
+MAX_AGVS_PER_BAY = 4
+DEADLOCK_RECHECK_S = 2.0
+UNRESOLVABLE_RETRY_S = 5.0
+BACK_OFF_PATIENCE_S = 30.0
+YIELD_MAX_S = 60.0
 AGV_COUNT = 30
 SHIFT_S = 8 * 3600.0
-
-
-class Layout:
-    def __init__(self, folder):
-        self.ids = []
-        self.index = {}
-        self.kind = []
-        with open(os.path.join(folder, "nodes.csv"), newline="") as f:
-            for row in csv.DictReader(f):
-                self.index[row["id"]] = len(self.ids)
-                self.ids.append(row["id"])
-                self.kind.append(row["kind"])
-        n = len(self.ids)
-        # out_arcs[u] = [(v, seconds)], in_arcs[v] = [(u, seconds)].
-        self.out_arcs = [[] for _ in range(n)]
-        self.in_arcs = [[] for _ in range(n)]
-        with open(os.path.join(folder, "edges.csv"), newline="") as f:
-            for row in csv.DictReader(f):
-                u, v = self.index[row["from"]], self.index[row["to"]]
-                length = float(row["length_m"])
-                speed = min(CRUISE_MPS, float(row["max_speed_mps"])) if row["max_speed_mps"] else CRUISE_MPS
-                seconds = length / speed
-                self.add_arc(u, v, seconds, length)
-                if row["direction"] == "both":
-                    self.add_arc(v, u, seconds, length)
-        self.parks = sorted((i for i in range(n) if self.kind[i] == "park"), key=lambda i: self.ids[i])
-        self._fields = {}
-
-    def add_arc(self, u, v, seconds, length):
-        self.out_arcs[u].append((v, seconds, length))
-        self.in_arcs[v].append((u, seconds, length))
-
-    def field(self, target):
-        """(distance to target, next hop) for every node; one reverse Dijkstra per target, cached."""
-        cached = self._fields.get(target)
-        if cached is not None:
-            return cached
-        n = len(self.ids)
-        dist = [float("inf")] * n
-        next_hop = [-1] * n
-        dist[target] = 0.0
-        heap = [(0.0, target)]
-        while heap:
-            d, v = heapq.heappop(heap)
-            if d > dist[v]:
-                continue
-            for u, _, length in self.in_arcs[v]:
-                nd = d + length
-                if nd < dist[u]:
-                    dist[u] = nd
-                    next_hop[u] = v
-                    heapq.heappush(heap, (nd, u))
-        self._fields[target] = (dist, next_hop)
-        return dist, next_hop
-
-    def route(self, start, target):
-        _, next_hop = self.field(target)
-        path = []
-        node = start
-        while node != target:
-            node = next_hop[node]
-            if node < 0:
-                raise ValueError(f"no route {self.ids[start]} -> {self.ids[target]}")
-            path.append(node)
-        return path
-
-    def route_avoiding(self, start, target, avoid):
-        """Shortest route that does not enter `avoid` (a detour after a refused request); None if none."""
-        n = len(self.ids)
-        dist = [float("inf")] * n
-        prev = [-1] * n
-        dist[start] = 0.0
-        heap = [(0.0, start)]
-        while heap:
-            d, u = heapq.heappop(heap)
-            if u == target:
-                break
-            if d > dist[u]:
-                continue
-            for v, _, length in self.out_arcs[u]:
-                if v == avoid:
-                    continue
-                nd = d + length
-                if nd < dist[v]:
-                    dist[v] = nd
-                    prev[v] = u
-                    heapq.heappush(heap, (nd, v))
-        if dist[target] == float("inf"):
-            return None
-        path = []
-        node = target
-        while node != start:
-            path.append(node)
-            node = prev[node]
-        path.reverse()
-        return path
+BACKWARD_RAD = 3 * math.pi / 4
 
 
 class Shift:
     def __init__(self, env, layout, orders, agv_count):
-        self.env = env
-        self.layout = layout
-        self.orders = orders
-        self.nodes = [simpy.Resource(env, capacity=1) for _ in layout.ids]
-        self.pool = []          # released, not yet dispatched, in release order
-        self.free = {}          # agv -> the event that wakes it with an order
-        self.position = [0] * agv_count
-        self.events = 0
-        self.done = 0
-        self.travel = {}        # (u, v) -> seconds
-        for u, arcs in enumerate(layout.out_arcs):
-            for v, seconds, _ in arcs:
-                self.travel[(u, v)] = seconds
+        self.env, self.layout, self.orders = env, layout, orders
+        self.resolver = Resolver(layout)
+        n = len(layout.ids)
+        self.holder = [-1] * n
+        self.claimer = [-1] * n
+        self.node_waiters = [[] for _ in range(n)]
         self.homes = layout.parks[:agv_count]
-        self.hold = {}          # agv -> its granted request on the node it stands on
-        self.holder = {}        # node -> the agv holding it
-        self.waiting_for = {}   # agv -> the node it has requested and waits for
+        self.node = list(self.homes)
+        self.heading = [layout.start_heading(h) for h in self.homes]
+        self.goal = [-1] * agv_count
+        self.errand = [None] * agv_count      # "order", "park" or None
+        self.task = [None] * agv_count        # index into orders
+        self.phase = ["idle"] * agv_count     # idle, to_load, loaded, returning
+        self.activity = ["idle"] * agv_count  # idle, moving, waiting, halted, servicing
+        self.wake_event = [None] * agv_count
+        self.waiting_for = [None] * agv_count
+        self.plan = [None] * agv_count        # (goal, nodes, at)
+        self.refuge_path = [[] for _ in range(agv_count)]
+        self.back_off_since = [0.0] * agv_count
+        self.yield_to = [[] for _ in range(agv_count)]
+        self.yield_nodes = [0] * agv_count
+        self.yield_until = [0.0] * agv_count
+        self.nodes_driven = [0] * agv_count
+        self.paused_at = [None] * agv_count
+        self.move = [None] * agv_count        # (departed_s, length_m) while on an edge
+        self.pool = []
+        self.dispatch_scheduled = False
+        self.events = self.moves = self.done = self.deadlocks = 0
+        self.distance_m = 0.0
+        self.records = [{"agv": None, "start_s": None, "pickup_s": None, "complete_s": None,
+                         "distance_m": 0.0} for _ in orders]
         for agv, home in enumerate(self.homes):
-            self.position[agv] = home
+            self.holder[home] = agv
         env.process(self.release_orders())
         for agv in range(agv_count):
-            env.process(self.agv(agv))
+            env.process(self.run_agv(agv))
 
     def count(self, event):
         self.events += 1
         return event
 
+    # --- orders and dispatch
     def release_orders(self):
-        for order in self.orders:
+        for index, order in enumerate(self.orders):
             if order["release_s"] > self.env.now:
                 yield self.count(self.env.timeout(order["release_s"] - self.env.now))
-            self.pool.append(order)
-            self.dispatch()
+            self.pool.append(index)
+            self.request_dispatch()
 
-    def dispatch(self):
+    def request_dispatch(self):
+        if self.dispatch_scheduled:
+            return
+        self.dispatch_scheduled = True
+        self.env.timeout(0).callbacks.append(self.dispatch)
+
+    def available(self, agv):
+        return (self.task[agv] is None and not self.refuge_path[agv]
+                and self.activity[agv] in ("idle", "halted", "waiting"))
+
+    def admissible(self):
+        bays = self.layout.bay_mouth
+        demand = {}
+        for agv in range(len(self.node)):
+            if self.goal[agv] in bays:
+                demand[self.goal[agv]] = demand.get(self.goal[agv], 0) + 1
+            if self.task[agv] is not None and self.phase[agv] == "to_load":
+                unload = self.orders[self.task[agv]]["unload"]
+                if unload in bays:
+                    demand[unload] = demand.get(unload, 0) + 1
+        offered = []
+        for index in self.pool:
+            load, unload = self.orders[index]["load"], self.orders[index]["unload"]
+            if any(n in bays and demand.get(n, 0) >= MAX_AGVS_PER_BAY for n in (load, unload)):
+                continue
+            for n in (load, unload):
+                if n in bays:
+                    demand[n] = demand.get(n, 0) + 1
+            offered.append(index)
+        return offered
+
+    def dispatch(self, _event=None):
         # fifo-nearest: in pool order, each order to the free AGV nearest its pickup.
-        while self.pool and self.free:
-            order = self.pool.pop(0)
-            dist, _ = self.layout.field(order["load"])
-            agv = min(self.free, key=lambda a: (dist[self.position[a]], a))
-            self.free.pop(agv).succeed(order)
+        self.dispatch_scheduled = False
+        if not self.pool:
+            return
+        free = [agv for agv in range(len(self.node)) if self.available(agv)]
+        if not free:
+            return
+        for index in self.admissible():
+            if not free:
+                break
+            field = self.layout.distance_field(self.orders[index]["load"])
+            agv = min(free, key=lambda a: (field[self.node[a]], a))
+            if field[self.node[agv]] == math.inf:
+                continue
+            free.remove(agv)
+            self.assign(agv, index)
 
-    def make_free(self, agv):
-        wake = self.env.event()
-        self.free[agv] = wake
-        self.dispatch()
-        return wake
+    def assign(self, agv, index):
+        self.pool.remove(index)
+        self.task[agv], self.phase[agv], self.errand[agv] = index, "to_load", "order"
+        self.goal[agv] = self.orders[index]["load"]
+        self.records[index]["agv"] = agv
+        self.records[index]["start_s"] = self.env.now
+        self.wake(agv)
 
-    def drive(self, agv, target, wake=None):
-        """Node by node to target; returns early (False) when `wake` fires on the way."""
-        layout = self.layout
-        path = layout.route(self.position[agv], target)
-        held = self.hold[agv]
-        while path:
-            if wake is not None and wake.triggered:
-                return False
-            here = self.position[agv]
-            nxt = path[0]
-            request = self.count(self.nodes[nxt].request())
-            if request.triggered:  # granted at once: no patience timer to schedule
-                yield request
-            else:
-                patience = self.count(self.env.timeout(RETRY_S))
-                self.waiting_for[agv] = nxt
-                yield request | patience
-                del self.waiting_for[agv]
-                if not request.triggered:
-                    request.cancel()
-                    path = self.way_out(agv, here, nxt, target) or path
-                    continue
-            self.holder[nxt] = agv
-            seconds = self.travel[(here, nxt)]
-            length = seconds * CRUISE_MPS
-            gap_s = min(seconds, FOLLOWING_GAP_M / CRUISE_MPS) if length > 0 else 0.0
-            # The node behind is released once the AGV is the following gap away.
-            yield self.count(self.env.timeout(gap_s))
-            self.nodes[here].release(held)
-            del self.holder[here]
-            yield self.count(self.env.timeout(seconds - gap_s))
-            held = request
-            self.hold[agv] = held
-            self.position[agv] = nxt
-            path.pop(0)
-        return True
+    # --- waits
+    def wake(self, agv):
+        event = self.wake_event[agv]
+        if event is not None and not event.triggered:
+            event.succeed()
 
-    def in_wait_cycle(self, agv, node):
-        """True when the holder of `node` waits, through a chain of waits, for this AGV."""
-        seen = set()
-        other = self.holder.get(node)
-        while other is not None and other not in seen:
-            if other == agv:
-                return True
-            seen.add(other)
-            wanted = self.waiting_for.get(other)
-            if wanted is None:
-                return False
-            other = self.holder.get(wanted)
-        return False
+    def wake_later(self, agv, delay_s):
+        self.env.timeout(delay_s).callbacks.append(lambda _e: self.wake(agv))
 
-    def way_out(self, agv, here, blocked, target):
-        """After RETRY_S without `blocked`: a new path if the wait is a deadlock, else None (ask again).
+    def wait(self, agv, activity):
+        self.activity[agv] = activity
+        self.wake_event[agv] = self.env.event()
+        return self.count(self.wake_event[agv])
 
-        The engine's D* Lite plans around the cycle and its resolver backs an
-        AGV off; here: a route that avoids the blocked node, or failing that a
-        step to any free neighbour and a fresh route from there."""
-        if not self.in_wait_cycle(agv, blocked):
-            return None
-        layout = self.layout
-        detour = layout.route_avoiding(here, target, blocked)
-        if detour is not None:
-            return detour
-        for v, _, _ in layout.out_arcs[here]:
-            if v != blocked and self.nodes[v].count == 0 and not self.nodes[v].queue:
-                return [v] + (layout.route(v, target) if v != target else [])
+    def release_node(self, agv, node):
+        if self.holder[node] == agv:
+            self.holder[node] = -1
+        self.wake_all(node)
+
+    def wake_all(self, node):
+        waiters, self.node_waiters[node] = self.node_waiters[node], []
+        for w in waiters:
+            if self.activity[w] == "waiting":
+                self.wake(w)
+
+    def refusal(self, agv, here, to, bay_rule=True):
+        """(blocker, node it waits for) when the move here -> to may not start now, else None."""
+        h = self.holder[to]
+        if h >= 0 and h != agv:
+            return h, to
+        c = self.claimer[to]
+        if h < 0 and c >= 0 and c != agv:
+            return c, to
+        goal = self.goal[agv]
+        if bay_rule and self.layout.bay_mouth.get(goal) == to and here != goal:
+            for who in (self.holder[goal], self.claimer[goal]):
+                if who >= 0 and who != agv:
+                    return who, goal
         return None
 
-    def agv(self, agv):
-        home = self.homes[agv]
-        first = self.nodes[home].request()
-        self.hold[agv] = first
-        self.holder[home] = agv
-        yield self.count(first)
+    def start_wait(self, agv, blocker, node):
+        self.waiting_for[agv] = blocker
+        if agv not in self.node_waiters[node]:
+            self.node_waiters[node].append(agv)
+        self.activity[agv] = "waiting"
+        self.detect_deadlock(agv)
+
+    def detect_deadlock(self, agv):
+        chain, x = [agv], agv
         while True:
-            wake = self.make_free(agv)
-            if self.position[agv] != home:
-                yield from self.drive(agv, home, wake)
-            if not wake.triggered:
-                yield self.count(wake)
-            order = wake.value
-            yield from self.drive(agv, order["load"])
-            yield self.count(self.env.timeout(LOAD_S))
-            yield from self.drive(agv, order["unload"])
-            yield self.count(self.env.timeout(UNLOAD_S))
-            self.done += 1
+            nxt = self.waiting_for[x]
+            if nxt is None:
+                return
+            if nxt == agv:
+                break
+            if nxt in chain:
+                return
+            chain.append(nxt)
+            x = nxt
+        if any(self.activity[m] != "waiting" for m in chain):
+            return
+        self.deadlocks += 1
+        answer = self.resolver.back_off(self, chain)
+        if answer is None:
+            delay = (DEADLOCK_RECHECK_S if self.resolver.resolvable_without_others(self, chain)
+                     else UNRESOLVABLE_RETRY_S)
+            for member in chain:
+                self.wake_later(member, delay)
+            return
+        mover, path = answer
+        self.end_back_off(mover)
+        self.refuge_path[mover] = list(path)
+        self.back_off_since[mover] = self.env.now
+        for n in path:
+            if self.claimer[n] < 0:
+                self.claimer[n] = mover
+        self.yield_to[mover] = [(m, self.nodes_driven[m]) for m in chain if m != mover]
+        self.yield_nodes[mover] = len(path) + 1
+        self.waiting_for[mover] = None
+        self.wake(mover)
+
+    def end_back_off(self, agv):
+        for n in self.refuge_path[agv]:
+            if self.claimer[n] == agv:
+                self.claimer[n] = -1
+                self.wake_all(n)
+        self.refuge_path[agv] = []
+
+    def yielding(self, agv):
+        if not self.yield_to[agv]:
+            return False
+        passed = all(self.nodes_driven[o] >= seen + self.yield_nodes[agv] or self.goal[o] < 0
+                     for o, seen in self.yield_to[agv])
+        if passed or self.env.now >= self.yield_until[agv]:
+            self.yield_to[agv] = []
+            return False
+        return True
+
+    # --- the `shortest` policy
+    def next_node(self, agv):
+        here, goal = self.node[agv], self.goal[agv]
+        plan = self.plan[agv]
+        if plan is not None and plan[0] == goal:
+            nodes, at = plan[1], plan[2]
+            if at + 1 < len(nodes) and nodes[at + 1] == here:
+                at += 1
+                self.plan[agv] = (goal, nodes, at)
+            if nodes[at] == here:
+                return nodes[at + 1]
+        nodes = self.layout.turn_aware_route(here, self.heading[agv], goal)
+        self.plan[agv] = (goal, nodes, 0)
+        return nodes[1]
+
+    # --- an AGV's life
+    def run_agv(self, agv):
+        env, layout = self.env, self.layout
+        while True:
+            here = self.node[agv]
+            if self.goal[agv] < 0:
+                if self.pool:
+                    self.request_dispatch()
+                yield self.wait(agv, "idle")
+                self.activity[agv] = "halted"
+                continue
+            if here == self.goal[agv]:
+                yield from self.arrived_at_goal(agv)
+                continue
+            if (self.errand[agv] == "park" and self.pool and self.paused_at[agv] != env.now
+                    and self.available(agv)):
+                self.paused_at[agv] = env.now
+                self.request_dispatch()
+                yield self.count(env.timeout(0))
+                continue
+            if self.refuge_path[agv]:
+                to = self.refuge_path[agv][0]
+                refused = self.refusal(agv, here, to, bay_rule=False)
+                if refused is None:
+                    yield from self.drive(agv, to)
+                    continue
+                if env.now >= self.back_off_since[agv] + BACK_OFF_PATIENCE_S:
+                    self.end_back_off(agv)
+                    continue
+                self.waiting_for[agv] = refused[0]
+                self.node_waiters[refused[1]].append(agv)
+                event = self.wait(agv, "waiting")
+                self.wake_later(agv, self.back_off_since[agv] + BACK_OFF_PATIENCE_S - env.now)
+                yield event
+                self.waiting_for[agv] = None
+                continue
+            if self.yielding(agv):
+                self.activity[agv] = "halted"
+                yield self.count(env.timeout(HALT_S))
+                continue
+            to = self.next_node(agv)
+            refused = self.refusal(agv, here, to)
+            if refused is not None:
+                event = self.wait(agv, "waiting")
+                self.start_wait(agv, *refused)
+                if self.refuge_path[agv]:  # it is the one to back off: no wait
+                    continue
+                yield event
+                self.waiting_for[agv] = None
+                continue
+            yield from self.drive(agv, to)
+
+    def drive(self, agv, to):
+        env, layout = self.env, self.layout
+        here = self.node[agv]
+        slot = layout.slot_between[(here, to)]
+        self.holder[to] = agv
+        if self.claimer[to] == agv:
+            self.claimer[to] = -1
+        self.activity[agv] = "moving"
+        edge = layout.heading[slot]
+        turn = turn_angle_rad(self.heading[agv], edge)
+        new_heading = edge
+        if abs(turn) > BACKWARD_RAD:
+            turn = turn_angle_rad(self.heading[agv], edge + math.pi)
+            new_heading = math.remainder(edge + math.pi, 2 * math.pi)
+        if abs(turn) > 0.0:
+            yield self.count(env.timeout(abs(turn) / TURN_RADPS))
+        self.heading[agv] = new_heading
+        speed = min(CRUISE_MPS, layout.speed_mps[slot])
+        length = layout.length_m[slot]
+        arrive = self.count(env.timeout(length / speed))
+        self.move[agv] = (env.now, length, speed)
+        yield self.count(env.timeout(min(FOLLOWING_GAP_M, length) / speed))
+        self.release_node(agv, here)
+        yield arrive
+        self.move[agv] = None
+        self.node[agv] = to
+        self.moves += 1
+        self.nodes_driven[agv] += 1
+        self.distance_m += length
+        if self.task[agv] is not None:
+            self.records[self.task[agv]]["distance_m"] += length
+        self.activity[agv] = "halted"
+        path = self.refuge_path[agv]
+        if path and path[0] == to:
+            path.pop(0)
+            if not path:  # at the refuge: it stays while the others drive past
+                self.yield_until[agv] = env.now + YIELD_MAX_S
+
+    def arrived_at_goal(self, agv):
+        env = self.env
+        if self.errand[agv] != "order":
+            self.goal[agv], self.errand[agv], self.phase[agv] = -1, None, "idle"
+            return
+        index = self.task[agv]
+        order = self.orders[index]
+        self.activity[agv] = "servicing"
+        loading = self.phase[agv] == "to_load"
+        yield self.count(env.timeout(LOAD_S if loading else UNLOAD_S))
+        if self.pool and self.node[agv] in self.layout.bay_mouth:
+            self.request_dispatch()
+        self.activity[agv] = "halted"
+        if loading:
+            self.records[index]["pickup_s"] = env.now
+            self.phase[agv], self.goal[agv] = "loaded", order["unload"]
+            return
+        self.records[index]["complete_s"] = env.now
+        self.done += 1
+        self.task[agv] = None
+        self.goal[agv], self.errand[agv], self.phase[agv] = self.homes[agv], "park", "returning"
+
+    def book_cut_off_moves(self):
+        """The part of each move under way at the end, as the engine books it."""
+        for agv, move in enumerate(self.move):
+            if move is not None:
+                departed_s, length, speed = move
+                share = min(1.0, (self.env.now - departed_s) / (length / speed))
+                self.distance_m += length * share
+                if self.task[agv] is not None:
+                    self.records[self.task[agv]]["distance_m"] += length * share
 
 
 def load_orders(path, layout):
@@ -305,6 +428,17 @@ def load_orders(path, layout):
     return orders
 
 
+def write_orders(path, shift, layout):
+    with open(path, "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(["order", "agv", "release_s", "start_s", "pickup_s", "complete_s", "distance_m", "load", "unload"])
+        for order, rec in zip(shift.orders, shift.records):
+            cell = lambda t: "" if t is None else f"{t:.6f}"
+            out.writerow([order["id"], "" if rec["agv"] is None else rec["agv"] + 1, f"{order['release_s']:.6f}",
+                          cell(rec["start_s"]), cell(rec["pickup_s"]), cell(rec["complete_s"]),
+                          f"{rec['distance_m']:.6f}", layout.ids[order["load"]], layout.ids[order["unload"]]])
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -312,23 +446,30 @@ def main():
     parser.add_argument("--orders", default=None, help="default: LAYOUT/orders.csv")
     parser.add_argument("--agvs", type=int, default=AGV_COUNT)
     parser.add_argument("--hours", type=float, default=SHIFT_S / 3600.0)
+    parser.add_argument("--orders-out", default=None, help="write one CSV row per order (compare_orders.py)")
     args = parser.parse_args()
 
-    start = time.perf_counter()
-    cpu_start = time.process_time()
     layout = Layout(args.layout)
     orders = load_orders(args.orders or os.path.join(args.layout, "orders.csv"), layout)
+    # Timed from here, as anchors_bench times the engine: the inputs are loaded.
+    start = time.perf_counter()
+    cpu_start = time.process_time()
     env = simpy.Environment()
     shift = Shift(env, layout, orders, args.agvs)
     env.run(until=args.hours * 3600.0)
+    shift.book_cut_off_moves()
     wall_s = time.perf_counter() - start
     # CPU time too: the machine is shared, and wall time counts the waits for a core.
     cpu_s = time.process_time() - cpu_start
+    if args.orders_out:
+        write_orders(args.orders_out, shift, layout)
     print(json.dumps({"side": "simpy", "case": "paper-orders-csv", "simpy": simpy.__version__,
                       "agvs": args.agvs, "nodes": len(layout.ids), "orders": len(orders),
                       "orders_done": shift.done, "events": shift.events, "wall_s": round(wall_s, 4),
                       "cpu_s": round(cpu_s, 4), "events_per_s": round(shift.events / wall_s),
-                      "events_per_cpu_s": round(shift.events / cpu_s)}))
+                      "events_per_cpu_s": round(shift.events / cpu_s), "moves": shift.moves,
+                      "distance_m": round(shift.distance_m, 1), "deadlocks": shift.deadlocks,
+                      "cpu_us_per_move": round(1e6 * cpu_s / max(shift.moves, 1), 3)}))
 
 
 if __name__ == "__main__":
