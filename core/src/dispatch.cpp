@@ -68,24 +68,30 @@ bool can_reach(const DispatchVehicle& vehicle, const DispatchOrder& order,
   return costs.empty_trip_m(vehicle, order) < DispatchCosts::kUnreachableCost;
 }
 
-std::optional<std::size_t> nearest_free_vehicle(const DispatchOrder& order,
-                                                std::span<const DispatchVehicle> idle,
-                                                const std::vector<bool>& taken,
-                                                const DispatchCosts& costs) {
+std::optional<std::size_t> DispatchCosts::nearest_vehicle(const DispatchOrder& order,
+                                                          std::span<const DispatchVehicle> idle,
+                                                          const std::vector<bool>& taken) const {
   assert(taken.size() == idle.size());
   std::optional<std::size_t> nearest;
-  double nearest_m = DispatchCosts::kUnreachableCost;
+  double nearest_m = kUnreachableCost;
   for (std::size_t i = 0; i < idle.size(); ++i) {
     if (taken[i]) continue;
-    const double trip_m = costs.empty_trip_m(idle[i], order);
-    if (trip_m >= DispatchCosts::kUnreachableCost) continue;
-    if (!nearest || trip_m < nearest_m ||
-        (trip_m == nearest_m && idle[i].agv < idle[*nearest].agv)) {
+    const double trip_m = empty_trip_m(idle[i], order);
+    if (trip_m >= kUnreachableCost) continue;
+    if (!nearest || trip_m < nearest_m || (trip_m == nearest_m && idle[i].agv < idle[*nearest].agv)) {
       nearest = i;
       nearest_m = trip_m;
     }
   }
   return nearest;
+}
+
+std::optional<std::size_t> nearest_free_vehicle(const DispatchOrder& order,
+                                                std::span<const DispatchVehicle> idle,
+                                                const std::vector<bool>& taken,
+                                                const DispatchCosts& costs) {
+  assert(taken.size() == idle.size());
+  return costs.nearest_vehicle(order, idle, taken);
 }
 
 }  // namespace agvsim

@@ -115,8 +115,10 @@ class EnergyDispatcher final : public Dispatcher {
     }
     std::vector<std::vector<double>> energy_j(free_vehicles.size(),
                                               std::vector<double>(batch.size()));
-    for (std::size_t r = 0; r < free_vehicles.size(); ++r) {
-      for (std::size_t c = 0; c < batch.size(); ++c) {
+    // Order by order, so each pickup's cost fields are used while at hand
+    // (the engine's caches are bounded and evict the least recently used).
+    for (std::size_t c = 0; c < batch.size(); ++c) {
+      for (std::size_t r = 0; r < free_vehicles.size(); ++r) {
         energy_j[r][c] =
             service_energy_j(idle[free_vehicles[r]], waiting[batch[c]], loaded_j[c], costs);
       }

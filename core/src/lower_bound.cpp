@@ -1,6 +1,8 @@
 #include "agvsim/core/lower_bound.hpp"
 
+#include "agvsim/core/cost_field_cache.hpp"
 #include "agvsim/core/dispatch.hpp"
+#include "agvsim/graph/connectivity.hpp"
 #include "agvsim/graph/shortest_path.hpp"
 
 #include <algorithm>
@@ -11,44 +13,54 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <tuple>
+#include <utility>
 
 namespace agvsim {
 namespace {
 
-// Energy-cheapest cost from every node to each target, cached per payload.
+// What the engine charges for driving each arc forward at cruise speed with
+// the payload (SimulationEngine::on_arrive), per arc slot.
+ArcCosts energy_costs(const Layout& layout, const MotionConfig& motion, const EnergyModel& energy,
+                      double payload_kg) {
+  const bool accelerate = motion.acceleration_mps2 > 0.0;
+  return ArcCosts::from_function(layout, [&](NodeIndex, const Arc& arc) {
+    const double v = cruise_speed_mps(motion, arc, false);
+    return energy.drive_j(arc.length_m, v, payload_kg, accelerate);
+  });
+}
+
+// Energy-cheapest cost from every node to each target: one bounded cache of
+// reverse fields per payload (cost_field_cache.hpp).
 class LegCosts {
  public:
   LegCosts(const Layout& layout, const MotionConfig& motion, const EnergyModel& energy)
-      : layout_(&layout), motion_(&motion), energy_(&energy), planner_(layout) {}
+      : layout_(&layout), motion_(&motion), energy_(&energy) {}
 
   double cost(NodeIndex from, NodeIndex to, double payload_kg) {
-    auto& table = tables_[{to, payload_kg}];
-    if (table.empty()) table = planner_.costs_to(to, costs_for(payload_kg));
-    return table[from];
+    auto it = fields_.find(payload_kg);
+    if (it == fields_.end()) {
+      it = fields_
+               .emplace(std::piecewise_construct, std::forward_as_tuple(payload_kg),
+                        std::forward_as_tuple(*layout_, energy_costs(*layout_, *motion_, *energy_, payload_kg)))
+               .first;
+    }
+    return it->second.cost(from, to);
   }
 
  private:
-  const ArcCosts& costs_for(double payload_kg) {
-    auto it = arc_costs_.find(payload_kg);
-    if (it == arc_costs_.end()) {
-      const bool accelerate = motion_->acceleration_mps2 > 0.0;
-      it = arc_costs_
-               .emplace(payload_kg, ArcCosts::from_function(*layout_, [&](NodeIndex, const Arc& arc) {
-                 const double v = cruise_speed_mps(*motion_, arc, false);
-                 return energy_->drive_j(arc.length_m, v, payload_kg, accelerate);
-               }))
-               .first;
-    }
-    return it->second;
-  }
-
   const Layout* layout_;
   const MotionConfig* motion_;
   const EnergyModel* energy_;
-  RoutePlanner planner_;
-  std::map<double, ArcCosts> arc_costs_;
-  std::map<std::pair<NodeIndex, double>, std::vector<double>> tables_;
+  std::map<double, CostFieldCache> fields_;
 };
+
+// The node set of an alias in one order, so that {A, B} and {B, A} share a field.
+std::vector<NodeIndex> sorted_set(std::vector<NodeIndex> nodes) {
+  std::ranges::sort(nodes);
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  return nodes;
+}
 
 }  // namespace
 
@@ -105,21 +117,56 @@ double energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks
 
 double order_energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
                                   const MotionConfig& motion, const EnergyModel& energy) {
-  LegCosts legs(layout, motion, energy);
+  // A shift repeats its drop-off points: the orders sharing a set of unload
+  // nodes and a payload share one reverse search from that set, stopped as
+  // soon as each of their load nodes is settled (a few hundred searches for
+  // tens of thousands of orders, none kept afterwards). Its value at a load
+  // node is the cheapest leg to any of the unloads, bit for bit the minimum
+  // of the per-unload tables (cost_field_cache.hpp).
+  std::map<std::pair<double, std::vector<NodeIndex>>, std::vector<std::size_t>> by_drop;
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const double payload = tasks[t].payload_kg.value_or(energy.config().default_payload_kg);
+    by_drop[{payload, sorted_set(tasks[t].unload_nodes)}].push_back(t);
+  }
+  ReverseCostSearch search(layout);
+  std::map<double, ArcCosts> costs_by_payload;
+  std::vector<bool> wanted(layout.node_count(), false);
+  std::vector<double> leg_j(tasks.size(), std::numeric_limits<double>::infinity());
+  for (const auto& [drop, orders] : by_drop) {
+    const auto& [payload, unloads] = drop;
+    auto costs = costs_by_payload.find(payload);
+    if (costs == costs_by_payload.end()) {
+      costs = costs_by_payload.emplace(payload, energy_costs(layout, motion, energy, payload)).first;
+    }
+    std::size_t left = 0;  // load nodes wanted and not yet settled
+    for (const std::size_t t : orders) {
+      for (const NodeIndex load : tasks[t].load_nodes) {
+        if (!wanted[load]) ++left;
+        wanted[load] = true;
+      }
+    }
+    search.start(unloads, costs->second);
+    while (left > 0) {
+      const std::optional<SettledNode> settled = search.next();
+      if (!settled) break;
+      if (wanted[settled->node]) --left;
+    }
+    for (const std::size_t t : orders) {
+      for (const NodeIndex load : tasks[t].load_nodes) {
+        leg_j[t] = std::min(leg_j[t], search.settled_cost(load));
+        wanted[load] = false;
+      }
+    }
+  }
   const double service_j =
       energy.stationary_j(motion.load_duration_s) + energy.stationary_j(motion.unload_duration_s);
   double total_j = 0.0;
-  for (const Task& task : tasks) {
-    const double payload = task.payload_kg.value_or(energy.config().default_payload_kg);
-    double best = std::numeric_limits<double>::infinity();
-    for (NodeIndex load : task.load_nodes) {
-      for (NodeIndex unload : task.unload_nodes) best = std::min(best, legs.cost(load, unload, payload));
-    }
-    if (!std::isfinite(best)) {
+  for (std::size_t t = 0; t < tasks.size(); ++t) {  // summed in task order, as always
+    if (!std::isfinite(leg_j[t])) {
       throw std::invalid_argument(fmt::format("task '{}' cannot be carried out: no route from {} to {}",
-                                              task.id, task.load_name, task.unload_name));
+                                              tasks[t].id, tasks[t].load_name, tasks[t].unload_name));
     }
-    total_j += best + service_j;
+    total_j += leg_j[t] + service_j;
   }
   return total_j;
 }
@@ -164,6 +211,60 @@ double energy_lower_bound_done_j(const Layout& layout, const std::vector<Task>& 
     }
   }
   return total_j;
+}
+
+void check_tasks_reachable(const Layout& layout, const std::vector<Task>& tasks,
+                           const std::vector<NodeIndex>& homes, bool fixed_agvs) {
+  // Reachability alone (one search per strong component, none on a strongly
+  // connected layout), with the refusals and the order of the bounds above.
+  ReachabilityCache reach(layout);
+  if (!fixed_agvs) {
+    for (const Task& task : tasks) {
+      const bool served = std::ranges::any_of(task.load_nodes, [&](NodeIndex load) {
+        return std::ranges::any_of(task.unload_nodes, [&](NodeIndex unload) { return reach.reaches(load, unload); });
+      });
+      if (!served) {
+        throw std::invalid_argument(fmt::format("task '{}' cannot be carried out: no route from {} to {}", task.id,
+                                                task.load_name, task.unload_name));
+      }
+    }
+    return;
+  }
+  if (homes.empty()) return;
+  std::vector<std::vector<std::size_t>> by_agv(homes.size());
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    by_agv[tasks[t].agv.value_or(t % homes.size()) % homes.size()].push_back(t);
+  }
+  for (std::size_t agv = 0; agv < homes.size(); ++agv) {
+    auto& list = by_agv[agv];
+    if (list.empty()) continue;
+    std::stable_sort(list.begin(), list.end(),
+                     [&](std::size_t a, std::size_t b) { return tasks[a].release_s < tasks[b].release_s; });
+    std::vector<NodeIndex> at{homes[agv]};  // where the AGV may stand after its tasks so far
+    for (const std::size_t t : list) {
+      const Task& task = tasks[t];
+      std::vector<NodeIndex> loads;
+      for (const NodeIndex load : task.load_nodes) {
+        if (std::ranges::any_of(at, [&](NodeIndex from) { return reach.reaches(from, load); })) loads.push_back(load);
+      }
+      std::vector<NodeIndex> next;
+      for (const NodeIndex unload : task.unload_nodes) {
+        if (std::ranges::any_of(loads, [&](NodeIndex load) { return reach.reaches(load, unload); })) {
+          next.push_back(unload);
+        }
+      }
+      if (next.empty()) {
+        throw std::invalid_argument(fmt::format(
+            "task '{}' cannot be carried out by AGV {}: no route from its park spot {} through {} to {}", task.id,
+            agv + 1, layout.node(homes[agv]).id, task.load_name, task.unload_name));
+      }
+      at = std::move(next);
+    }
+    if (std::ranges::none_of(at, [&](NodeIndex from) { return reach.reaches(from, homes[agv]); })) {
+      throw std::invalid_argument(fmt::format("AGV {} cannot return to its park spot {} after its last task",
+                                              agv + 1, layout.node(homes[agv]).id));
+    }
+  }
 }
 
 LowerBoundComparison compare_with_lower_bound(const RunResult& result, std::size_t task_count,

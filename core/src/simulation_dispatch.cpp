@@ -22,6 +22,21 @@ class EngineDispatchCosts final : public DispatchCosts {
     }
     return best;
   }
+  // One reverse search from the pickup that stops at the nearest free AGV
+  // (distance_cache.hpp), instead of a distance table per pickup.
+  std::optional<std::size_t> nearest_vehicle(const DispatchOrder& o, std::span<const DispatchVehicle> idle,
+                                             const std::vector<bool>& taken) const override {
+    std::vector<RankedNode> free;
+    std::vector<std::size_t> index;  // into idle
+    for (std::size_t i = 0; i < idle.size(); ++i) {
+      if (taken[i]) continue;
+      free.push_back({idle[i].node, idle[i].agv});
+      index.push_back(i);
+    }
+    const std::optional<std::size_t> nearest = e_->distances_.nearest(e_->tasks_[o.order].load_nodes, free);
+    if (!nearest) return std::nullopt;
+    return index[*nearest];
+  }
   // With the turns: the engine's first maneuver from the AGV's heading, then
   // the turn-aware route (dispatch_trip_energy.hpp).
   double empty_trip_j(const DispatchVehicle& v, const DispatchOrder& o) const override {

@@ -81,15 +81,9 @@ SimulationEngine::SimulationEngine(const Layout& layout, std::vector<Task> tasks
     throw std::invalid_argument("battery thresholds must satisfy low_soc < target_soc < 1 and cc_until_soc < 1");
   }
   for (std::size_t i = 0; i < fleet; ++i) failure_streams_.emplace_back(config_.seed, i);
-  // Also refuses, before anything runs, a task no AGV route can serve.
-  result_.energy_lower_bound_j =
-      fixed ? energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_)
-            : order_energy_lower_bound_j(*layout_, tasks_, config_.motion, energy_);
-  if (config_.tight_lower_bound) {
-    result_.energy_lower_bound_tight_j =
-        fixed ? turn_aware_energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_)
-              : turn_aware_order_energy_lower_bound_j(*layout_, tasks_, config_.motion, energy_);
-  }
+  // Refuses, before anything runs, a task no AGV route can serve; the
+  // bounds themselves are computed when the run ends (nothing reads them before).
+  check_tasks_reachable(*layout_, tasks_, homes_, fixed);
 }
 
 AgvSnapshot SimulationEngine::agv(std::size_t index) const {
@@ -269,6 +263,16 @@ RunResult SimulationEngine::run() {
   result_.events = queue_.processed();
   result_.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  // Outside wall_s, as when the constructor computed them.
+  const bool fixed = dispatcher_->uses_fixed_agv();
+  result_.energy_lower_bound_j =
+      fixed ? energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_)
+            : order_energy_lower_bound_j(*layout_, tasks_, config_.motion, energy_);
+  if (config_.tight_lower_bound) {
+    result_.energy_lower_bound_tight_j =
+        fixed ? turn_aware_energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_)
+              : turn_aware_order_energy_lower_bound_j(*layout_, tasks_, config_.motion, energy_);
+  }
   policy_->end_run(*this);
   return std::move(result_);
 }

@@ -199,22 +199,38 @@ double turn_aware_order_energy_lower_bound_j(const Layout& layout, const std::ve
   PoseSearch search(layout, motion, energy);
   const double service_j =
       energy.stationary_j(motion.load_duration_s) + energy.stationary_j(motion.unload_duration_s);
-  // A shift repeats its racks and doors: one search per distinct loaded leg.
-  std::map<std::tuple<std::vector<NodeIndex>, std::vector<NodeIndex>, double>, double> leg_j;
+  // A shift repeats its racks and doors: one search per distinct set of load
+  // nodes and payload, to every drop-off its orders name at once. A pose's
+  // cost does not depend on the targets (they only tell the search when to
+  // stop), so each leg gets the value its own search would give.
+  using Leg = std::pair<std::vector<NodeIndex>, double>;  // load nodes, payload
+  std::map<Leg, std::vector<std::size_t>> by_pickup;
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    by_pickup[{tasks[t].load_nodes, tasks[t].payload_kg.value_or(energy.config().default_payload_kg)}].push_back(t);
+  }
+  std::vector<double> leg_j(tasks.size(), kInfinity);
+  std::vector<bool> is_drop(layout.node_count(), false);
+  for (const auto& [pickup, orders] : by_pickup) {
+    std::vector<NodeIndex> drops;
+    for (const std::size_t t : orders) drops.insert(drops.end(), tasks[t].unload_nodes.begin(), tasks[t].unload_nodes.end());
+    std::vector<Pose> starts;
+    for (const NodeIndex load : pickup.first) starts.push_back({load, std::nullopt, 0.0});
+    const std::vector<Pose> found = search.arrivals(starts, drops, pickup.second);
+    for (const std::size_t t : orders) {
+      for (const NodeIndex unload : tasks[t].unload_nodes) is_drop[unload] = true;
+      for (const Pose& p : found) {
+        if (is_drop[p.node]) leg_j[t] = std::min(leg_j[t], p.cost_j);
+      }
+      for (const NodeIndex unload : tasks[t].unload_nodes) is_drop[unload] = false;
+    }
+  }
   double total_j = 0.0;
-  for (const Task& task : tasks) {
-    const double payload = task.payload_kg.value_or(energy.config().default_payload_kg);
-    auto [it, fresh] = leg_j.try_emplace({task.load_nodes, task.unload_nodes, payload}, 0.0);
-    if (fresh) {
-      std::vector<Pose> starts;
-      for (NodeIndex load : task.load_nodes) starts.push_back({load, std::nullopt, 0.0});
-      it->second = cheapest(search.arrivals(starts, task.unload_nodes, payload));
+  for (std::size_t t = 0; t < tasks.size(); ++t) {  // summed in task order, as always
+    if (!std::isfinite(leg_j[t])) {
+      throw std::invalid_argument(fmt::format("task '{}' cannot be carried out: no route from {} to {}",
+                                              tasks[t].id, tasks[t].load_name, tasks[t].unload_name));
     }
-    if (!std::isfinite(it->second)) {
-      throw std::invalid_argument(fmt::format("task '{}' cannot be carried out: no route from {} to {}", task.id,
-                                              task.load_name, task.unload_name));
-    }
-    total_j += it->second + service_j;
+    total_j += leg_j[t] + service_j;
   }
   return total_j;
 }

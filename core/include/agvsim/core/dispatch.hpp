@@ -52,6 +52,13 @@ class DispatchCosts {
   // loading, unloading and the unloadings queued at its drop-off before it
   // (docs/dispatch.md says what is and is not modelled). 0 by default.
   virtual double expected_wait_j(const DispatchOrder& /*order*/) const { return 0.0; }
+  // Index into `idle` of the vehicle not yet `taken` with the shortest empty
+  // trip to the order (ties: the lower AGV index); nullopt when none reaches
+  // it. By default empty_trip_m of every vehicle; the engine answers with one
+  // reverse search from the pickup that stops at the nearest idle AGV.
+  virtual std::optional<std::size_t> nearest_vehicle(const DispatchOrder& order,
+                                                     std::span<const DispatchVehicle> idle,
+                                                     const std::vector<bool>& taken) const;
 };
 
 struct Assignment {

@@ -35,6 +35,13 @@ double energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks
 double order_energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
                                   const MotionConfig& motion, const EnergyModel& energy);
 
+// Throws exactly what the bound of `fixed_agvs` dispatch (energy_lower_bound_j,
+// else order_energy_lower_bound_j) would throw, without computing it: the
+// engine refuses a task no route serves before the run, and computes the
+// bound itself only when the run ends.
+void check_tasks_reachable(const Layout& layout, const std::vector<Task>& tasks,
+                           const std::vector<NodeIndex>& homes, bool fixed_agvs);
+
 // A run cut short (gridlock, a time limit, a shift's end with orders open)
 // spent less energy for less work: held against the bound of every task its
 // ratio fell below 1, which no policy can reach. Its energy is compared with
