@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The benchmark anchors (bench/RESULTS.md, Anchors): agvsim against SimPy on
-# the paper warehouse's 8-hour shift, and against PyTorch on one full MADDPG
-# update, both sides in one run so the ratios share the machine's state.
+# the paper warehouse's 8-hour shift (per shift and per move, only where both
+# made the same moves), and against PyTorch on one full MADDPG update, both
+# sides in one run so the ratios share the machine's state.
 #
 #   bash bench/run_anchors.sh             # anchors, default flags
 #   AGVSIM_NATIVE=ON bash bench/run_anchors.sh   # the same with -march=native
@@ -48,10 +49,16 @@ export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 results="$(mktemp -d)"
 trap 'rm -rf "$results"' EXIT
 
-echo "== shift: SimPy, then agvsim (shortest, dstar-lite)" >&2
-"$python" "$repo/bench/anchors/simpy_shift.py" | tee "$results/simpy.json" >&2
-"$build/bench/anchors_bench" paper --policy shortest | tee "$results/agvsim_shortest.json" >&2
-"$build/bench/anchors_bench" paper --policy dstar-lite | tee "$results/agvsim_dstar.json" >&2
+# Alternated runs (SimPy, shortest, dstar-lite, SimPy, ...): a drift of the
+# shared machine's speed then touches every side alike. shift_ratios.py
+# prints a ratio only where both sides did the same work (moves, metres,
+# orders done), since the SimPy model follows shortest's rules.
+echo "== shift: SimPy, agvsim shortest, agvsim dstar-lite, alternated $repeats times" >&2
+for ((run = 0; run < repeats; run++)); do
+  "$python" "$repo/bench/anchors/simpy_shift.py" | tee -a "$results/simpy.jsonl" >&2
+  "$build/bench/anchors_bench" paper --policy shortest | tee -a "$results/agvsim_shortest.jsonl" >&2
+  "$build/bench/anchors_bench" paper --policy dstar-lite | tee -a "$results/agvsim_dstar.jsonl" >&2
+done
 
 echo "== full MADDPG update: agvsim (learning_bench), then PyTorch" >&2
 "$build/bench/learning_bench" \
@@ -63,26 +70,17 @@ echo "== full MADDPG update: agvsim (learning_bench), then PyTorch" >&2
 "$python" "$repo/bench/anchors/torch_maddpg.py" --repeats "$repeats" --agent-stride 2 \
   | tee "$results/torch_large.json" >&2
 
-"$python" - "$results" "$native" <<'EOF'
+printf '\nAGVSIM_NATIVE=%s\n' "$native"
+"$python" "$repo/bench/anchors/shift_ratios.py" "$results"
+"$python" - "$results" <<'EOF'
 import json, sys, os
-d, native = sys.argv[1], sys.argv[2]
+d = sys.argv[1]
 load = lambda name: json.load(open(os.path.join(d, name)))
-simpy, short, dstar = load("simpy.json"), load("agvsim_shortest.json"), load("agvsim_dstar.json")
 learning = load("learning.json")["benchmarks"]
 def median(name, field):
     row = next(b for b in learning if b["name"] == f"{name}/1024_median")
     assert row["time_unit"] == "ms"
     return row[field]
-print(f"\nAGVSIM_NATIVE={native}")
-print("shift (paper map, orders.csv, 30 AGVs, 8 h)        events  done  wall s  cpu s  events/s  events/cpu-s")
-for r in (simpy, short, dstar):
-    label = r["side"] + ("" if r["side"] == "simpy" else " " + r["policy"])
-    print(f"  {label:<48}{r['events']:>8}{r['orders_done']:>6}{r['wall_s']:>8.3f}{r['cpu_s']:>7.3f}"
-          f"{r['events_per_s']:>10.0f}{r['events_per_cpu_s']:>14.0f}")
-for r in (short, dstar):
-    print(f"  ratio agvsim {r['policy']} / SimPy: events/s x{r['events_per_s'] / simpy['events_per_s']:.1f}, "
-          f"events/cpu-s x{r['events_per_cpu_s'] / simpy['events_per_cpu_s']:.1f}, "
-          f"shift wall time x{simpy['wall_s'] / r['wall_s']:.1f}, cpu time x{simpy['cpu_s'] / r['cpu_s']:.1f}")
 print("full MADDPG update (30 agents, batch 1024), ms, median")
 for stride, name, torch_file in ((30, "BM_MaddpgFullUpdate30Agents", "torch_small.json"),
                                  (2, "BM_MaddpgFullUpdate30AgentsLargeStore", "torch_large.json")):
