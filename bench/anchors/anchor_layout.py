@@ -195,28 +195,116 @@ class Layout:
         return field
 
     def shortest_route(self, start, goal):
-        """Nodes of a shortest route by metres (start included); [start] when none."""
+        """Nodes of a shortest route by metres (start included); [start] when none.
+
+        Boost's astar_search as the engine's RoutePlanner runs it: a 4-ary heap
+        on the estimate with decrease-key, vertices reopened when a shorter way
+        reaches them after they were closed. Its order decides between routes
+        of equal length, and a refuge may not lie on the route it picks."""
         if start == goal:
             return [start]
-        dist = {start: 0.0}
-        prev = {}
-        heap = [(0.0, start)]
-        while heap:
-            d, u = heapq.heappop(heap)
+        gx, gy, scale = self.x[goal], self.y[goal], self.heuristic_scale
+        x, y = self.x, self.y
+        dist, estimate, prev, colour = {start: 0.0}, {}, {}, {}
+        heap, where = _QuadHeap(estimate), None
+
+        def h(v):
+            dx, dy = x[v] - gx, y[v] - gy
+            return scale * math.sqrt(dx * dx + dy * dy)
+
+        estimate[start] = h(start)
+        colour[start] = "gray"
+        heap.push(start)
+        while heap.data:
+            u = heap.pop()
             if u == goal:
+                where = u
                 break
-            if d > dist[u]:
-                continue
+            du = dist[u]
             for slot in self.out_slots[u]:
-                v, nd = self.head[slot], d + self.length_m[slot]
+                v = self.head[slot]
+                nd = du + self.length_m[slot]
+                c = colour.get(v)
                 if nd < dist.get(v, INF):
                     dist[v] = nd
                     prev[v] = u
-                    heapq.heappush(heap, (nd, v))
-        if goal not in prev:
+                    estimate[v] = nd + h(v)
+                    if c is None or c == "black":
+                        colour[v] = "gray"
+                        heap.push(v)
+                    else:
+                        heap.update(v)
+                elif c is None:  # white and not relaxed (never: its distance is infinite)
+                    colour[v] = "gray"
+                    heap.push(v)
+            colour[u] = "black"
+        if where is None:
             return [start]
         nodes = [goal]
         while nodes[-1] != start:
             nodes.append(prev[nodes[-1]])
         nodes.reverse()
         return nodes
+
+
+class _QuadHeap:
+    """boost::d_ary_heap_indirect<Vertex, 4>: ties are settled as Boost settles them."""
+
+    def __init__(self, key):
+        self.key, self.data, self.index = key, [], {}
+
+    def push(self, v):
+        self.data.append(v)
+        self.index[v] = len(self.data) - 1
+        self._up(len(self.data) - 1)
+
+    def update(self, v):
+        self._up(self.index[v])
+
+    def pop(self):
+        data = self.data
+        top = data[0]
+        del self.index[top]
+        last = data.pop()
+        if data:
+            data[0] = last
+            self.index[last] = 0
+            self._down()
+        return top
+
+    def _up(self, i):
+        data, key, index = self.data, self.key, self.index
+        moving = data[i]
+        k = key[moving]
+        while i > 0:
+            parent = (i - 1) // 4
+            if not k < key[data[parent]]:
+                break
+            data[i] = data[parent]
+            index[data[i]] = i
+            i = parent
+        data[i] = moving
+        index[moving] = i
+
+    def _down(self):
+        data, key, index = self.data, self.key, self.index
+        size = len(data)
+        i = 0
+        moving = data[0]
+        k = key[moving]
+        while True:
+            first = 4 * i + 1
+            if first >= size:
+                break
+            best = first
+            best_k = key[data[first]]
+            for c in range(first + 1, min(first + 4, size)):
+                if key[data[c]] < best_k:
+                    best, best_k = c, key[data[c]]
+            if not best_k < k:
+                break
+            data[i] = data[best]
+            index[data[i]] = i
+            i = best
+        data[i] = moving
+        index[moving] = i

@@ -12,10 +12,12 @@ ClearingResolver (core/src/deadlock.cpp) written again:
 3. else, when one would exist without the AGVs outside the cycle, decide
    again in 2 s; else (the layout cannot resolve it) in 5 s.
 
-Left out: pushing AGVs that stand on the way to a refuge (the engine's
-priority inheritance, `max_chain`). On the paper shift the engine's 272
-deadlocks are all two-AGV swaps resolved by a plain back-off, none by a push
-or a rotation; a push the engine would make shows here as another refuge.
+Left out: rotations and pushing AGVs that stand on the way to a refuge (the
+engine's priority inheritance, `max_chain`). On the paper shift the engine's
+272 deadlocks are all two-AGV swaps on one-lane aisles (no rotation can
+free them) resolved by a plain back-off, none by a push; this resolver makes
+the same 272 back-offs. A push the engine would make on another shift shows
+here as another refuge, and the moves then differ.
 """
 
 import heapq

@@ -7,14 +7,18 @@ orders.csv (980 orders), 30 AGVs at the first 30 park spots in id order, an
 8-hour shift. Same rules as the engine with `--policy shortest`, written again
 from docs/engine.md, docs/shifts.md and core/ (not replayed from a trace), so
 that both make the same moves; run_anchors.sh compares the moves, metres
-and orders done of the two before it prints a ratio.
+and orders done of the two before it prints a ratio. On the paper shift
+they agree exactly: 77,455 moves, 169,939.5 m, 975 orders done, 272
+deadlocks, every order served by the same AGV and done at the same instant
+(compare_orders.py).
 
 - Motion: 1 m/s (or the edge's limit); a turn on the spot at 1 rad/s before
   an edge; an edge more than 135 degrees behind the heading driven in reverse
   without turning; loading and unloading 10 s; AGVs start facing out of
   their park spur.
 - A node holds one AGV: the next node is taken when the move starts (before
-  the turn), the one left is released once the AGV is 1 m along the edge.
+  the turn), the one left is released once the AGV is 1 m along the edge,
+  ahead of anything else due at that instant (UrgentTimeout).
   A refused AGV waits until the node it wanted is released, then decides
   again (nothing polls). An AGV bound for a bay (door, park spot: a one-node
   cul-de-sac) does not drive onto its mouth while another AGV is in the bay.
@@ -45,7 +49,6 @@ Prints one JSON line: moves, metres, orders done, events, wall and CPU time.
 """
 
 import argparse
-import csv
 import json
 import math
 import os
@@ -56,6 +59,7 @@ import simpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from anchor_layout import Layout, turn_angle_rad  # noqa: E402
+from anchor_orders import load_orders, write_orders  # noqa: E402
 from anchor_resolver import Resolver  # noqa: E402
 
 LOAD_S = 10.0
@@ -72,6 +76,17 @@ YIELD_MAX_S = 60.0
 AGV_COUNT = 30
 SHIFT_S = 8 * 3600.0
 BACKWARD_RAD = 3 * math.pi / 4
+
+
+class UrgentTimeout(simpy.events.Event):
+    """simpy.Timeout at URGENT priority: at one instant a node is cleared before
+    anybody arrives, so an AGV arriving then sees it free, as the engine orders
+    its events (docs/engine.md, "Time"). Written as SimPy writes Timeout."""
+
+    def __init__(self, env, delay):
+        super().__init__(env)
+        self._ok, self._value = True, None
+        env.schedule(self, simpy.core.URGENT, delay)
 
 
 class Shift:
@@ -368,7 +383,7 @@ class Shift:
         length = layout.length_m[slot]
         arrive = self.count(env.timeout(length / speed))
         self.move[agv] = (env.now, length, speed)
-        yield self.count(env.timeout(min(FOLLOWING_GAP_M, length) / speed))
+        yield self.count(UrgentTimeout(env, min(FOLLOWING_GAP_M, length) / speed))
         self.release_node(agv, here)
         yield arrive
         self.move[agv] = None
@@ -416,27 +431,6 @@ class Shift:
                 self.distance_m += length * share
                 if self.task[agv] is not None:
                     self.records[self.task[agv]]["distance_m"] += length * share
-
-
-def load_orders(path, layout):
-    orders = []
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            orders.append({"id": row["id"], "load": layout.index[row["load"]],
-                           "unload": layout.index[row["unload"]], "release_s": float(row["release_s"])})
-    orders.sort(key=lambda o: o["release_s"])
-    return orders
-
-
-def write_orders(path, shift, layout):
-    with open(path, "w", newline="") as f:
-        out = csv.writer(f)
-        out.writerow(["order", "agv", "release_s", "start_s", "pickup_s", "complete_s", "distance_m", "load", "unload"])
-        for order, rec in zip(shift.orders, shift.records):
-            cell = lambda t: "" if t is None else f"{t:.6f}"
-            out.writerow([order["id"], "" if rec["agv"] is None else rec["agv"] + 1, f"{order['release_s']:.6f}",
-                          cell(rec["start_s"]), cell(rec["pickup_s"]), cell(rec["complete_s"]),
-                          f"{rec['distance_m']:.6f}", layout.ids[order["load"]], layout.ids[order["unload"]]])
 
 
 def main():
