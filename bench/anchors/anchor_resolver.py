@@ -26,6 +26,8 @@ AISLE_REFUGE_PENALTY_M = 5.0
 MAX_CLEARING_M = 200.0
 MEMORY_S = 300.0
 MEMORY_SIZE = 64
+DEADLOCK_RECHECK_S = 2.0
+UNRESOLVABLE_RETRY_S = 5.0
 CANDIDATES = 4
 INF = float("inf")
 
@@ -118,3 +120,61 @@ class Resolver:
             return None
         # Candidates that would need a push are never found here, so the cheapest one is taken.
         return found[0]
+
+
+class BackOffs:
+    """The engine's side of a deadlock (core/src/simulation_deadlocks.cpp), mixed
+    into simpy_shift.Shift: find the cycle a new wait closes, send the mover
+    off to its refuge with the way there claimed, and keep it there while the
+    others drive past."""
+
+    def detect_deadlock(self, agv):
+        chain, x = [agv], agv
+        while True:
+            nxt = self.waiting_for[x]
+            if nxt is None:
+                return
+            if nxt == agv:
+                break
+            if nxt in chain:
+                return
+            chain.append(nxt)
+            x = nxt
+        if any(self.activity[m] != "waiting" for m in chain):
+            return
+        self.deadlocks += 1
+        answer = self.resolver.back_off(self, chain)
+        if answer is None:
+            delay = (DEADLOCK_RECHECK_S if self.resolver.resolvable_without_others(self, chain)
+                     else UNRESOLVABLE_RETRY_S)
+            for member in chain:
+                self.wake_later(member, delay)
+            return
+        mover, path = answer
+        self.end_back_off(mover)
+        self.refuge_path[mover] = list(path)
+        self.back_off_since[mover] = self.env.now
+        for n in path:
+            if self.claimer[n] < 0:
+                self.claimer[n] = mover
+        self.yield_to[mover] = [(m, self.nodes_driven[m]) for m in chain if m != mover]
+        self.yield_nodes[mover] = len(path) + 1
+        self.waiting_for[mover] = None
+        self.wake(mover)
+
+    def end_back_off(self, agv):
+        for n in self.refuge_path[agv]:
+            if self.claimer[n] == agv:
+                self.claimer[n] = -1
+                self.wake_all(n)
+        self.refuge_path[agv] = []
+
+    def yielding(self, agv):
+        if not self.yield_to[agv]:
+            return False
+        passed = all(self.nodes_driven[o] >= seen + self.yield_nodes[agv] or self.goal[o] < 0
+                     for o, seen in self.yield_to[agv])
+        if passed or self.env.now >= self.yield_until[agv]:
+            self.yield_to[agv] = []
+            return False
+        return True

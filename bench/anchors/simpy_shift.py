@@ -60,7 +60,7 @@ import simpy
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from anchor_layout import Layout, turn_angle_rad  # noqa: E402
 from anchor_orders import load_orders, write_orders  # noqa: E402
-from anchor_resolver import Resolver  # noqa: E402
+from anchor_resolver import BackOffs, Resolver  # noqa: E402
 
 LOAD_S = 10.0
 UNLOAD_S = 10.0
@@ -69,8 +69,6 @@ TURN_RADPS = 1.0
 FOLLOWING_GAP_M = 1.0
 HALT_S = 1.0
 MAX_AGVS_PER_BAY = 4
-DEADLOCK_RECHECK_S = 2.0
-UNRESOLVABLE_RETRY_S = 5.0
 BACK_OFF_PATIENCE_S = 30.0
 YIELD_MAX_S = 60.0
 AGV_COUNT = 30
@@ -89,7 +87,7 @@ class UrgentTimeout(simpy.events.Event):
         env.schedule(self, simpy.core.URGENT, delay)
 
 
-class Shift:
+class Shift(BackOffs):
     def __init__(self, env, layout, orders, agv_count):
         self.env, self.layout, self.orders = env, layout, orders
         self.resolver = Resolver(layout)
@@ -243,57 +241,6 @@ class Shift:
             self.node_waiters[node].append(agv)
         self.activity[agv] = "waiting"
         self.detect_deadlock(agv)
-
-    def detect_deadlock(self, agv):
-        chain, x = [agv], agv
-        while True:
-            nxt = self.waiting_for[x]
-            if nxt is None:
-                return
-            if nxt == agv:
-                break
-            if nxt in chain:
-                return
-            chain.append(nxt)
-            x = nxt
-        if any(self.activity[m] != "waiting" for m in chain):
-            return
-        self.deadlocks += 1
-        answer = self.resolver.back_off(self, chain)
-        if answer is None:
-            delay = (DEADLOCK_RECHECK_S if self.resolver.resolvable_without_others(self, chain)
-                     else UNRESOLVABLE_RETRY_S)
-            for member in chain:
-                self.wake_later(member, delay)
-            return
-        mover, path = answer
-        self.end_back_off(mover)
-        self.refuge_path[mover] = list(path)
-        self.back_off_since[mover] = self.env.now
-        for n in path:
-            if self.claimer[n] < 0:
-                self.claimer[n] = mover
-        self.yield_to[mover] = [(m, self.nodes_driven[m]) for m in chain if m != mover]
-        self.yield_nodes[mover] = len(path) + 1
-        self.waiting_for[mover] = None
-        self.wake(mover)
-
-    def end_back_off(self, agv):
-        for n in self.refuge_path[agv]:
-            if self.claimer[n] == agv:
-                self.claimer[n] = -1
-                self.wake_all(n)
-        self.refuge_path[agv] = []
-
-    def yielding(self, agv):
-        if not self.yield_to[agv]:
-            return False
-        passed = all(self.nodes_driven[o] >= seen + self.yield_nodes[agv] or self.goal[o] < 0
-                     for o, seen in self.yield_to[agv])
-        if passed or self.env.now >= self.yield_until[agv]:
-            self.yield_to[agv] = []
-            return False
-        return True
 
     # --- the `shortest` policy
     def next_node(self, agv):
