@@ -259,7 +259,7 @@ class Shift(BackOffs):
 
     # --- an AGV's life
     def run_agv(self, agv):
-        env, layout = self.env, self.layout
+        env = self.env
         while True:
             here = self.node[agv]
             if self.goal[agv] < 0:
