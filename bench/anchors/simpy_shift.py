@@ -38,12 +38,15 @@ deadlocks, every order served by the same AGV and done at the same instant
 Left out, as the benchmark's shift does not use them: energy, batteries,
 chargers, rack stock (anchors_bench paper turns it off), breakdowns, traffic
 zones, one-way locking of one-lane aisles (a node holds one AGV, so on the
-paper layout, whose aisles are single edges, it never refuses a move) and
-the watchdog. anchor_resolver.py names what it leaves out.
+paper layout, whose aisles are single edges, it never refuses a move), idle
+AGVs nudged out of the way (they rest in their own park spurs) and the
+watchdog. anchor_resolver.py names what it leaves out. With other inputs
+the two models may part; compare_orders.py shows where.
 
-Events counted: every SimPy event an AGV or the order release yields. A
-move is an arrival at a node; metres include the part of a move the shift's
-end cuts off, as the engine books it.
+Timed, as anchors_bench times the engine, from the loaded inputs to the
+shift's end. Events counted: every SimPy event an AGV or the order release
+yields. A move is an arrival at a node; metres include the part of a move
+the shift's end cuts off, as the engine books it.
 
 Prints one JSON line: moves, metres, orders done, events, wall and CPU time.
 """
