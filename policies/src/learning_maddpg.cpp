@@ -4,16 +4,9 @@
 #include "agvsim/policies/learning/parameters.hpp"
 
 #include <cassert>
-#include <istream>
-#include <ostream>
 #include <string>
 
 namespace agvsim::learning {
-namespace {
-constexpr const char* kMaddpgMagic = "agvsim-maddpg";
-constexpr int kMaddpgVersion = 1;
-}  // namespace
-
 MaddpgLearner::MaddpgLearner(std::size_t agents, Eigen::Index observation_dim,
                              Eigen::Index action_dim, const MaddpgConfig& config,
                              std::mt19937_64& rng)
@@ -200,44 +193,6 @@ MaddpgUpdateStats MaddpgLearner::update(std::size_t agent, const JointBatch& bat
   soft_update(net.target_critic, net.critic, config_.tau);
   soft_update(net.target_actor, net.actor, config_.tau);
   return stats;
-}
-
-void MaddpgLearner::write(std::ostream& out) const {
-  out << kMaddpgMagic << ' ' << kMaddpgVersion << ' ' << agents_ << ' ' << observation_dim_ << ' '
-      << action_dim_ << ' ' << (config_.share_parameters ? 1 : 0) << '\n';
-  for (const Networks& n : nets_) {
-    n.actor.write(out);
-    n.critic.write(out);
-    n.target_actor.write(out);
-    n.target_critic.write(out);
-  }
-}
-
-void MaddpgLearner::read(std::istream& in) {
-  std::string magic;
-  int version = 0, shared = 0;
-  std::size_t agents = 0;
-  Eigen::Index obs = 0, act = 0;
-  if (!(in >> magic >> version >> agents >> obs >> act >> shared) || magic != kMaddpgMagic) {
-    throw MlpFormatError("not a MADDPG model");
-  }
-  if (version != kMaddpgVersion) {
-    throw MlpFormatError("MADDPG model format version " + std::to_string(version) +
-                         " (this build reads " + std::to_string(kMaddpgVersion) + ")");
-  }
-  if (agents != agents_ || obs != observation_dim_ || act != action_dim_ ||
-      (shared != 0) != config_.share_parameters) {
-    throw MlpFormatError("the MADDPG model is for " + std::to_string(agents) + " agents with " +
-                         std::to_string(obs) + " observations" + (shared ? " (shared)" : "") +
-                         ", this policy has " + std::to_string(agents_) + " agents with " +
-                         std::to_string(observation_dim_));
-  }
-  for (Networks& n : nets_) {
-    n.actor.read(in);
-    n.critic.read(in);
-    n.target_actor.read(in);
-    n.target_critic.read(in);
-  }
 }
 
 }  // namespace agvsim::learning

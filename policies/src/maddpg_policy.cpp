@@ -2,14 +2,10 @@
 
 #include "agvsim/policies/learning/gumbel_softmax.hpp"
 
-#include "model_payload_limits.hpp"
-
 #include <array>
 #include <cassert>
 #include <cmath>
-#include <istream>
 #include <limits>
-#include <ostream>
 #include <stdexcept>
 
 namespace agvsim {
@@ -136,31 +132,6 @@ void MaddpgPolicy::end_run(const WorldView& /*world*/) {
   // next decision (loading, say), so it is not terminal either.
   for (std::size_t j = 0; j < agents_.size(); ++j) close_transition(j, false);
   world_ = nullptr;
-}
-
-void MaddpgPolicy::save(std::ostream& out) const {
-  if (!learner_) throw std::logic_error("nothing to save: the policy has not run yet");
-  learner_->write(out);
-}
-
-void MaddpgPolicy::load(std::istream& in) {
-  std::string magic;
-  std::size_t agents = 0;
-  const auto start = in.tellg();
-  int version = 0;
-  if (!(in >> magic >> version >> agents)) throw std::runtime_error("not a MADDPG model");
-  // The learner is built for `agents` before it reads its networks, and
-  // each critic sees the joint observation and action of every agent: the
-  // critic and its target hold at least agents x (obs + act) weights per
-  // parameter group (one shared, else one per agent), all in the payload.
-  model_payload::check_count(in, agents, model_payload::kMaxAgents, 1, "agents");
-  const std::size_t joint = agents * static_cast<std::size_t>(observations_.dim() + kActionCount);
-  const std::size_t groups = config_.maddpg.share_parameters ? 1 : agents;
-  model_payload::check_count(in, 2 * joint * groups, std::numeric_limits<std::size_t>::max(),
-                             model_payload::kMinBytesPerNumber, "critic weights for that many agents:");
-  in.seekg(start);
-  ensure_learner(agents);
-  learner_->read(in);
 }
 
 }  // namespace agvsim

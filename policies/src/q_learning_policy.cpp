@@ -2,8 +2,6 @@
 // q_learning_policy.hpp for the state and docs/learning.md for the schedule.
 #include "agvsim/policies/q_learning_policy.hpp"
 
-#include "model_payload_limits.hpp"
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -185,63 +183,6 @@ void QLearningPolicy::observe(const Transition& t) {
   }
   step.observed = true;
   step.reward = terms.total;
-}
-
-namespace {
-constexpr const char* kQTableMagic = "agvsim-qtables";
-constexpr int kQTableVersion = 1;
-}  // namespace
-
-void QLearningPolicy::save(std::ostream& out) const {
-  out << kQTableMagic << ' ' << kQTableVersion << ' ' << tables_.size() << ' '
-      << training_episodes_ << '\n';
-  out.precision(17);
-  for (const QTable& table : tables_) {
-    std::vector<StateKey> keys;
-    keys.reserve(table.size());
-    for (const auto& [key, q] : table) keys.push_back(key);
-    std::sort(keys.begin(), keys.end());
-    out << keys.size() << '\n';
-    for (StateKey key : keys) {
-      out << key;
-      for (double v : table.at(key)) out << ' ' << v;
-      out << '\n';
-    }
-  }
-}
-
-void QLearningPolicy::load(std::istream& in) {
-  std::string magic;
-  int version = 0;
-  std::size_t agents = 0, episodes = 0;
-  if (!(in >> magic >> version >> agents >> episodes) || magic != kQTableMagic) {
-    throw std::runtime_error("not a Q-learning model");
-  }
-  if (version != kQTableVersion) {
-    throw std::runtime_error("Q-table format version " + std::to_string(version) +
-                             " is not supported (this build reads " +
-                             std::to_string(kQTableVersion) + ")");
-  }
-  // Each table is at least its entry count ("0 "), each entry a key and its values.
-  model_payload::check_count(in, agents, model_payload::kMaxAgents, model_payload::kMinBytesPerNumber, "agents");
-  std::vector<QTable> tables(agents);
-  for (QTable& table : tables) {
-    std::size_t count = 0;
-    if (!(in >> count)) throw std::runtime_error("truncated Q-table");
-    model_payload::check_count(in, count, std::numeric_limits<std::size_t>::max(),
-                               (1 + kActionCount) * model_payload::kMinBytesPerNumber, "Q-table entries");
-    for (std::size_t i = 0; i < count; ++i) {
-      StateKey key = 0;
-      ActionValues q{};
-      if (!(in >> key)) throw std::runtime_error("truncated Q-table");
-      for (double& v : q) {
-        if (!(in >> v) || !std::isfinite(v)) throw std::runtime_error("bad Q value");
-      }
-      table.emplace(key, q);
-    }
-  }
-  tables_ = std::move(tables);
-  training_episodes_ = episodes;
 }
 
 }  // namespace agvsim

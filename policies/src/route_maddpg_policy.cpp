@@ -3,20 +3,12 @@
 
 #include "agvsim/policies/learning/gumbel_softmax.hpp"
 
-#include "model_payload_limits.hpp"
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <istream>
-#include <ostream>
 #include <stdexcept>
 
 namespace agvsim {
-namespace {
-constexpr const char* kMagic = "agvsim-route-maddpg";
-constexpr int kVersion = 1;
-}  // namespace
 
 RouteMaddpgPolicy::RouteMaddpgPolicy(const Layout& layout, RouteMaddpgConfig config, std::string name)
     : layout_(&layout),
@@ -186,35 +178,6 @@ void RouteMaddpgPolicy::observe(const Transition& t) {
 void RouteMaddpgPolicy::end_run(const WorldView& /*world*/) {
   for (AgentState& a : agents_) a = AgentState{};
   world_ = nullptr;
-}
-
-void RouteMaddpgPolicy::save(std::ostream& out) const {
-  if (learners_.empty()) throw std::logic_error("nothing to save: the policy has not run yet");
-  out << kMagic << ' ' << kVersion << ' ' << (config_.share_parameters ? 1 : 0) << ' ' << learners_.size() << '\n';
-  for (const Learner& l : learners_) l.networks->write(out);
-}
-
-void RouteMaddpgPolicy::load(std::istream& in) {
-  std::string magic;
-  int version = 0, shared = 0;
-  std::size_t count = 0;
-  if (!(in >> magic >> version >> shared >> count) || magic != kMagic) {
-    throw std::runtime_error("not a route-level MADDPG model");
-  }
-  if (version != kVersion) throw std::runtime_error("route MADDPG format version " + std::to_string(version));
-  if ((shared != 0) != config_.share_parameters) {
-    throw std::runtime_error(shared != 0 ? "the model shares one actor and critic, this policy wants one per AGV"
-                                         : "the model has a learner per AGV, this policy shares one");
-  }
-  if (count == 0 || (shared != 0 && count != 1)) throw std::runtime_error("bad learner count");
-  // Each learner is built before it reads its networks; its critic and
-  // target critic alone hold slots x (dim + actions) weights, all in the payload.
-  const std::size_t critic_inputs = (config_.critic_neighbours + 1) * static_cast<std::size_t>(dim_ + kRouteActionCount);
-  model_payload::check_count(in, count, model_payload::kMaxAgents,
-                             2 * critic_inputs * model_payload::kMinBytesPerNumber, "learners");
-  learners_.clear();
-  ensure_learners(count);
-  for (Learner& l : learners_) l.networks->read(in);
 }
 
 }  // namespace agvsim

@@ -3,22 +3,14 @@
 
 #include "agvsim/policies/route_features.hpp"
 
-#include "model_payload_limits.hpp"
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <istream>
 #include <limits>
-#include <ostream>
 #include <stdexcept>
 #include <string>
 
 namespace agvsim {
-namespace {
-constexpr const char* kMagic = "agvsim-route-qlearning";
-constexpr int kVersion = 1;
-}  // namespace
 
 RouteQLearningPolicy::RouteQLearningPolicy(const Layout& layout, RouteQLearningConfig config)
     : layout_(&layout), config_(config), rng_(config.seed), actions_(layout, config.actions),
@@ -192,64 +184,6 @@ void RouteQLearningPolicy::observe(const Transition& t) {
     learn(t.agv, step, step.reward + next - step.potential);
   }
   step = AgentStep{};
-}
-
-void RouteQLearningPolicy::save(std::ostream& out) const {
-  out << kMagic << ' ' << kVersion << ' ' << (config_.share_parameters ? 1 : 0) << ' ' << tables_.size() << ' '
-      << training_episodes_ << '\n';
-  out.precision(17);
-  for (const QTable& t : tables_) {
-    std::vector<std::uint64_t> keys;
-    for (const auto& [key, entry] : t) keys.push_back(key);
-    std::sort(keys.begin(), keys.end());
-    out << keys.size() << '\n';
-    for (const std::uint64_t key : keys) {
-      const Entry& e = t.at(key);
-      out << key;
-      for (const double v : e.delta) out << ' ' << v;
-      for (const std::uint32_t n : e.visits) out << ' ' << n;
-      out << '\n';
-    }
-  }
-}
-
-void RouteQLearningPolicy::load(std::istream& in) {
-  std::string magic;
-  int version = 0, shared = 0;
-  std::size_t count = 0, episodes = 0;
-  if (!(in >> magic >> version >> shared >> count >> episodes) || magic != kMagic) {
-    throw std::runtime_error("not a route-level Q-learning model");
-  }
-  if (version != kVersion) {
-    throw std::runtime_error("route Q-table format version " + std::to_string(version) + " is not supported");
-  }
-  if ((shared != 0) != config_.share_parameters) {
-    throw std::runtime_error(shared != 0 ? "the model shares one table, this policy wants one per AGV"
-                                         : "the model has one table per AGV, this policy shares one");
-  }
-  if (shared != 0 && count != 1) throw std::runtime_error("a shared model holds exactly one table");
-  model_payload::check_count(in, count, model_payload::kMaxAgents, model_payload::kMinBytesPerNumber, "tables");
-  std::vector<QTable> tables(count);
-  for (QTable& t : tables) {
-    std::size_t entries = 0;
-    if (!(in >> entries)) throw std::runtime_error("truncated Q-table");
-    model_payload::check_count(in, entries, std::numeric_limits<std::size_t>::max(),
-                               (1 + 2 * kRouteActionCount) * model_payload::kMinBytesPerNumber, "Q-table entries");
-    for (std::size_t i = 0; i < entries; ++i) {
-      std::uint64_t key = 0;
-      Entry e;
-      if (!(in >> key)) throw std::runtime_error("truncated Q-table");
-      for (double& v : e.delta) {
-        if (!(in >> v) || !std::isfinite(v)) throw std::runtime_error("bad Q value");
-      }
-      for (std::uint32_t& n : e.visits) {
-        if (!(in >> n)) throw std::runtime_error("bad visit count");
-      }
-      t.emplace(key, e);
-    }
-  }
-  tables_ = std::move(tables);
-  training_episodes_ = episodes;
 }
 
 }  // namespace agvsim
