@@ -16,9 +16,9 @@
 // A plain main, not Google Benchmark's: a shift is one deterministic run and
 // the script wants exactly one JSON line per run. The work done is printed
 // beside the time (node moves, metres driven, orders done) so that the
-// script compares only runs that did the same work. The moves are counted
-// by an observer in a second, untimed run of the same shift: an observer in
-// the timed run would make the engine build every trace event.
+// script compares only runs that did the same work. The moves (paper only)
+// are counted by an observer in a second, untimed run of the same shift: an
+// observer in the timed run would make the engine build every trace event.
 #include "agvsim/core/dispatch.hpp"
 #include "agvsim/core/order_stream.hpp"
 #include "agvsim/core/simulation.hpp"
@@ -56,6 +56,9 @@ struct ShiftCase {
   std::string policy;
   bool rack_stock = true;
   std::string orders_out;  // per-order CSV, empty: none
+  // The paper shift counts its moves for the anchor's comparison; the
+  // scaling series does not (the second run would double its minutes).
+  bool count_moves = false;
 };
 
 // Completed moves: arrivals at a node (a move the shift's end cuts off is not one).
@@ -120,7 +123,7 @@ void run_and_print(const ShiftCase& shift) {
   // The same shift again, untimed, with the move counter: runs reproduce bit
   // for bit, so its events and metres must be the timed run's.
   MoveCounter counter;
-  {
+  if (shift.count_moves) {
     auto counting_policy = agvsim::make_policy(shift.policy, *shift.layout, kSeed);
     agvsim::Simulation counting(*shift.layout, shift.orders, config, *counting_policy, nullptr,
                                 agvsim::make_dispatcher("fifo-nearest"));
@@ -133,19 +136,23 @@ void run_and_print(const ShiftCase& shift) {
   if (!shift.orders_out.empty()) write_orders_csv(shift.orders_out, *shift.layout, shift.orders, result);
   const double distance_m = distance_driven_m(result);
   const auto moves = static_cast<double>(counter.moves);
+  char counted[128] = "";
+  if (shift.count_moves) {
+    std::snprintf(counted, sizeof counted, "\"moves\": %llu, \"cpu_us_per_move\": %.3f, ",
+                  static_cast<unsigned long long>(counter.moves), moves > 0 ? 1e6 * cpu_s / moves : 0.0);
+  }
 
   const auto gridlocks = std::count_if(result.deadlocks.begin(), result.deadlocks.end(),
                                        [](const agvsim::DeadlockRecord& d) { return !d.mover.has_value(); });
   std::printf(
       "{\"side\": \"agvsim\", \"case\": \"%s\", \"policy\": \"%s\", \"agvs\": %zu, \"nodes\": %zu, "
       "\"orders\": %zu, \"orders_done\": %zu, \"events\": %llu, \"wall_s\": %.4f, \"cpu_s\": %.4f, "
-      "\"events_per_s\": %.0f, \"events_per_cpu_s\": %.0f, \"moves\": %llu, \"distance_m\": %.1f, "
-      "\"cpu_us_per_move\": %.3f, \"gridlocks\": %td, \"status\": \"%s\", \"sim_end_h\": %.3f}\n",
+      "\"events_per_s\": %.0f, \"events_per_cpu_s\": %.0f, %s\"distance_m\": %.1f, "
+      "\"gridlocks\": %td, \"status\": \"%s\", \"sim_end_h\": %.3f}\n",
       shift.name.c_str(), shift.policy.c_str(), shift.agvs, shift.layout->node_count(),
       shift.orders.size(), result.tasks_completed, static_cast<unsigned long long>(result.events),
       wall_s, cpu_s, static_cast<double>(result.events) / wall_s,
-      static_cast<double>(result.events) / cpu_s, static_cast<unsigned long long>(counter.moves), distance_m,
-      moves > 0 ? 1e6 * cpu_s / moves : 0.0, gridlocks,
+      static_cast<double>(result.events) / cpu_s, counted, distance_m, gridlocks,
       std::string(agvsim::to_string(result.status)).c_str(), result.end_s / kSecondsPerHour);
   std::fflush(stdout);
 }
@@ -187,7 +194,8 @@ int main(int argc, char** argv) try {
                     .policy = policy,
                     // The SimPy model keeps no stock, so neither does its counterpart.
                     .rack_stock = false,
-                    .orders_out = orders_out};
+                    .orders_out = orders_out,
+                    .count_moves = true};
     run_and_print(shift);
     return 0;
   }
@@ -203,7 +211,9 @@ int main(int argc, char** argv) try {
                     .orders = agvsim::generate_orders(layout, stream),
                     .agvs = agvs,
                     .policy = policy,
-                    .rack_stock = true};
+                    .rack_stock = true,
+                    .orders_out = {},
+                    .count_moves = false};
     run_and_print(shift);
     return 0;
   }
