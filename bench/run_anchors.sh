@@ -114,3 +114,4 @@ EOF
 done
 "$build/bench/scaling_chart" "$csv" "$repo/bench/scaling.svg"
 cat "$csv"
+"$python" "$repo/bench/anchors/scaling_summary.py" "$csv"
