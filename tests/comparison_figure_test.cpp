@@ -3,6 +3,7 @@
 // view's 95% intervals as error bars, and no bar where there is no interval
 // (one run, one outcome), said in the label.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "agvsim/core/student_t.hpp"
+#include "agvsim/io/process_owner.hpp"
 #include "agvsim/io/result_store.hpp"
 #include "agvsim/reports/comparison_figure.hpp"
 #include "support/report_store.hpp"
@@ -113,6 +115,29 @@ TEST_F(ComparisonFigureTest, AnInterruptedBatchIsABarOfItsOwnInItsScenariosChart
   EXPECT_TRUE(contains(chart.root->texts(),
                        "A (interrupted batch " + std::to_string(interrupted) + ") (1 run)"));
   EXPECT_EQ(group(*chart.root, "bars").all("rect").size(), 2U);
+}
+
+TEST_F(ComparisonFigureTest, ARunningBatchWhoseProcessIsGoneIsLabelledSoAsInTheTables) {
+  // A child process begins a batch, stores a run in it and dies without
+  // finishing it (as under kill -9): the batch stays `running`, its owner gone.
+  const std::string db = (dir_ / "results.db").string();
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ResultStore own(db);
+    const std::int64_t batch = own.begin_batch(BatchInfo{"experiment", "paper", 1});
+    write_shift_hand_run(own, {.seed = 1, .energy_j = 4000.0, .lead_s = {100.0}, .batch_id = batch});
+    ::_exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const auto figures = comparison_figures(store(), ReportFilter{});
+  ASSERT_EQ(figures.size(), 1U);
+  const auto chart = parse_xml(figures[0].second);
+  ASSERT_TRUE(chart.ok()) << chart.problem;
+  EXPECT_TRUE(contains(chart.root->texts(), "A (running (process " + std::to_string(child) + " on " +
+                                                *this_process().host + " gone) batch 1) (1 run)"));
 }
 
 TEST_F(ComparisonFigureTest, WriteComparisonFiguresWritesTheFilesAndFollowsTheFilter) {

@@ -31,7 +31,7 @@ struct PolicyBar {
   std::string policy;
   std::string dispatcher;
   Cell batch_id;  // a batch that did not complete; NULL for pooled runs
-  Cell batch_status;
+  std::string batch_status;  // as shown_batch_status shows it
   // Energy per task and per order: runs with a value, mean, CI, distinct outcomes.
   std::int64_t task_runs = 0;
   Cell task_mean_j, task_ci95_j;
@@ -66,7 +66,8 @@ std::vector<ScenarioBars> scenarios_of(const ResultStore& store, const ReportFil
     auto it = std::find_if(scenarios.begin(), scenarios.end(),
                            [&](const ScenarioBars& s) { return s.key == key && (!s.key.empty() || s.name == name); });
     if (it == scenarios.end()) it = scenarios.insert(scenarios.end(), {name, key, {}});
-    it->bars.push_back({cell_text(r["policy"]), cell_text(r["dispatcher"]), r["batch_id"], r["batch_status"],
+    it->bars.push_back({cell_text(r["policy"]), cell_text(r["dispatcher"]), r["batch_id"],
+                        shown_batch_status(store, cell_text(r["batch_id"]), cell_text(r["batch_status"])),
                         cell_integer(r["energy_per_task_runs"]), r["energy_per_task_mean_j"],
                         r["energy_per_task_ci95_j"], cell_integer(r["energy_outcomes"]),
                         cell_integer(r["energy_per_order_runs"]), r["energy_per_order_mean_j"],
@@ -105,7 +106,7 @@ std::string render_scenario(const ScenarioBars& scenario) {
     const std::int64_t runs = per_order ? bar.order_runs : bar.task_runs;
     const std::int64_t outcomes = per_order ? bar.order_outcomes : bar.task_outcomes;
     std::string label = several_dispatchers ? fmt::format("{}: {}", bar.dispatcher, bar.policy) : bar.policy;
-    if (bar.batch_id) label += fmt::format(" ({} batch {})", cell_text(bar.batch_status), *bar.batch_id);
+    if (bar.batch_id) label += fmt::format(" ({} batch {})", bar.batch_status, *bar.batch_id);
     // No interval to draw: the label says why, so a missing bar is never
     // read as a tight one.
     double half_width = kilojoules(per_order ? bar.order_ci95_j : bar.task_ci95_j);

@@ -111,21 +111,22 @@ std::string training_status(const NamedRow& r) {
 }
 
 // The group's label: name, key and, for a batch that did not complete, the batch.
-// A `running` batch whose process is gone (killed) is labelled so, by the
-// same check as a training run (io/process_owner.hpp).
 std::string group_label(const ResultStore& store, const NamedRow& r) {
   const std::string batch_id = cell_text(r["batch_id"]);
-  std::string status = cell_text(r["batch_status"]);
-  if (status == "running" && !batch_id.empty()) {
-    const auto owner = store.query("SELECT pid, host FROM batches WHERE batch_id = ?1", {batch_id});
-    if (owner.size() == 1 && !owner[0][0].empty() && !owner[0][1].empty()) {
-      status = shown_status(status, {std::stoll(owner[0][0]), owner[0][1]});
-    }
-  }
-  return scenario_label(cell_text(r["scenario"]), cell_text(r["scenario_key"]), batch_id, status);
+  return scenario_label(cell_text(r["scenario"]), cell_text(r["scenario_key"]), batch_id,
+                        shown_batch_status(store, batch_id, cell_text(r["batch_status"])));
 }
 
 }  // namespace
+
+// A `running` batch whose process is gone (killed) is labelled so, by the
+// same check as a training run (io/process_owner.hpp).
+std::string shown_batch_status(const ResultStore& store, const std::string& batch_id, const std::string& status) {
+  if (status != "running" || batch_id.empty()) return status;
+  const auto owner = store.query("SELECT pid, host FROM batches WHERE batch_id = ?1", {batch_id});
+  if (owner.size() != 1 || owner[0][0].empty() || owner[0][1].empty()) return status;
+  return shown_status(status, {std::stoll(owner[0][0]), owner[0][1]});
+}
 
 std::string scenario_label(const std::string& name, const std::string& key, const std::string& batch_id,
                            const std::string& batch_status) {

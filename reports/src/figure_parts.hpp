@@ -39,7 +39,7 @@ struct FigureLimits {
 // A run that gets figures of its own.
 struct FigureRun {
   std::string run_id;
-  std::string policy;    // as labelled: "eps-maddpg(0.05)"
+  std::string policy;    // as labelled: "eps-maddpg(0.05)", "eco(time_weight=100)"
   std::string scenario;  // runs.scenario: "paper/tasks"
   std::string layout_path;
 };
@@ -104,9 +104,18 @@ void append_run_filter(SqlQuery& query, const ReportFilter& filter, const std::s
 // its evaluations name in run_params (key training_run).
 void append_training_filter(SqlQuery& query, const ReportFilter& filter, const std::string& training_alias);
 
+// The run_params a policy label is made of, as columns `epsilon` and
+// `policy_options` of a query over runs aliased r (NULL where not recorded).
+inline constexpr std::string_view kPolicyLabelColumns =
+    "(SELECT p.value FROM run_params p WHERE p.run_id = r.run_id AND p.key = 'epsilon') AS epsilon, "
+    "(SELECT p.value FROM run_params p WHERE p.run_id = r.run_id AND p.key = 'policy_options') AS policy_options";
+
 // "dstar-lite", or "eps-maddpg(0.05)" for eps-maddpg with its epsilon
-// (run_params key epsilon; NULL: none), as agvsim experiment labels its rows.
-std::string policy_label(const std::string& policy, const Cell& epsilon);
+// (run_params key epsilon; NULL: none), as agvsim experiment labels its rows;
+// a planner run under options off its defaults (run_params policy_options)
+// gets them appended as the report views append them, "eco(time_weight=100)",
+// so that a figure never pools runs the tables keep apart.
+std::string policy_label(const std::string& policy, const Cell& epsilon, const Cell& policy_options);
 
 // One figure file: its name in the output folder and its SVG text.
 using Figure = std::pair<std::string, std::string>;

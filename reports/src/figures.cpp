@@ -36,10 +36,9 @@ constexpr std::array<std::string_view, kAgvStateCount> kStateColours = {
 
 std::vector<FigureRun> figure_runs(const ResultStore& store, const ReportFilter& filter, const FigureLimits& limits,
                                    std::string_view condition, std::string_view what) {
-  SqlQuery query{fmt::format("SELECT r.run_id, r.policy, e.value AS epsilon, r.scenario, "
-                             "COALESCE(r.scenario_key, r.scenario) AS scenario_id, r.layout FROM runs r "
-                             "LEFT JOIN run_params e ON e.run_id = r.run_id AND e.key = 'epsilon' WHERE {}",
-                             condition),
+  SqlQuery query{fmt::format("SELECT r.run_id, r.policy, {}, r.scenario, "
+                             "COALESCE(r.scenario_key, r.scenario) AS scenario_id, r.layout FROM runs r WHERE {}",
+                             kPolicyLabelColumns, condition),
                  {}};
   append_run_filter(query, filter, "r");
   query.sql += " ORDER BY r.run_id";
@@ -49,7 +48,7 @@ std::vector<FigureRun> figure_runs(const ResultStore& store, const ReportFilter&
   std::size_t left_out = 0;
   const QueryResult result = store.query_table(query.sql, query.params);
   for (const NamedRow& row : named_rows(result)) {
-    FigureRun run{cell_text(row["run_id"]), policy_label(cell_text(row["policy"]), row["epsilon"]),
+    FigureRun run{cell_text(row["run_id"]), policy_label(cell_text(row["policy"]), row["epsilon"], row["policy_options"]),
                   cell_text(row["scenario"]), cell_text(row["layout"])};
     if (!named) {
       if (!seen.emplace(run.policy, cell_text(row["scenario_id"])).second) continue;
@@ -110,9 +109,10 @@ void append_training_filter(SqlQuery& query, const ReportFilter& filter, const s
   query.params.insert(query.params.end(), f.params.begin(), f.params.end());
 }
 
-std::string policy_label(const std::string& policy, const Cell& epsilon) {
-  if (policy == "eps-maddpg" && epsilon) return fmt::format("{}({})", policy, *epsilon);
-  return policy;
+std::string policy_label(const std::string& policy, const Cell& epsilon, const Cell& policy_options) {
+  std::string label = policy == "eps-maddpg" && epsilon ? fmt::format("{}({})", policy, *epsilon) : policy;
+  if (policy_options) label += fmt::format("({})", *policy_options);
+  return label;
 }
 
 }  // namespace figures

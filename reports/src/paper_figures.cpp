@@ -135,10 +135,9 @@ std::vector<Figure> greedy_evaluation_figure(const ResultStore& store, const Rep
 
 std::vector<Figure> energy_by_goods_figure(const ResultStore& store, const ReportFilter& filter) {
   // Figure 5 compares single waves of the paper's kind; shifts have their own per-hour charts.
-  SqlQuery runs{fmt::format("SELECT r.run_id, r.policy, r.scenario, e.value AS epsilon FROM runs r "
-                            "LEFT JOIN run_params e ON e.run_id = r.run_id AND e.key = 'epsilon' "
+  SqlQuery runs{fmt::format("SELECT r.run_id, r.policy, r.scenario, {} FROM runs r "
                             "WHERE NOT {} AND EXISTS (SELECT 1 FROM tasks t WHERE t.run_id = r.run_id)",
-                            kIsShiftRun),
+                            kPolicyLabelColumns, kIsShiftRun),
                 {}};
   append_run_filter(runs, filter, "r");
   runs.sql += " ORDER BY r.run_id";
@@ -156,7 +155,7 @@ std::vector<Figure> energy_by_goods_figure(const ResultStore& store, const Repor
   std::map<std::string, std::array<std::vector<double>, kGoods.size()>> energy_kj;
   std::array<bool, kGoods.size()> type_seen{};
   for (const NamedRow& row : rows) {
-    const std::string policy = policy_label(cell_text(row["policy"]), row["epsilon"]);
+    const std::string policy = policy_label(cell_text(row["policy"]), row["epsilon"], row["policy_options"]);
     const std::string category =
         several_scenarios ? fmt::format("{}: {}", cell_text(row["scenario"]), policy) : policy;
     if (!energy_kj.contains(category)) categories.push_back(category);

@@ -20,6 +20,11 @@ namespace agvsim {
 std::string scenario_label(const std::string& name, const std::string& key, const std::string& batch_id = {},
                            const std::string& batch_status = {});
 
+// A batch's status as the reports label its runs: as stored, except a
+// `running` batch whose process is gone (killed: nobody left to set its
+// status), "running (process 123 on host gone)" (io/process_owner.hpp).
+std::string shown_batch_status(const ResultStore& store, const std::string& batch_id, const std::string& status);
+
 // One row per scenario, dispatcher and policy (view policy_comparison over
 // the selected runs): means, sample standard deviations and 95% CI
 // half-widths over the runs. Runs that did not finish are counted in the
