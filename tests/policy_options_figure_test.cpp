@@ -63,8 +63,9 @@ TEST_F(EcoFigures, EachOptionSetGetsItsOwnPerRunFiguresNamedByItsLabel) {
   ResultStore store((dir_ / "results.db").string());
   fill_runs(store);
   const auto names = write_all(store);
-  for (const std::string name : {"fig6_route_map_run1_eco_paper.svg", "fig6_route_map_run3_eco-time_weight-100_paper.svg",
-                                 "gantt_run1_eco_paper.svg", "gantt_run3_eco-time_weight-100_paper.svg"}) {
+  for (const std::string name :
+       {"fig6_route_map_run1_eco_paper.svg", "fig6_route_map_run3_eco-time_weight-100_paper.svg",
+        "gantt_run1_eco_paper.svg", "gantt_run3_eco-time_weight-100_paper.svg"}) {
     EXPECT_TRUE(names.contains(name)) << name;
   }
   EXPECT_FALSE(names.contains("fig6_route_map_run2_eco_paper.svg")) << "one run per label and scenario";

@@ -48,7 +48,8 @@ std::vector<FigureRun> figure_runs(const ResultStore& store, const ReportFilter&
   std::size_t left_out = 0;
   const QueryResult result = store.query_table(query.sql, query.params);
   for (const NamedRow& row : named_rows(result)) {
-    FigureRun run{cell_text(row["run_id"]), policy_label(cell_text(row["policy"]), row["epsilon"], row["policy_options"]),
+    FigureRun run{cell_text(row["run_id"]),
+                  policy_label(cell_text(row["policy"]), row["epsilon"], row["policy_options"]),
                   cell_text(row["scenario"]), cell_text(row["layout"])};
     if (!named) {
       if (!seen.emplace(run.policy, cell_text(row["scenario_id"])).second) continue;
