@@ -81,10 +81,11 @@ class ReverseCostSearch {
 
 struct CostFieldCacheConfig {
   // Memory the kept fields may take at most (8 bytes per node and field).
-  // 64 MiB holds about 20,000 fields of the paper warehouse (~400 nodes) and
-  // a few hundred of a 1,000-AGV generated layout: every park spot, charger
-  // and door of a shift, while a fleet's n^2 tables (one per pickup, kept
-  // for the run) no longer fit. At least one field is always kept.
+  // 64 MiB holds about 16,000 fields of the paper warehouse (520 nodes),
+  // 1,480 of a 300-AGV generated layout (5,654 nodes) and 448 of a 1,000-AGV
+  // one (18,729 nodes): every park spot, charger and door of a shift, while
+  // a fleet's n^2 tables (one per pickup, kept for the run) no longer fit.
+  // At least one field is always kept.
   std::size_t max_bytes = std::size_t{64} << 20;
 };
 
