@@ -2,7 +2,10 @@
 // the policy (qlearning, maddpg, eps-maddpg), the rest is the payload of a
 // model for the tests' two-AGV layout. With fuzz/run.sh's -rss_limit_mb=512,
 // a count used for allocation before it is checked (issue 18: a 10 KB file
-// took 5.4 GB) is an out-of-memory finding.
+// took 5.4 GB) is an out-of-memory finding. write_model_file gives the
+// payload its digest, so binary payloads (format version 2) reach their
+// block reader (seeds: fuzz/corpus/model_payload/*_v2, from
+// fuzz/make_model_seeds.py).
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/model_file.hpp"
 #include "agvsim/runner/model_files.hpp"

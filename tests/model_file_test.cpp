@@ -120,10 +120,42 @@ TEST(CheckModelFits, AModelOfAnotherPolicyIsAClearError) {
 TEST(ReadModelFile, ANewerFormatVersionIsRefused) {
   ScratchFolder scratch;
   const std::string path = scratch.write(
-      "new.model", "agvsim-model 2\npolicy qlearning\nlayout_fingerprint 00000000000000ff\nagents 2\n"
-                   "payload_bytes 0\n");
+      "new.model", "agvsim-model 3\npolicy qlearning\nlayout_fingerprint 00000000000000ff\nagents 2\n"
+                   "payload_bytes 0\npayload_xxh64 ef46db3751d8e999\n");
   EXPECT_TRUE(has_diagnostic(diagnostics_of([&] { read_model_file(path); }), path + ":1: ",
-                             "format version 2 is newer than this agvsim reads (version 1)"));
+                             "format version 3 is newer than this agvsim reads (version 2)"));
+}
+
+TEST(ReadModelFile, AVersionOneFileWithoutADigestStillReads) {
+  ScratchFolder scratch;
+  const std::string path = scratch.write(
+      "old.model", "agvsim-model 1\npolicy qlearning\nlayout_fingerprint 00000000000000ff\nagents 2\n"
+                   "payload_bytes 5\nhello");
+  const ModelFile model = read_model_file(path);
+  EXPECT_EQ(model.header.format_version, 1);
+  EXPECT_EQ(model.payload, "hello");
+}
+
+TEST(ReadModelFile, AVersionTwoPayloadMustMatchItsDigest) {
+  ScratchFolder scratch;
+  const std::string header = "agvsim-model 2\npolicy qlearning\nlayout_fingerprint 00000000000000ff\nagents 2\n"
+                             "payload_bytes 3\n";
+  const std::string good = scratch.write("good.model", header + "payload_xxh64 44bc2cf5ad770999\nabc");
+  EXPECT_EQ(read_model_file(good).payload, "abc");
+  const std::string bad = scratch.write("bad.model", header + "payload_xxh64 44bc2cf5ad770999\nabd");
+  EXPECT_TRUE(has_diagnostic(diagnostics_of([&] { read_model_file(bad); }), bad,
+                             "the payload's digest is "));
+  const std::string missing = scratch.write("missing.model", header + "abc");
+  EXPECT_TRUE(has_diagnostic(diagnostics_of([&] { read_model_file(missing); }), missing + ":6: ",
+                             "expected 'payload_xxh64 <value>'"));
+}
+
+TEST(ModelPayloadDigest, IsXxh64WithSeedZero) {
+  // Published XXH64 values: a change of the digest breaks every saved model.
+  EXPECT_EQ(model_payload_digest(""), 0xef46db3751d8e999ULL);
+  EXPECT_EQ(model_payload_digest("abc"), 0x44bc2cf5ad770999ULL);
+  // Past one 32-byte stripe the four-lane path (the reference library's value).
+  EXPECT_EQ(model_payload_digest(std::string(100, 'a')), 0x375041e8b1decfb3ULL);
 }
 
 TEST(ReadModelFile, AFileThatIsNotAModelIsRefused) {

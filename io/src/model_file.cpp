@@ -1,14 +1,16 @@
 // Trained-model files (model_file.hpp). The header is plain text, one
 // "key value" per line, so `head model.agvsim` tells what a file is for:
 //
-//   agvsim-model 1
+//   agvsim-model 2
 //   policy qlearning
 //   layout_fingerprint 9f0c...  (16 hex digits)
 //   agents 30
 //   payload_bytes 12345
+//   payload_xxh64 5e1f...       (16 hex digits; version 2 only)
 //   <payload bytes, exactly payload_bytes of them>
 //
-// The fingerprint is FNV-1a 64 (Fowler, Noll, Vo) over the layout's content.
+// The fingerprint is FNV-1a 64 (Fowler, Noll, Vo) over the layout's content;
+// the payload digest is XXH64 (model_digest.cpp).
 #include "agvsim/io/model_file.hpp"
 
 #include "agvsim/io/atomic_file.hpp"
@@ -114,9 +116,9 @@ std::uint64_t layout_fingerprint(const Layout& layout) {
 
 void write_model_file(const std::string& path, const ModelHeader& header, const std::string& payload) {
   std::string text =
-      fmt::format("{} {}\npolicy {}\nlayout_fingerprint {:016x}\nagents {}\npayload_bytes {}\n", kMagic,
-                  header.format_version, header.policy, header.layout_fingerprint, header.agents,
-                  payload.size());
+      fmt::format("{} {}\npolicy {}\nlayout_fingerprint {:016x}\nagents {}\npayload_bytes {}\npayload_xxh64 {:016x}\n",
+                  kMagic, kModelFormatVersion, header.policy, header.layout_fingerprint, header.agents,
+                  payload.size(), model_payload_digest(payload));
   text += payload;
   try {
     write_file_atomically(path, text);
@@ -126,7 +128,7 @@ void write_model_file(const std::string& path, const ModelHeader& header, const 
 }
 
 ModelFile read_model_file(const std::string& path) {
-  const std::string text = read_text_file(path, kMaxModelFileBytes);
+  std::string text = read_text_file(path, kMaxModelFileBytes);
   std::size_t pos = 0, line_number = 0;
 
   const std::string_view first = next_line(text, pos, line_number);
@@ -135,7 +137,8 @@ ModelFile read_model_file(const std::string& path) {
     fail(path, fmt::format("not an agvsim model file (it does not start with '{}')", kMagic));
   }
   ModelFile model;
-  if (!parse_number(first.substr(space + 1), model.header.format_version) || model.header.format_version < 1) {
+  if (!parse_number(first.substr(space + 1), model.header.format_version) ||
+      model.header.format_version < kOldestModelFormatVersion) {
     throw InputError(path, 1, fmt::format("bad model format version '{}'", first.substr(space + 1)));
   }
   if (model.header.format_version > kModelFormatVersion) {
@@ -160,12 +163,26 @@ ModelFile read_model_file(const std::string& path) {
   if (!parse_number(field(path, text, pos, line_number, "payload_bytes"), payload_bytes)) {
     throw InputError(path, line_number, "payload_bytes is not a count");
   }
+  std::uint64_t digest = 0;
+  const bool has_digest = model.header.format_version >= 2;
+  if (has_digest && !parse_number(field(path, text, pos, line_number, "payload_xxh64"), digest, 16)) {
+    throw InputError(path, line_number, "payload_xxh64 is not a hexadecimal number");
+  }
   if (text.size() - pos != payload_bytes) {
     fail(path, fmt::format("the header announces {} payload bytes but the file holds {}; "
                            "the file is truncated or was edited",
                            payload_bytes, text.size() - pos));
   }
-  model.payload = text.substr(pos);
+  if (has_digest) {
+    if (const std::uint64_t here = model_payload_digest(std::string_view(text).substr(pos)); here != digest) {
+      fail(path, fmt::format("the payload's digest is {:016x}, the header says {:016x}: the payload was "
+                             "damaged or edited after it was saved",
+                             here, digest));
+    }
+  }
+  // The payload is most of the file (tens of MB for a MADDPG fleet): moved, not copied.
+  text.erase(0, pos);
+  model.payload = std::move(text);
   return model;
 }
 

@@ -8,10 +8,16 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 namespace agvsim {
 
-inline constexpr std::int64_t kModelFormatVersion = 1;
+// Version 2 adds the payload's digest to the header (payload_xxh64) and is
+// what agvsim writes; version 1 files (no digest) still read. The payload's
+// own encoding (text or binary blocks) is the policy's, named by the
+// payload's first line (docs/learning.md, "Model files").
+inline constexpr std::int64_t kModelFormatVersion = 2;
+inline constexpr std::int64_t kOldestModelFormatVersion = 1;
 
 // Limits of a model file, checked before anything is allocated for a count
 // read from one (docs/hardening.md). The size fits MADDPG actors and critics
@@ -30,11 +36,15 @@ struct ModelHeader {
   std::int64_t format_version = kModelFormatVersion;
 };
 
+// XXH64 (seed 0) of a payload, the digest a version 2 header carries.
+std::uint64_t model_payload_digest(std::string_view payload);
+
 // A hash of the layout's node ids, kinds, positions and aisles: equal layouts
 // give equal fingerprints on every machine (no std::hash).
 std::uint64_t layout_fingerprint(const Layout& layout);
 
-// Writes header + payload by the rule every agvsim output follows
+// Writes header (always format version kModelFormatVersion, whatever
+// header.format_version says) + payload by the rule every agvsim output follows
 // (write_file_atomically, atomic_file.hpp): a regular file or a new name is
 // replaced atomically keeping its permission bits, so a failure never leaves
 // half a model behind; a device, FIFO or socket, or a path under /dev or
@@ -48,7 +58,9 @@ struct ModelFile {
 };
 // Throws InputError naming the file for a missing/unreadable file, a file that
 // is not an agvsim model, or a newer format version, a file larger than
-// kMaxModelFileBytes or a header claiming more than kMaxModelAgents agents.
+// kMaxModelFileBytes, a header claiming more than kMaxModelAgents agents, a
+// payload of another length than the header announces or (version 2) whose
+// digest is not the header's.
 ModelFile read_model_file(const std::string& path);
 // Throws InputError unless the model was trained for this policy, layout and
 // fleet (a portable model fits every layout and fleet).
