@@ -1,6 +1,7 @@
 // `agvsim layout validate PATH [--tasks FILE] [--agvs N] [--strict]`,
 // `agvsim layout render PATH -o map.svg [--tasks FILE]` and
-// `agvsim layout generate --agvs N -o DIR` (a grid warehouse sized for N AGVs),
+// `agvsim layout generate --agvs N -o DIR [--style drive-through|compact]` (a grid
+// warehouse sized for N AGVs),
 // `agvsim layout import FILE.lif.json|MODEL.xml -o DIR` and `agvsim layout export DIR
 // --format lif|opentcs -o FILE` (VDA LIF and openTCS plant models, layout_exchange.cpp).
 #include "atomic_write.hpp"
@@ -254,17 +255,29 @@ int render(const RenderArguments& arguments) {
 struct GenerateArguments {
   std::size_t agvs = 0;
   std::string output_folder;
+  GridStyle style = GridStyle::drive_through;
 };
 
 int generate(const GenerateArguments& arguments) {
-  const auto config = grid_warehouse_for_fleet(arguments.agvs);
+  const FleetSizing sizing = arguments.style == GridStyle::compact ? compact_fleet_sizing() : FleetSizing{};
+  const auto config = grid_warehouse_for_fleet(arguments.agvs, sizing);
   const auto layout = make_grid_warehouse(config);
   std::filesystem::create_directories(arguments.output_folder);
   write_layout_folder(layout, arguments.output_folder);
   fmt::print("grid warehouse for {} AGVs: {} x {} rack blocks, {} parks, {} doors, {} chargers, "
              "{} repair bays\n",
              arguments.agvs, config.block_rows, config.block_columns, config.park_count,
-             config.door_count, config.charger_count, config.repair_count);
+             config.door_count + config.north_door_count, config.charger_count, config.repair_count);
+  if (arguments.style == GridStyle::drive_through) {
+    const auto capacity = grid_warehouse_capacity(config, sizing);
+    fmt::print("sized for {} AGVs, about {:.0f} orders/h ({:.0f} per AGV; doors {} south + {} north, "
+               "{:.0f} orders/h at {:g} visits/h each; {} narrow aisles, {:.0f} orders/h at {:g} rack "
+               "visits/h each)\n",
+               arguments.agvs, static_cast<double>(arguments.agvs) * sizing.orders_per_agv_hour,
+               sizing.orders_per_agv_hour, config.door_count, config.north_door_count,
+               capacity.door_orders_per_hour, sizing.door_visits_per_hour, capacity.narrow_aisles,
+               capacity.rack_orders_per_hour, sizing.aisle_visits_per_hour);
+  }
   print_summary(arguments.output_folder, layout);
   return check_connectivity(layout, FleetStart::parks) ? kExitOk : kExitInvalidInput;
 }
@@ -313,6 +326,16 @@ void add_layout_commands(CLI::App& app, CommandActions& actions) {
       ->check(CLI::Range(std::size_t{1}, kMaxGeneratedFleet));
   generate_command->add_option("-o,--output", generated->output_folder, "Layout folder to write")
       ->required();
+  generate_command
+      ->add_option("--style", generated->style,
+                   "drive-through: doors on both main aisles, drive-through door, charger and repair bays, "
+                   "rack slots in pockets, sized for the fleet's orders/h (docs/formats.md); compact: the "
+                   "generator before, spurs and rack slots on the narrow aisles")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, GridStyle>{{"drive-through", GridStyle::drive_through},
+                                           {"compact", GridStyle::compact}},
+          CLI::ignore_case))
+      ->capture_default_str();
   actions.push_back({generate_command, [generated] { return generate(*generated); }});
 
   add_layout_exchange_commands(*layout, actions);

@@ -259,8 +259,10 @@ TEST_P(GridWarehouseForFleet, LeavesNoTwoWayAisleButSpursSoNoAgvsMeetHeadOn) {
   const auto layout = make_grid_warehouse(grid_warehouse_for_fleet(GetParam()));
   for (const auto& aisle : layout.aisles()) {
     if (aisle.direction == AisleDirection::forward) continue;
+    // A spur ends at a stopping place with no other aisle (a halt, a park
+    // spot, a rack pocket of the drive-through style).
     const auto is_stop = [&](NodeIndex n) {
-      return layout.node(n).kind != NodeKind::waypoint && layout.node(n).kind != NodeKind::rack;
+      return layout.node(n).kind != NodeKind::waypoint && layout.arcs_from(n).size() == 1;
     };
     const bool spur = is_stop(aisle.from) || is_stop(aisle.to);
     EXPECT_TRUE(spur) << layout.node(aisle.from).id << " - " << layout.node(aisle.to).id;

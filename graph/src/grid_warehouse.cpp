@@ -72,13 +72,23 @@ void validate(const GridWarehouseConfig& c) {
   require(c.park_connector_spacing >= 0 && c.one_way_aisle_every >= 0,
           "park_connector_spacing and one_way_aisle_every must not be negative");
   require(c.narrow_lanes >= 1 && c.wide_lanes >= 1, "lanes must be at least 1");
+  require(c.north_door_count >= 0, "north_door_count must not be negative");
+  require(c.north_door_count == 0 || c.drive_through_bays,
+          "north doors need drive_through_bays (the park lanes leave no room for spurs)");
   const GridGeometry geometry{c};
   require(c.door_count <= geometry.door_positions(),
           "door_count " + std::to_string(c.door_count) + " exceeds the " +
               std::to_string(geometry.door_positions()) + " places on the south main aisle");
-  require(geometry.facility_ys().size() ==
-              static_cast<std::size_t>(c.charger_count + c.repair_count),
-          "the chargers and repair bays do not fit along the east aisle; add block_rows");
+  require(c.north_door_count <= geometry.north_door_positions(),
+          "north_door_count " + std::to_string(c.north_door_count) + " exceeds the " +
+              std::to_string(geometry.north_door_positions()) + " places on the north main aisle");
+  if (c.drive_through_bays) {
+    require(c.repair_count <= geometry.side_facility_places(),
+            "the repair bays do not fit along the side aisles; add block_rows");
+  } else {
+    require(geometry.facility_ys().size() == static_cast<std::size_t>(c.charger_count + c.repair_count),
+            "the chargers and repair bays do not fit along the east aisle; add block_rows");
+  }
 }
 
 struct GridBuilder {
@@ -93,6 +103,10 @@ struct GridBuilder {
 
   std::vector<NodeIndex> south, north;
   std::vector<std::vector<NodeIndex>> cross;  // [cross][g / 2]
+  struct Stop {  // a node of a side aisle's chain, at its height
+    double y_m = 0.0;
+    NodeIndex junction = kNoNode;
+  };
   std::vector<std::vector<NodeIndex>> lanes;  // [lane][g]
 
   NodeIndex node(std::string id, NodeKind kind, Point at, std::vector<std::string> aliases = {}) {
@@ -197,7 +211,18 @@ struct GridBuilder {
       if (has_east && halt_face != east_face) codes.push_back(slot_code(east_face, slot));
       const Point at{x, geometry.slot_y_m(slot)};
       NodeIndex here = 0;
-      if (codes.empty()) {
+      if (config.rack_pockets) {
+        here = node("aisle" + padded(aisle, aisle_width) + "-" + padded(slot, slot_width),
+                    NodeKind::waypoint, at);
+        for (const bool west : {true, false}) {
+          const bool has_face = west ? has_west : has_east;
+          const int face = west ? west_face : east_face;
+          if (!has_face || halt_face == face) continue;
+          const auto pocket = node(slot_code(face, slot), NodeKind::rack,
+                                   {x + (west ? -half_m : half_m), at.y_m});
+          join(here, pocket, false);
+        }
+      } else if (codes.empty()) {
         here = node("aisle" + padded(aisle, aisle_width) + "-" + padded(slot, slot_width),
                     NodeKind::waypoint, at);
       } else {
@@ -242,29 +267,73 @@ struct GridBuilder {
   // West aisle, southbound: top park lane -> ... -> north aisle -> cross
   // aisles -> south aisle, through the g = 0 node of each.
   void add_west_strip() {
-    std::vector<NodeIndex> chain;
-    for (auto lane = lanes.rbegin(); lane != lanes.rend(); ++lane) chain.push_back(lane->front());
-    chain.push_back(north.front());
-    for (auto c = cross.rbegin(); c != cross.rend(); ++c) chain.push_back(c->front());
-    chain.push_back(south.front());
-    for (std::size_t i = 1; i < chain.size(); ++i) join(chain[i - 1], chain[i], true);
+    std::vector<Stop> stops;
+    for (const auto& lane : lanes) stops.push_back({layout.node(lane.front()).position.y_m, lane.front()});
+    stops.push_back({geometry.north_y_m(), north.front()});
+    for (const auto& c : cross) stops.push_back({layout.node(c.front()).position.y_m, c.front()});
+    if (config.drive_through_bays) add_drive_through_facilities(false, stops);
+    // Southbound: from the top down to the south aisle.
+    std::stable_sort(stops.begin(), stops.end(), [](const Stop& a, const Stop& b) { return a.y_m > b.y_m; });
+    NodeIndex previous = kNoNode;
+    for (const auto& stop : stops) {
+      if (previous != kNoNode) join(previous, stop.junction, true);
+      previous = stop.junction;
+    }
+    join(previous, south.front(), true);
+  }
+
+  // The chargers that fit then the repair bays, alternately east and west
+  // from the south, each between two junctions of its side aisle: entered from the
+  // upstream one, left to the downstream one (east: northbound, west:
+  // southbound). Junctions join `stops`, the side aisle's chain.
+  void add_drive_through_facilities(bool east, std::vector<Stop>& stops) {
+    const auto slots = geometry.facility_slot_ys();
+    const int chargers = geometry.side_charger_count();
+    const int total = chargers + config.repair_count;
+    const double side_x = geometry.x_m(east ? geometry.east_g() : 0);
+    const double facility_x = side_x + (east ? config.facility_spur_m : -config.facility_spur_m);
+    const std::string side = east ? "east-j" : "west-j";
+    const int width = id_width(2 * static_cast<long long>(slots.size()));
+    std::vector<NodeIndex> junctions(slots.size() + 1, kNoNode);  // [k]: slot k's lower end, [k + 1] its upper
+    int named = 0;
+    const auto junction = [&](std::size_t k, double y_m) {
+      if (junctions[k] == kNoNode) {
+        junctions[k] = node(side + padded(++named, width), NodeKind::waypoint, {side_x, y_m});
+        stops.push_back({y_m, junctions[k]});
+      }
+      return junctions[k];
+    };
+    for (int f = east ? 0 : 1; f < total; f += 2) {
+      const auto k = static_cast<std::size_t>(f / 2);
+      assert(k < slots.size() && "validate() checked that the facilities fit");
+      const bool charger = f < chargers;
+      const std::string number = std::to_string(charger ? f + 1 : f + 1 - chargers);
+      const Point at{facility_x, slots[k] + config.facility_spacing_m / 2.0};
+      const auto facility = charger ? node("CHG" + number, NodeKind::charger, at, {"Charger"})
+                                    : node("REP" + number, NodeKind::repair, at, {"Repair"});
+      // Consecutive slots share a junction only when they are one spacing apart.
+      const bool adjacent = k > 0 && std::abs(slots[k] - slots[k - 1] - config.facility_spacing_m) < 1e-9;
+      if (!adjacent && k > 0 && junctions[k] != kNoNode) junctions[k] = kNoNode;
+      const auto lower = junction(k, slots[k]);
+      const auto upper = junction(k + 1, slots[k] + config.facility_spacing_m);
+      join(east ? lower : upper, facility, config.narrow_lanes, true);
+      join(facility, east ? upper : lower, config.narrow_lanes, true);
+    }
   }
 
   // East aisle, northbound from the south aisle to the top park lane, through
   // the crossings and the charger and repair junctions, in order of y.
   void add_east_strip() {
-    struct Stop {
-      double y_m = 0.0;
-      NodeIndex junction = kNoNode;
-    };
     std::vector<Stop> stops;
     const auto east = static_cast<std::size_t>(geometry.east_g());
     for (const auto& c : cross) stops.push_back({layout.node(c.back()).position.y_m, c.back()});
     stops.push_back({geometry.north_y_m(), north[east]});
     for (const auto& lane : lanes) stops.push_back({layout.node(lane[east]).position.y_m, lane[east]});
 
-    const auto ys = geometry.facility_ys();
-    assert(ys.size() == static_cast<std::size_t>(config.charger_count + config.repair_count) &&
+    if (config.drive_through_bays) add_drive_through_facilities(true, stops);
+    const auto ys = config.drive_through_bays ? std::vector<double>{} : geometry.facility_ys();
+    assert((config.drive_through_bays ||
+            ys.size() == static_cast<std::size_t>(config.charger_count + config.repair_count)) &&
            "validate() checked that the facilities fit");
     const double x = geometry.x_m(geometry.east_g());
     const double facility_x = x + config.facility_spur_m;
@@ -289,12 +358,56 @@ struct GridBuilder {
     }
   }
 
+  // A drive-through door around centre g: in from its main aisle's node
+  // upstream of g through a queue node (the next AGV for the door waits
+  // there, off the aisle), out to the node downstream, so an AGV leaving
+  // never meets one coming in. South aisle eastbound, north westbound.
+  void add_door_loop(int number, int g, bool north_side) {
+    const auto& aisle = north_side ? north : south;
+    const int upstream = north_side ? g + 1 : g - 1;
+    const int downstream = north_side ? g - 1 : g + 1;
+    const double y_m = north_side ? geometry.north_door_y_m() : geometry.south_y_m() - config.door_spur_m;
+    const std::string name = std::to_string(number);
+    const auto queue = node("door" + name + "-queue", NodeKind::waypoint, {geometry.x_m(upstream), y_m});
+    const auto door = node("DOOR" + name, NodeKind::door, {geometry.x_m(downstream), y_m}, {"Door"});
+    join(aisle[static_cast<std::size_t>(upstream)], queue, config.narrow_lanes, true);
+    join(queue, door, config.narrow_lanes, true);
+    join(door, aisle[static_cast<std::size_t>(downstream)], config.narrow_lanes, true);
+  }
+
+  // The chargers beyond the side aisles' places, on the charger lanes above
+  // the park lanes: each in from lane node g and out to g - 1 (westbound),
+  // north and south of the lane.
+  void add_lane_chargers() {
+    const int first = geometry.side_charger_count();
+    const auto gs = geometry.charger_lane_gs();
+    const double half_step_m = geometry.step_m() / 2.0;
+    for (int c = first; c < config.charger_count; ++c) {
+      const int within = (c - first) % geometry.chargers_per_lane();
+      const int lane = geometry.park_lane_count() + (c - first) / geometry.chargers_per_lane();
+      const int g = gs[static_cast<std::size_t>(within / 2)];
+      const double side_m = within % 2 == 0 ? config.park_spur_m : -config.park_spur_m;
+      const auto& chain = lanes[static_cast<std::size_t>(lane)];
+      const auto charger = node("CHG" + std::to_string(c + 1), NodeKind::charger,
+                                {geometry.x_m(g) - half_step_m, geometry.lane_y_m(lane) + side_m}, {"Charger"});
+      join(chain[static_cast<std::size_t>(g)], charger, config.narrow_lanes, true);
+      join(charger, chain[static_cast<std::size_t>(g - 1)], config.narrow_lanes, true);
+    }
+  }
+
   void add_doors_and_parks() {
     for (int d = 0; d < config.door_count; ++d) {
-      const int g = geometry.door_g(d);
+      const int g = geometry.door_g(d, config.door_count, false);
+      if (config.drive_through_bays) {
+        add_door_loop(d + 1, g, false);
+        continue;
+      }
       const auto door = node("DOOR" + std::to_string(d + 1), NodeKind::door,
                              {geometry.x_m(g), geometry.south_y_m() - config.door_spur_m}, {"Door"});
       join(south[static_cast<std::size_t>(g)], door, false);
+    }
+    for (int d = 0; d < config.north_door_count; ++d) {
+      add_door_loop(config.door_count + d + 1, geometry.door_g(d, config.north_door_count, true), true);
     }
     const int park_width = id_width(config.park_count);
     const auto park_gs = geometry.park_gs();
@@ -323,6 +436,7 @@ Layout make_grid_warehouse(const GridWarehouseConfig& config) {
   builder.add_west_strip();
   builder.add_east_strip();
   builder.add_doors_and_parks();
+  if (config.drive_through_bays) builder.add_lane_chargers();
   return std::move(builder.layout);
 }
 

@@ -22,23 +22,38 @@ std::size_t grid_rack_area_aisle_nodes(const GridWarehouseConfig& config) {
   return narrow + cross + main;
 }
 
-GridWarehouseConfig grid_warehouse_for_fleet(std::size_t agvs, const FleetSizing& sizing) {
-  if (agvs == 0) throw std::invalid_argument("grid_warehouse_for_fleet: the fleet is empty");
-  if (!(sizing.agvs_per_aisle_node > 0.0 && sizing.park_spots_per_agv >= 1.0 &&
-        sizing.agvs_per_charger > 0.0 && sizing.agvs_per_door > 0.0 &&
-        sizing.agvs_per_repair > 0.0 && sizing.width_per_height > 0.0)) {
-    throw std::invalid_argument(
-        "grid_warehouse_for_fleet: ratios must be positive, park_spots_per_agv at least 1");
-  }
-  const auto fleet = static_cast<double>(agvs);
-  const auto at_least_one = [](double count) { return std::max(1, static_cast<int>(std::ceil(count))); };
-  GridWarehouseConfig config;
-  config.one_way_aisle_every = sizing.one_way_aisle_every;
-  config.park_count = at_least_one(fleet * sizing.park_spots_per_agv);
-  config.charger_count = at_least_one(fleet / sizing.agvs_per_charger);
-  config.repair_count = at_least_one(fleet / sizing.agvs_per_repair);
+namespace {
+
+// Enough rows to make any fleet up to the CLI's limit square; the search stops long before.
+constexpr int kMostBlockRows = 1000;
+
+int at_least_one(double count) { return std::max(1, static_cast<int>(std::ceil(count))); }
+
+// The fewest columns that give `target_nodes` rack-area aisle nodes with the
+// candidate's rows; the count grows linearly in the columns.
+// With rack pockets the pockets count too: an AGV at a rack stands in one.
+std::size_t counted_nodes(const GridWarehouseConfig& config) {
+  const std::size_t pockets = config.rack_pockets
+      ? static_cast<std::size_t>(2 * config.block_columns * config.block_rows * config.slots_per_rack)
+      : 0;
+  return grid_rack_area_aisle_nodes(config) + pockets;
+}
+
+int columns_for(GridWarehouseConfig candidate, std::size_t target_nodes) {
+  candidate.block_columns = 2;
+  const auto two = counted_nodes(candidate);
+  candidate.block_columns = 1;
+  const auto one = counted_nodes(candidate);
+  const auto per_column = two - one;
+  if (target_nodes <= one) return 1;
+  return 1 + static_cast<int>((target_nodes - one + per_column - 1) / per_column);
+}
+
+// The generator before issue 19: the door count in the paper's proportion,
+// capped at one every other south-aisle node.
+GridWarehouseConfig compact_for_fleet(double fleet, GridWarehouseConfig config, const FleetSizing& sizing,
+                                      std::size_t target_nodes) {
   const int doors_wanted = at_least_one(fleet / sizing.agvs_per_door);
-  const auto target_nodes = static_cast<std::size_t>(std::ceil(fleet / sizing.agvs_per_aisle_node));
 
   // Try every number of block rows; for each, the fewest columns that give
   // the target node count. Keep the one nearest the preferred aspect among
@@ -48,16 +63,7 @@ GridWarehouseConfig grid_warehouse_for_fleet(std::size_t agvs, const FleetSizing
   for (int rows = 1;; ++rows) {
     GridWarehouseConfig candidate = config;
     candidate.block_rows = rows;
-    candidate.block_columns = 1;
-    // The node count grows linearly in the columns: count(1) + (columns - 1) * per_column.
-    candidate.block_columns = 2;
-    const auto two = grid_rack_area_aisle_nodes(candidate);
-    candidate.block_columns = 1;
-    const auto one = grid_rack_area_aisle_nodes(candidate);
-    const auto per_column = two - one;
-    if (target_nodes > one) {
-      candidate.block_columns = 1 + static_cast<int>((target_nodes - one + per_column - 1) / per_column);
-    }
+    candidate.block_columns = columns_for(candidate, target_nodes);
     const GridGeometry geometry{candidate};
     candidate.door_count = std::min(doors_wanted, geometry.east_g() / 2);
     const bool fits = geometry.facility_ys().size() ==
@@ -75,6 +81,96 @@ GridWarehouseConfig grid_warehouse_for_fleet(std::size_t agvs, const FleetSizing
     if (candidate.block_columns == 1 && best) break;
   }
   return *best;
+}
+
+// Drive-through style: doors for the sized rate on both main aisles, enough
+// narrow aisles for the rack visits, facilities on both side aisles; of the
+// shapes that hold all that, the one nearest the preferred aspect.
+GridWarehouseConfig drive_through_for_fleet(double fleet, GridWarehouseConfig config,
+                                            const FleetSizing& sizing, std::size_t target_nodes) {
+  config.drive_through_bays = true;
+  config.rack_pockets = true;
+  const double rate = fleet * sizing.orders_per_agv_hour;
+  // One door on each main aisle at least, so both halves of the loop serve.
+  const int doors = std::max(2, at_least_one(rate * sizing.door_visits_per_order / sizing.door_visits_per_hour));
+  const int aisles = at_least_one(rate * sizing.rack_visits_per_order / sizing.aisle_visits_per_hour);
+  config.door_count = (doors + 1) / 2;
+  config.north_door_count = doors / 2;
+
+  // Shapes within max_aspect first; the nearest to it only if none is.
+  std::optional<GridWarehouseConfig> best, nearest;
+  double best_score = std::numeric_limits<double>::infinity();
+  double nearest_aspect = std::numeric_limits<double>::infinity();
+  for (int rows = 1; rows <= kMostBlockRows; ++rows) {
+    GridWarehouseConfig candidate = config;
+    candidate.block_rows = rows;
+    candidate.block_columns = std::max(aisles - 1, columns_for(candidate, target_nodes));
+    // Widen until both main aisles hold their doors.
+    for (;;) {
+      const GridGeometry geometry{candidate};
+      if (geometry.door_positions() >= candidate.door_count &&
+          geometry.north_door_positions() >= candidate.north_door_count) {
+        break;
+      }
+      ++candidate.block_columns;
+    }
+    const GridGeometry geometry{candidate};
+    if (geometry.side_facility_places() < candidate.repair_count) continue;
+    if (geometry.aspect() < nearest_aspect) {
+      nearest_aspect = geometry.aspect();
+      nearest = candidate;
+    }
+    if (geometry.aspect() > sizing.max_aspect) {
+      if (geometry.height_m() > geometry.width_m()) break;  // taller from here on
+      continue;
+    }
+    const double score = std::abs(std::log(geometry.width_m() / geometry.height_m() / sizing.width_per_height));
+    if (score >= best_score) break;  // taller from here on: the aspect only moves away
+    best_score = score;
+    best = candidate;
+  }
+  if (!best) best = nearest;
+  if (!best) throw std::invalid_argument("grid_warehouse_for_fleet: no shape holds the facilities");
+  return *best;
+}
+
+}  // namespace
+
+FleetSizing compact_fleet_sizing() {
+  FleetSizing sizing;
+  sizing.style = GridStyle::compact;
+  return sizing;
+}
+
+GridWarehouseConfig grid_warehouse_for_fleet(std::size_t agvs, const FleetSizing& sizing) {
+  if (agvs == 0) throw std::invalid_argument("grid_warehouse_for_fleet: the fleet is empty");
+  if (!(sizing.agvs_per_aisle_node > 0.0 && sizing.park_spots_per_agv >= 1.0 &&
+        sizing.agvs_per_charger > 0.0 && sizing.agvs_per_door > 0.0 &&
+        sizing.agvs_per_repair > 0.0 && sizing.width_per_height > 0.0 && sizing.max_aspect >= 1.0 &&
+        sizing.orders_per_agv_hour > 0.0 && sizing.door_visits_per_order > 0.0 &&
+        sizing.rack_visits_per_order > 0.0 && sizing.door_visits_per_hour > 0.0 &&
+        sizing.aisle_visits_per_hour > 0.0)) {
+    throw std::invalid_argument(
+        "grid_warehouse_for_fleet: ratios must be positive, park_spots_per_agv and max_aspect at least 1");
+  }
+  const auto fleet = static_cast<double>(agvs);
+  GridWarehouseConfig config;
+  config.one_way_aisle_every = sizing.one_way_aisle_every;
+  config.park_count = at_least_one(fleet * sizing.park_spots_per_agv);
+  config.charger_count = at_least_one(fleet / sizing.agvs_per_charger);
+  config.repair_count = at_least_one(fleet / sizing.agvs_per_repair);
+  const auto target_nodes = static_cast<std::size_t>(std::ceil(fleet / sizing.agvs_per_aisle_node));
+  return sizing.style == GridStyle::compact ? compact_for_fleet(fleet, config, sizing, target_nodes)
+                                            : drive_through_for_fleet(fleet, config, sizing, target_nodes);
+}
+
+GridCapacity grid_warehouse_capacity(const GridWarehouseConfig& config, const FleetSizing& sizing) {
+  GridCapacity capacity;
+  capacity.doors = config.door_count + config.north_door_count;
+  capacity.narrow_aisles = config.block_columns + 1;
+  capacity.door_orders_per_hour = capacity.doors * sizing.door_visits_per_hour / sizing.door_visits_per_order;
+  capacity.rack_orders_per_hour = capacity.narrow_aisles * sizing.aisle_visits_per_hour / sizing.rack_visits_per_order;
+  return capacity;
 }
 
 }  // namespace agvsim

@@ -1,35 +1,54 @@
 // A generated warehouse of any size, for scaling studies. It follows the
 // conventions of the paper's map (data/paper/paper_warehouse.hpp) so that
-// everything that runs there runs here: rack slots on two-way one-lane narrow
-// aisles, one-way wide aisles forming a circulation loop (a node holds one
-// AGV, so AGVs only pass each other where traffic circulates), and every
-// stopping place (halt, park, door, charger, repair) on a one-lane spur so an
-// AGV standing there leaves the aisle free. Every node reaches every other.
+// everything that runs there runs here: rack slots along narrow aisles,
+// one-way wide aisles forming a circulation loop (a node holds one AGV, so
+// AGVs only pass each other where traffic circulates), and every stopping
+// place (halt, park, door, charger, repair) off the aisles so an AGV standing
+// there leaves them free. Every node reaches every other.
 //
 // Coordinates: x east, y north, metres, origin at the south-west corner.
 // West to east: the west aisle (southbound), narrow aisles 0..C alternating
 // with the C rack columns, the east aisle (northbound) with the chargers and
-// repair bays on spurs east of it. South to north: door bays, the south main
-// aisle (eastbound), the rack blocks separated by cross aisles (alternately
+// repair bays east of it. South to north: door bays, the south main aisle
+// (eastbound), the rack blocks separated by cross aisles (alternately
 // eastbound and westbound), the north main aisle (westbound), then park lanes
 // (westbound) with park spots on both sides, joined to the north aisle by
-// one-way connectors. Optionally every n-th narrow aisle is one-way too. Unlike the paper's map, the west
-// aisle closes the loop: with hundreds of AGVs the two-way narrow aisles
-// alone could not carry the southbound traffic.
+// one-way connectors. Optionally every n-th narrow aisle is one-way too.
+// Unlike the paper's map, the west aisle closes the loop: with hundreds of
+// AGVs the two-way narrow aisles alone could not carry the southbound traffic.
+//
+// Two styles. The compact one (GridWarehouseConfig's defaults, the paper's
+// shape) has every door, charger and repair bay at the end of a one-lane spur
+// and the rack slots on the narrow aisles themselves. The drive-through one
+// (grid_warehouse_for_fleet's default, drive_through_bays and rack_pockets)
+// is what a large fleet needs: at 1,000 AGVs every gridlock of the compact
+// layout was two AGVs swapping at a door spur (one in the bay, one on its
+// mouth). There a door is a loop off its main aisle, entered through a queue
+// node and left to the next main-aisle node downstream, so nobody ever meets
+// head-on at a door; doors line the south side of the south main aisle and
+// the north side of the north one; chargers and repair bays are
+// drive-through too (in from one side-aisle node, out to the next one) and
+// line both the east and the west aisle; and every rack face slot is a
+// pocket beside its narrow aisle, so an AGV loading at a rack leaves the
+// aisle free (Bartholdi & Hackman, Warehouse & Distribution Science, ch. 4
+// and 5: forward-pick slots off the travel aisle, cross-docking doors on
+// opposite walls).
 //
 // Ids: rack faces are lettered like spreadsheet columns (A..Z, AA, AB, ...),
 // column c has faces 2c (west) and 2c+1 (east); slot codes are the face and
 // the slot number from the south (A01, AB117). As in the paper, a narrow
 // aisle node is named by its west face's code with the east face's code as
-// alias. Waypoints are lower-case (south-07, cross2-12, aisle03-045,
-// lane1-09); PARK01.. (alias "Park", zero-padded to the count's width),
-// DOOR1.. ("Door"), CHG1.. ("Charger"), REP1.. ("Repair"). With the
+// alias (with pockets: each pocket by its face's code, the aisle node
+// aisleKK-SS). Waypoints are lower-case (south-07, cross2-12, aisle03-045,
+// lane1-09, door3-queue); PARK01.. (alias "Park", zero-padded to the count's
+// width), DOOR1.. ("Door"), CHG1.. ("Charger"), REP1.. ("Repair"). With the
 // defaults the rack area has the paper's shape: 13 columns x 3 blocks x 8
 // slots, faces A..Z, slots 01..24.
 #pragma once
 
 #include "agvsim/graph/layout.hpp"
 
+#include <algorithm>
 #include <cstddef>
 
 namespace agvsim {
@@ -60,8 +79,22 @@ struct GridWarehouseConfig {
 
   int park_count = 30;    // park spots on the park lanes, two per lane node
   int door_count = 6;     // door bays south of the south main aisle, spread evenly
-  int charger_count = 6;  // east of the east aisle, from the south
-  int repair_count = 2;   // east of the east aisle, north of the chargers
+  int north_door_count = 0;  // door bays north of the north main aisle (needs drive_through_bays)
+  int charger_count = 6;  // east of the east aisle, from the south (drive-through: east and west)
+  int repair_count = 2;   // east of the east aisle, north of the chargers (drive-through: both)
+
+  // Doors, chargers and repair bays as drive-through loops instead of spurs:
+  // a door is entered from its main aisle through a queue node (where the
+  // next AGV for it waits off the aisle) and left to the main-aisle node two
+  // places downstream (doors are 4 main-aisle steps apart); a charger or
+  // repair bay is entered from one side-aisle node and left to the next, and
+  // they are shared between the east aisle (east of it) and the west aisle
+  // (west of it). false: the paper's spurs, everything on the east aisle.
+  bool drive_through_bays = false;
+  // Every rack face slot a one-node pocket beside its narrow aisle (the halt
+  // bays take the place of one pocket each), the aisle itself waypoints only;
+  // false: the slots are the narrow aisle's nodes, as in the paper.
+  bool rack_pockets = false;
 
   double door_spur_m = 4.0;          // south main aisle to a door bay
   double park_spur_m = 3.0;          // park lane to a park spot, either side
@@ -84,17 +117,42 @@ struct GridWarehouseConfig {
 // not fit along their aisles.
 Layout make_grid_warehouse(const GridWarehouseConfig& config);
 
-// How grid_warehouse_for_fleet scales the warehouse with the fleet; the
-// defaults are the paper's ratios (30 AGVs, 82 x 66 m map).
+// How grid_warehouse_for_fleet scales the warehouse with the fleet. The
+// defaults size the drive-through style for a rate of orders; the compact
+// style (the generator before issue 19) is compact_fleet_sizing().
+enum class GridStyle { compact, drive_through };
+
 struct FleetSizing {
+  GridStyle style = GridStyle::drive_through;
   // Paper: 30 AGVs on 434 aisle nodes (330 rack + 104 waypoint). Only the rack
-  // area's nodes are counted here, so the generated map is a little emptier.
+  // area's nodes are counted here, so the generated map is a little emptier;
+  // with rack pockets the pockets count too (an AGV at a rack stands in one).
   double agvs_per_aisle_node = 30.0 / 434.0;
   double park_spots_per_agv = 1.1;  // spare spots: an idle AGV finds a free one nearby
   double agvs_per_charger = 5.0;    // paper: 6 chargers
-  double agvs_per_door = 5.0;       // paper: 6 doors (at most one every other main-aisle node)
+  double agvs_per_door = 5.0;       // compact style only: paper's 6 doors (at most one every other main-aisle node)
   double agvs_per_repair = 15.0;    // paper: 2 repair bays
   double width_per_height = 82.0 / 66.0;  // preferred aspect of the outline
+  // Drive-through style: the outline's longer side at most this many times
+  // its shorter one (facilities on both side aisles make that possible).
+  double max_aspect = 2.0;
+
+  // Drive-through style: the rate of orders the warehouse is sized for and
+  // what one door and one narrow aisle carry (grid_warehouse_capacity).
+  // 35 orders per AGV per 8-hour shift, the scaling series' work (the paper:
+  // 125 orders/h for 30 AGVs, 4.2 per AGV).
+  double orders_per_agv_hour = 35.0 / 8.0;
+  // Door and rack visits per order of the default mix 12:12:6 (delivered
+  // door -> rack, transported rack -> door, relocated rack -> rack).
+  double door_visits_per_order = 24.0 / 30.0;
+  double rack_visits_per_order = 36.0 / 30.0;
+  // A door visit holds the door about 20 s (in, 10 s to load or unload, out):
+  // at 60 visits/h it is busy a third of the time, so the next AGV mostly
+  // finds it free and the queue node holds it when it does not.
+  double door_visits_per_hour = 60.0;
+  // A rack visit holds a pocket's mouth a few seconds on a one-way narrow
+  // aisle: 150 visits/h keep an aisle's traffic flowing.
+  double aisle_visits_per_hour = 150.0;
   // GridWarehouseConfig::one_way_aisle_every. 1: every narrow aisle one-way,
   // alternating (a unidirectional flow path). With two-way narrow aisles a
   // reactive planner (dstar-lite) wedges AGVs head-on: 300 AGVs on an 8 h
@@ -103,16 +161,34 @@ struct FleetSizing {
   int one_way_aisle_every = 1;
 };
 
+// The sizing of the generator before issue 19: compact style, doors in the
+// paper's proportion on the south main aisle only, all facilities on the
+// east aisle (1,000 AGVs: 174 x 827 m, 34 doors).
+FleetSizing compact_fleet_sizing();
+
 // A warehouse where `agvs` AGVs fit comfortably: at least one park spot per
-// AGV, chargers and doors in the paper's proportion, and as many rack-area
-// aisle nodes per AGV as the paper has. Throws std::invalid_argument for 0.
-// Large fleets get tall warehouses: the chargers and repair bays line the
-// east aisle one facility_spacing_m apart (1,000 AGVs: 267 of them, 838 m),
-// and the doors stop at one per other south-aisle node.
+// AGV, chargers in the paper's proportion, and as many rack-area aisle nodes
+// per AGV as the paper has. Drive-through style: doors on both main aisles,
+// as many as door capacity needs for agvs * orders_per_agv_hour orders/h,
+// narrow aisles enough for the rack visits, and among the shapes that hold
+// all that, the one nearest width_per_height within max_aspect. Throws
+// std::invalid_argument for 0 or a ratio that is not positive.
 GridWarehouseConfig grid_warehouse_for_fleet(std::size_t agvs, const FleetSizing& sizing = {});
 
-// Nodes the AGVs drive through (waypoints and rack slots, not spur stops) in
-// the rack area of a make_grid_warehouse(config) layout; what FleetSizing counts.
+// What a generated warehouse carries, by FleetSizing's per-door and
+// per-aisle rates: orders/h limited by the doors and by the narrow aisles.
+struct GridCapacity {
+  int doors = 0;
+  int narrow_aisles = 0;
+  double door_orders_per_hour = 0.0;  // doors * door_visits_per_hour / door_visits_per_order
+  double rack_orders_per_hour = 0.0;  // aisles * aisle_visits_per_hour / rack_visits_per_order
+  double orders_per_hour() const { return std::min(door_orders_per_hour, rack_orders_per_hour); }
+};
+GridCapacity grid_warehouse_capacity(const GridWarehouseConfig& config, const FleetSizing& sizing = {});
+
+// Nodes the AGVs drive through (waypoints and rack slots on the aisles, not
+// pockets or spur stops) in the rack area of a make_grid_warehouse(config)
+// layout; what FleetSizing counts.
 std::size_t grid_rack_area_aisle_nodes(const GridWarehouseConfig& config);
 
 }  // namespace agvsim

@@ -1,0 +1,135 @@
+// The generator's drive-through style (grid_warehouse_for_fleet's default):
+// no trap on any fleet size, every door, charger and repair bay left by
+// another aisle than it is entered by, rack slots in pockets, a square-ish
+// outline, doors on both main aisles growing with the fleet, capacity for
+// the sized rate, the same layout every time, and a short shift that ends
+// with every order served and no gridlock.
+#include "agvsim/core/order_stream.hpp"
+#include "agvsim/core/simulation.hpp"
+#include "agvsim/graph/connectivity.hpp"
+#include "agvsim/graph/grid_warehouse.hpp"
+#include "agvsim/graph/layout_traps.hpp"
+#include "agvsim/policies/registry.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace agvsim {
+namespace {
+
+class DriveThroughFleet : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(DriveThroughFleet, HasNoTrapAndIsOneComponent) {
+  const auto layout = make_grid_warehouse(grid_warehouse_for_fleet(GetParam()));
+  EXPECT_EQ(strong_component_count(layout), 1u);
+  const auto traps = find_layout_traps(layout);
+  EXPECT_TRUE(traps.empty()) << traps.size() << " traps, the first: " << traps.front().message;
+}
+
+TEST_P(DriveThroughFleet, LeavesEveryDoorChargerAndRepairBayByAnotherAisle) {
+  const auto layout = make_grid_warehouse(grid_warehouse_for_fleet(GetParam()));
+  for (const auto kind : {NodeKind::door, NodeKind::charger, NodeKind::repair}) {
+    ASSERT_FALSE(layout.nodes_of_kind(kind).empty());
+    for (const auto n : layout.nodes_of_kind(kind)) {
+      const auto in = layout.arcs_into(n);
+      const auto out = layout.arcs_from(n);
+      ASSERT_EQ(in.size(), 1u) << layout.node(n).id;
+      ASSERT_EQ(out.size(), 1u) << layout.node(n).id;
+      EXPECT_NE(in.front().to, out.front().to) << layout.node(n).id;  // arcs_into: `to` is the other end
+      EXPECT_NE(in.front().aisle, out.front().aisle) << layout.node(n).id;
+      EXPECT_EQ(layout.aisle(out.front().aisle).direction, AisleDirection::forward) << layout.node(n).id;
+    }
+  }
+}
+
+TEST_P(DriveThroughFleet, PutsEveryRackSlotInAPocketOffItsAisle) {
+  const auto layout = make_grid_warehouse(grid_warehouse_for_fleet(GetParam()));
+  for (const auto n : layout.nodes_of_kind(NodeKind::rack)) {
+    const auto out = layout.arcs_from(n);
+    ASSERT_EQ(out.size(), 1u) << layout.node(n).id;
+    EXPECT_EQ(layout.node(out.front().to).kind, NodeKind::waypoint) << layout.node(n).id;
+  }
+}
+
+TEST_P(DriveThroughFleet, IsSquareIshAndSizedForItsRate) {
+  const std::size_t agvs = GetParam();
+  const FleetSizing sizing;
+  const auto config = grid_warehouse_for_fleet(agvs, sizing);
+  const auto outline = make_grid_warehouse(config).outline();
+  const double aspect = std::max(outline.width_m, outline.height_m) / std::min(outline.width_m, outline.height_m);
+  EXPECT_LE(aspect, sizing.max_aspect) << outline.width_m << " x " << outline.height_m;
+  EXPECT_GE(config.door_count, 1);
+  EXPECT_GE(config.north_door_count, 1);
+  EXPECT_GE(grid_warehouse_capacity(config, sizing).orders_per_hour(),
+            static_cast<double>(agvs) * sizing.orders_per_agv_hour);
+}
+
+INSTANTIATE_TEST_SUITE_P(Fleets, DriveThroughFleet, ::testing::Values(10, 30, 100, 300, 1000));
+
+TEST(DriveThrough, GrowsTheDoorsWithTheFleetOnBothMainAisles) {
+  int previous = 0;
+  for (const std::size_t agvs : {30, 100, 300, 1000}) {
+    const auto config = grid_warehouse_for_fleet(agvs);
+    const int doors = config.door_count + config.north_door_count;
+    EXPECT_GT(doors, previous) << agvs;
+    EXPECT_LE(config.door_count - config.north_door_count, 1) << agvs;
+    previous = doors;
+  }
+  EXPECT_GE(previous, 70);  // 1,000 AGVs at 4,375 orders/h, 60 door visits/h each
+}
+
+TEST(DriveThrough, BuildsTheSameLayoutEveryTime) {
+  const auto a = make_grid_warehouse(grid_warehouse_for_fleet(100));
+  const auto b = make_grid_warehouse(grid_warehouse_for_fleet(100));
+  ASSERT_EQ(a.node_count(), b.node_count());
+  ASSERT_EQ(a.aisle_count(), b.aisle_count());
+  for (NodeIndex n = 0; n < a.node_count(); ++n) {
+    EXPECT_EQ(a.node(n).id, b.node(n).id);
+    EXPECT_EQ(a.node(n).position.x_m, b.node(n).position.x_m);
+    EXPECT_EQ(a.node(n).position.y_m, b.node(n).position.y_m);
+  }
+  for (std::size_t i = 0; i < a.aisle_count(); ++i) {
+    EXPECT_EQ(a.aisles()[i].from, b.aisles()[i].from);
+    EXPECT_EQ(a.aisles()[i].to, b.aisles()[i].to);
+  }
+}
+
+TEST(DriveThrough, KeepsTheCompactStyleAsItWas) {
+  const auto config = grid_warehouse_for_fleet(1000, compact_fleet_sizing());
+  EXPECT_FALSE(config.drive_through_bays);
+  EXPECT_FALSE(config.rack_pockets);
+  EXPECT_EQ(config.door_count, 34);  // the 174 x 827 m layout of issue 19
+  EXPECT_EQ(config.north_door_count, 0);
+}
+
+// 60 AGVs, a 10-minute burst of orders at the sized rate, run until done.
+TEST(DriveThrough, ServesAShortShiftOfSixtyAgvsWithoutGridlock) {
+  constexpr std::size_t kAgvs = 60;
+  const FleetSizing sizing;
+  const Layout layout = make_grid_warehouse(grid_warehouse_for_fleet(kAgvs, sizing));
+  OrderStreamConfig stream;
+  stream.hours = 10.0 / 60.0;
+  stream.rate_per_hour = static_cast<double>(kAgvs) * sizing.orders_per_agv_hour;
+  stream.seed = 1;
+  const auto orders = generate_orders(layout, stream);
+  ASSERT_GT(orders.size(), 20u);
+  for (const char* name : {"shortest", "dstar-lite"}) {
+    SimulationConfig config;
+    config.agv_count = kAgvs;
+    config.seed = 1;
+    config.unresolvable_deadlock_retry_s = 5.0;
+    auto policy = make_policy(name, layout, 1);
+    Simulation sim(layout, orders, config, *policy, nullptr, make_dispatcher("fifo-nearest"));
+    const RunResult result = sim.run();
+    EXPECT_EQ(result.status, RunStatus::completed) << name;
+    EXPECT_TRUE(result.gridlocks.empty()) << name;
+    EXPECT_GE(static_cast<double>(result.tasks_completed), 0.99 * static_cast<double>(orders.size())) << name;
+  }
+}
+
+}  // namespace
+}  // namespace agvsim
