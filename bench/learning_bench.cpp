@@ -9,6 +9,7 @@
 #include "agvsim/policies/learning/replay_buffer.hpp"
 
 #include "agvsim/policies/learning/joint_experience.hpp"
+#include "agvsim/policies/learning/kernels.hpp"
 #include "agvsim/policies/learning/maddpg.hpp"
 
 #include <benchmark/benchmark.h>
@@ -156,6 +157,8 @@ void run_full_update(benchmark::State& state, std::size_t agent_stride) {
     }
   }
   state.counters["distinct_snapshots"] = static_cast<double>(batch.snapshot_observations.cols());
+  // Which kernel variant ran (AGVSIM_ISA pins one: learning/kernels.hpp).
+  state.SetLabel(learner.kernel_table().name);
 }
 
 }  // namespace

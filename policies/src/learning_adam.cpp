@@ -5,6 +5,7 @@
 
 #include <cassert>
 #include <cmath>
+#include <type_traits>
 
 namespace agvsim::learning {
 
@@ -34,10 +35,16 @@ void BasicAdam<Scalar>::step(Parameters& parameters, const Parameters& gradients
     assert(g.rows() == parameters[b].rows() && g.cols() == parameters[b].cols());
     auto& m = first_moment_[b];
     auto& v = second_moment_[b];
-    m = beta1 * m + (Scalar{1} - beta1) * g;
-    v = beta2 * v + (Scalar{1} - beta2) * g.cwiseAbs2();
-    parameters[b].array() -= learning_rate * (m.array() / bias_correction1) /
-                             ((v.array() / bias_correction2).sqrt() + epsilon);
+    if constexpr (std::is_same_v<Scalar, float>) {
+      kernels_->adam_step(parameters[b].data(), m.data(), v.data(), g.data(), g.size(),
+                          kernels::AdamStep{beta1, beta2, learning_rate, epsilon, bias_correction1,
+                                            bias_correction2});
+    } else {
+      m = beta1 * m + (Scalar{1} - beta1) * g;
+      v = beta2 * v + (Scalar{1} - beta2) * g.cwiseAbs2();
+      parameters[b].array() -= learning_rate * (m.array() / bias_correction1) /
+                               ((v.array() / bias_correction2).sqrt() + epsilon);
+    }
   }
 }
 

@@ -4,10 +4,32 @@
 // Environments", NeurIPS 2017 (uniform replay, sampled with replacement).
 #include "agvsim/policies/learning/joint_experience.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <numeric>
 
 namespace agvsim::learning {
+namespace {
+
+// Writes the index of the 1 of each block of `width` rows of the column (-1
+// for an all-zero block) to out; false if some block is neither.
+template <typename Column>
+bool one_hot_indices(const Column& column, Eigen::Index width, std::int32_t* out) {
+  const Eigen::Index blocks = column.size() / width;
+  for (Eigen::Index g = 0; g < blocks; ++g) {
+    std::int32_t index = -1;
+    for (Eigen::Index r = 0; r < width; ++r) {
+      const auto value = column(g * width + r);
+      if (value == 0) continue;
+      if (value != 1 || index >= 0) return false;
+      index = static_cast<std::int32_t>(r);
+    }
+    out[g] = index;
+  }
+  return true;
+}
+
+}  // namespace
 
 JointExperience::JointExperience(const JointExperienceConfig& config)
     : config_(config),
@@ -17,7 +39,9 @@ JointExperience::JointExperience(const JointExperienceConfig& config)
                static_cast<Eigen::Index>(config.snapshot_capacity)),
       transitions_(config.agents),
       slot_use_(config.snapshot_capacity, 0),
-      slot_column_(config.snapshot_capacity, 0) {
+      slot_column_(config.snapshot_capacity, 0),
+      action_indices_(config.snapshot_capacity * config.agents, -1),
+      one_hot_(config.snapshot_capacity, 0) {
   assert(config.snapshot_capacity > 0 && config.agents > 0);
 }
 
@@ -30,6 +54,11 @@ JointExperience::SnapshotId JointExperience::add_snapshot(const Eigen::MatrixXd&
   // Column-major: reshaping stacks agent 0's observation first.
   observations_.col(slot(id)) = observations.reshaped().cast<float>();
   actions_.col(slot(id)) = actions.reshaped().cast<float>();
+  const auto s = static_cast<std::size_t>(slot(id));
+  one_hot_[s] = one_hot_indices(actions_.col(slot(id)), config_.action_dim,
+                                action_indices_.data() + s * config_.agents)
+                    ? 1
+                    : 0;
   return id;
 }
 
@@ -93,9 +122,20 @@ void JointExperience::sample(std::size_t agent, std::size_t batch, std::mt19937_
   // resize() keeps the allocation when the size does not change.
   out.snapshot_observations.resize(observations_.rows(), columns);
   out.snapshot_actions.resize(actions_.rows(), columns);
+  bool one_hot = true;
   for (Eigen::Index c = 0; c < columns; ++c) {
     out.snapshot_observations.col(c) = observations_.col(order[static_cast<std::size_t>(c)]);
     out.snapshot_actions.col(c) = actions_.col(order[static_cast<std::size_t>(c)]);
+    one_hot = one_hot && one_hot_[static_cast<std::size_t>(order[static_cast<std::size_t>(c)])] != 0;
+  }
+  const std::size_t n = config_.agents;
+  out.snapshot_action_indices.clear();
+  if (one_hot) {
+    out.snapshot_action_indices.resize(order.size() * n);
+    for (std::size_t c = 0; c < order.size(); ++c) {
+      const std::int32_t* first = action_indices_.data() + static_cast<std::size_t>(order[c]) * n;
+      std::copy(first, first + n, out.snapshot_action_indices.data() + c * n);
+    }
   }
   out.from.resize(batch);
   out.to.resize(batch);

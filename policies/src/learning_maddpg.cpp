@@ -3,14 +3,34 @@
 #include "agvsim/policies/learning/gumbel_softmax.hpp"
 #include "agvsim/policies/learning/parameters.hpp"
 
+#include "learning_kernels_eigen.hpp"
+
 #include <cassert>
+#include <stdexcept>
 #include <string>
 
 namespace agvsim::learning {
+namespace {
+
+const kernels::Table& kernels_of(const MaddpgConfig& config) {
+  if (!config.kernel_isa) return kernels::selected();
+  if (!kernels::supported(*config.kernel_isa)) {
+    throw std::runtime_error(std::string("MADDPG: no ") + kernels::isa_name(*config.kernel_isa) +
+                             " kernels in this build or on this CPU");
+  }
+  return *kernels::built(*config.kernel_isa);
+}
+
+}  // namespace
+
 MaddpgLearner::MaddpgLearner(std::size_t agents, Eigen::Index observation_dim,
                              Eigen::Index action_dim, const MaddpgConfig& config,
                              std::mt19937_64& rng)
-    : agents_(agents), observation_dim_(observation_dim), action_dim_(action_dim), config_(config) {
+    : agents_(agents),
+      observation_dim_(observation_dim),
+      action_dim_(action_dim),
+      config_(config),
+      kernels_(&kernels_of(config)) {
   const auto n = static_cast<Eigen::Index>(agents);
   const Eigen::Index identity = config.share_parameters ? n : 0;
   const MlpConfig actor{observation_dim + identity, action_dim, config.hidden_dims};
@@ -19,6 +39,8 @@ MaddpgLearner::MaddpgLearner(std::size_t agents, Eigen::Index observation_dim,
   for (std::size_t g = 0; g < groups; ++g) {
     Mlp a(actor, rng);
     Mlp c(critic, rng);
+    a.set_kernels(*kernels_);
+    c.set_kernels(*kernels_);
     auto& params = a.parameters();
     for (std::size_t p = params.size() - 2; p < params.size(); ++p) {
       params[p] *= static_cast<float>(config.actor_output_init_scale);
@@ -29,6 +51,8 @@ MaddpgLearner::MaddpgLearner(std::size_t agents, Eigen::Index observation_dim,
     critic_adam.learning_rate = config.critic_learning_rate;
     nets_.push_back(Networks{a, c, a, c, Adam(actor_adam, a.parameters()),
                              Adam(critic_adam, c.parameters()), 0});
+    nets_.back().actor_optimizer.set_kernels(*kernels_);
+    nets_.back().critic_optimizer.set_kernels(*kernels_);
   }
 }
 
@@ -43,12 +67,18 @@ Eigen::MatrixXf MaddpgLearner::with_identity(std::size_t agent, const Eigen::Mat
 
 Eigen::MatrixXf MaddpgLearner::critic_first_preactivation(const Mlp& critic, std::size_t agent,
                                                           const Eigen::Ref<const Eigen::MatrixXf>& x,
-                                                          const Eigen::Ref<const Eigen::MatrixXf>& a) const {
+                                                          const Eigen::Ref<const Eigen::MatrixXf>& a,
+                                                          const std::int32_t* one_hot) const {
   assert(x.rows() == static_cast<Eigen::Index>(agents_) * observation_dim_ && a.cols() == x.cols());
   const Eigen::MatrixXf& w = critic.parameters()[0];
   Eigen::MatrixXf z;
-  z.noalias() = w.leftCols(x.rows()) * x;
-  z.noalias() += w.middleCols(x.rows(), a.rows()) * a;
+  kernels::product(*kernels_, z, w.leftCols(x.rows()), false, x, false);
+  if (one_hot != nullptr) {
+    kernels_->add_one_hot_product(kernels::view(w.middleCols(x.rows(), a.rows())), one_hot,
+                                  static_cast<Eigen::Index>(agents_), action_dim_, kernels::mutable_view(z));
+  } else {
+    kernels::product(*kernels_, z, w.middleCols(x.rows(), a.rows()), false, a, false, true);
+  }
   Eigen::VectorXf shift = critic.parameters()[1].col(0);
   // The one-hot identity row of a shared critic selects one column of W0.
   if (config_.share_parameters) shift += w.col(x.rows() + a.rows() + static_cast<Eigen::Index>(agent));
@@ -59,13 +89,20 @@ Eigen::MatrixXf MaddpgLearner::critic_first_preactivation(const Mlp& critic, std
 void MaddpgLearner::critic_first_layer_gradients(std::size_t agent, const Eigen::MatrixXf& delta,
                                                  const Eigen::Ref<const Eigen::MatrixXf>& x,
                                                  const Eigen::Ref<const Eigen::MatrixXf>& a,
-                                                 ParameterList& gradients) const {
+                                                 const std::int32_t* one_hot, ParameterList& gradients) const {
   const Eigen::Index joint_rows = x.rows() + a.rows();
   const Eigen::Index identity = config_.share_parameters ? static_cast<Eigen::Index>(agents_) : 0;
   Eigen::MatrixXf& dw = gradients[0];
   dw.resize(delta.rows(), joint_rows + identity);
-  dw.leftCols(x.rows()).noalias() = delta * x.transpose();
-  dw.middleCols(x.rows(), a.rows()).noalias() = delta * a.transpose();
+  auto dw_x = dw.leftCols(x.rows());
+  kernels_->multiply(kernels::view(delta), false, kernels::view(x), true, kernels::mutable_view(dw_x), false);
+  auto dw_a = dw.middleCols(x.rows(), a.rows());
+  if (one_hot != nullptr) {
+    kernels_->one_hot_outer_product(kernels::view(delta), one_hot, static_cast<Eigen::Index>(agents_),
+                                    action_dim_, kernels::mutable_view(dw_a), false);
+  } else {
+    kernels_->multiply(kernels::view(delta), false, kernels::view(a), true, kernels::mutable_view(dw_a), false);
+  }
   gradients[1] = delta.rowwise().sum();
   if (identity > 0) {
     dw.rightCols(identity).setZero();
@@ -97,7 +134,7 @@ Eigen::MatrixXf MaddpgLearner::actor_logits(std::size_t agent,
 Eigen::RowVectorXf MaddpgLearner::critic_value(std::size_t agent, const Eigen::MatrixXf& x,
                                                const Eigen::MatrixXf& a) const {
   const Mlp& critic = nets(agent).critic;
-  return critic.predict_from_first_preactivation(critic_first_preactivation(critic, agent, x, a));
+  return critic.predict_from_first_preactivation(critic_first_preactivation(critic, agent, x, a, nullptr));
 }
 
 Eigen::RowVectorXf MaddpgLearner::td_targets(std::size_t agent, const JointBatch& batch,
@@ -109,6 +146,10 @@ Eigen::RowVectorXf MaddpgLearner::td_targets(std::size_t agent, const JointBatch
   const Eigen::Index to_columns = batch.to_columns();
   const auto next_x = batch.snapshot_observations.rightCols(to_columns);
   const auto next_a = batch.snapshot_actions.rightCols(to_columns);
+  const std::int32_t* next_one_hot =
+      batch.snapshot_action_indices.empty()
+          ? nullptr
+          : batch.snapshot_action_indices.data() + batch.first_to_column * static_cast<Eigen::Index>(agents_);
   // The others are mid-move at o' (they decide on their own clocks), so their
   // part of a' is what they are doing then: the stored latest actions. Only
   // agent i decides at o', with its target actor (one forward, not N); its
@@ -119,9 +160,10 @@ Eigen::RowVectorXf MaddpgLearner::td_targets(std::size_t agent, const JointBatch
   shape_logits(next_own, logits);
   const Eigen::MatrixXf sample = gumbel_softmax(logits, config_.gumbel_temperature, rng);
   Eigen::MatrixXf z0 =
-      critic_first_preactivation(net.target_critic, agent, next_x, next_a)(Eigen::all, batch.to);
-  z0.noalias() += net.target_critic.parameters()[0].middleCols(n * d + i * k, k) *
-                  (sample - next_a.middleRows(i * k, k)(Eigen::all, batch.to));
+      critic_first_preactivation(net.target_critic, agent, next_x, next_a, next_one_hot)(Eigen::all, batch.to);
+  const Eigen::MatrixXf own_change = sample - next_a.middleRows(i * k, k)(Eigen::all, batch.to);
+  kernels::product(*kernels_, z0, net.target_critic.parameters()[0].middleCols(n * d + i * k, k), false,
+                   own_change, false, true);
   const Eigen::RowVectorXf next_q = net.target_critic.predict_from_first_preactivation(std::move(z0));
   const auto own = static_cast<float>(config_.discount);
   Eigen::RowVectorXf discount = Eigen::RowVectorXf::Constant(batch.size(), own);
@@ -145,7 +187,8 @@ MaddpgUpdateStats MaddpgLearner::update(std::size_t agent, const JointBatch& bat
   const Eigen::RowVectorXf y = td_targets(agent, batch, rng);
   const auto x = batch.snapshot_observations.leftCols(batch.from_columns);
   const auto a = batch.snapshot_actions.leftCols(batch.from_columns);
-  Eigen::MatrixXf z0 = critic_first_preactivation(net.critic, agent, x, a)(Eigen::all, batch.from);
+  const std::int32_t* one_hot = batch.snapshot_action_indices.empty() ? nullptr : batch.snapshot_action_indices.data();
+  Eigen::MatrixXf z0 = critic_first_preactivation(net.critic, agent, x, a, one_hot)(Eigen::all, batch.from);
   const Eigen::RowVectorXf error = net.critic.forward_from_first_preactivation(z0) - y;
   stats.critic_loss = static_cast<double>(error.squaredNorm() * inv_b);
   ParameterList critic_grads(net.critic.parameters().size());
@@ -155,7 +198,7 @@ MaddpgUpdateStats MaddpgLearner::update(std::size_t agent, const JointBatch& bat
   for (Eigen::Index c = 0; c < b; ++c) {
     column_delta.col(batch.from[static_cast<std::size_t>(c)]) += critic_delta.col(c);
   }
-  critic_first_layer_gradients(agent, column_delta, x, a, critic_grads);
+  critic_first_layer_gradients(agent, column_delta, x, a, one_hot, critic_grads);
 
   // Actor: climb Q_i with agent i's action replaced by its relaxed sample (Eq. 3).
   // The mask and the prior only shift the logits, so the gradient reaches
@@ -167,14 +210,16 @@ MaddpgUpdateStats MaddpgLearner::update(std::size_t agent, const JointBatch& bat
   const Eigen::MatrixXf noise = sample_gumbel<float>(k, b, rng);
   const Eigen::MatrixXf sample = gumbel_softmax_with_noise(shaped, noise, config_.gumbel_temperature);
   const auto own_weights = net.critic.parameters()[0].middleCols(n * d + i * k, k);
-  z0.noalias() += own_weights * (sample - a.middleRows(i * k, k)(Eigen::all, batch.from));
+  const Eigen::MatrixXf own_change = sample - a.middleRows(i * k, k)(Eigen::all, batch.from);
+  kernels::product(*kernels_, z0, own_weights, false, own_change, false, true);
   const Eigen::RowVectorXf q_actor = net.critic.forward_from_first_preactivation(std::move(z0));
   const float penalty_scale =
       static_cast<float>(config_.actor_logit_penalty) / static_cast<float>(logits.size());
   stats.actor_loss = static_cast<double>(-q_actor.mean() + penalty_scale * logits.squaredNorm());
   const Eigen::MatrixXf actor_delta =
       net.critic.first_layer_delta(Eigen::RowVectorXf::Constant(b, -inv_b), nullptr);
-  const Eigen::MatrixXf d_sample = own_weights.transpose() * actor_delta;
+  Eigen::MatrixXf d_sample;
+  kernels::product(*kernels_, d_sample, own_weights, true, actor_delta, false);
   Eigen::MatrixXf d_shaped = gumbel_softmax_backward(sample, d_sample, config_.gumbel_temperature);
   if (config_.residual_logit_bound > 0.0) {  // through c * tanh(raw / c)
     const auto c = static_cast<float>(config_.residual_logit_bound);

@@ -5,6 +5,7 @@
 // Y. Bengio, AISTATS 2010 (Xavier init).
 #include "agvsim/policies/learning/mlp.hpp"
 
+#include "learning_kernels_eigen.hpp"
 #include "model_payload_limits.hpp"
 
 #include <fmt/format.h>
@@ -80,7 +81,7 @@ void BasicMlp<Scalar>::run_from_first_preactivation(Matrix z0) {
   activations_[1] = std::move(z0);
   for (std::size_t l = 1; l < layer_count(); ++l) {
     activations_[l] = activations_[l].cwiseMax(Scalar{0});
-    activations_[l + 1].noalias() = parameters_[2 * l] * activations_[l];
+    kernels::product(*kernels_, activations_[l + 1], parameters_[2 * l], false, activations_[l], false);
     activations_[l + 1].colwise() += parameters_[2 * l + 1].col(0);
   }
 }
@@ -88,7 +89,8 @@ void BasicMlp<Scalar>::run_from_first_preactivation(Matrix z0) {
 template <typename Scalar>
 auto BasicMlp<Scalar>::forward(const Matrix& input) -> const Matrix& {
   assert(input.rows() == input_dim());
-  Matrix z0 = parameters_[0] * input;
+  Matrix z0;
+  kernels::product(*kernels_, z0, parameters_[0], false, input, false);
   z0.colwise() += parameters_[1].col(0);
   run_from_first_preactivation(std::move(z0));
   activations_[0] = input;
@@ -105,7 +107,8 @@ auto BasicMlp<Scalar>::forward_from_first_preactivation(Matrix z0) -> const Matr
 template <typename Scalar>
 auto BasicMlp<Scalar>::predict(const Matrix& input) const -> Matrix {
   assert(input.rows() == input_dim());
-  Matrix z0 = parameters_[0] * input;
+  Matrix z0;
+  kernels::product(*kernels_, z0, parameters_[0], false, input, false);
   z0.colwise() += parameters_[1].col(0);
   return predict_from_first_preactivation(std::move(z0));
 }
@@ -116,7 +119,8 @@ auto BasicMlp<Scalar>::predict_from_first_preactivation(Matrix z0) const -> Matr
   Matrix x = std::move(z0);
   for (std::size_t l = 1; l < layer_count(); ++l) {
     x = x.cwiseMax(Scalar{0});
-    Matrix z = parameters_[2 * l] * x;
+    Matrix z;
+    kernels::product(*kernels_, z, parameters_[2 * l], false, x, false);
     z.colwise() += parameters_[2 * l + 1].col(0);
     x = std::move(z);
   }
@@ -141,11 +145,12 @@ auto BasicMlp<Scalar>::first_layer_delta(const Matrix& d_output, Parameters* gra
   for (std::size_t l = layer_count(); l-- > 1;) {
     const Matrix& layer_input = activations_[l];
     if (gradients != nullptr) {
-      (*gradients)[2 * l].noalias() = delta * layer_input.transpose();
+      kernels::product(*kernels_, (*gradients)[2 * l], delta, false, layer_input, true);
       (*gradients)[2 * l + 1] = delta.rowwise().sum();
     }
     // ReLU passes gradient only where its output was positive.
-    const Matrix d_layer_input = parameters_[2 * l].transpose() * delta;
+    Matrix d_layer_input;
+    kernels::product(*kernels_, d_layer_input, parameters_[2 * l], true, delta, false);
     delta = (layer_input.array() > Scalar{0}).select(d_layer_input, Scalar{0});
   }
   return delta;
@@ -157,7 +162,7 @@ auto BasicMlp<Scalar>::parameter_gradients(const Matrix& d_output) const -> Para
          "parameter gradients need a forward() with the input first");
   Parameters grads(parameters_.size());
   const Matrix delta = first_layer_delta(d_output, &grads);
-  grads[0].noalias() = delta * activations_[0].transpose();
+  kernels::product(*kernels_, grads[0], delta, false, activations_[0], true);
   grads[1] = delta.rowwise().sum();
   return grads;
 }
@@ -166,7 +171,10 @@ template <typename Scalar>
 auto BasicMlp<Scalar>::input_gradient_rows(const Matrix& d_output, Eigen::Index first_row,
                                            Eigen::Index rows) const -> Matrix {
   assert(first_row >= 0 && rows >= 0 && first_row + rows <= input_dim());
-  return parameters_[0].middleCols(first_row, rows).transpose() * first_layer_delta(d_output, nullptr);
+  Matrix out;
+  kernels::product(*kernels_, out, parameters_[0].middleCols(first_row, rows), true,
+                   first_layer_delta(d_output, nullptr), false);
+  return out;
 }
 
 template <typename Scalar>

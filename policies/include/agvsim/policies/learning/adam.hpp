@@ -5,6 +5,7 @@
 // (MADDPG trains actors and critics with Adam, learning rate 1e-2).
 #pragma once
 
+#include "agvsim/policies/learning/kernels.hpp"
 #include "agvsim/policies/learning/parameters.hpp"
 
 #include <cstdint>
@@ -32,12 +33,15 @@ class BasicAdam {
 
   const AdamConfig& config() const { return config_; }
   std::int64_t step_count() const { return step_count_; }
+  // The kernel variant a float step runs on (kernels::selected() unless set).
+  void set_kernels(const kernels::Table& table) { kernels_ = &table; }
 
  private:
   AdamConfig config_;
   Parameters first_moment_;
   Parameters second_moment_;
   std::int64_t step_count_ = 0;
+  const kernels::Table* kernels_ = &kernels::selected();
 };
 
 using Adam = BasicAdam<float>;

@@ -50,6 +50,12 @@ struct JointBatch {
   // decisions come at irregular times, a semi-MDP); negative where the
   // learner's own MaddpgConfig::discount applies.
   Eigen::RowVectorXf discounts;
+  // Per column, per agent, where the 1 of the agent's action block is (-1:
+  // the block is zero), column c's N entries from c * N: the learner then
+  // gathers columns of the critic's weights instead of multiplying the
+  // one-hot block (1/5 of the work of that block, and its gradient a
+  // scatter-add). Empty when some block in the batch is not one-hot.
+  std::vector<std::int32_t> snapshot_action_indices;
 
   Eigen::Index size() const { return rewards.cols(); }
   Eigen::Index to_columns() const { return snapshot_observations.cols() - first_to_column; }
@@ -62,6 +68,7 @@ struct JointBatch {
 
 // A batch whose samples each have snapshots of their own, from one column
 // per sample of o, a, r, o', a', done.
+// It carries no action indices (the learner multiplies the action block).
 JointBatch dense_joint_batch(const Eigen::MatrixXf& observations, const Eigen::MatrixXf& actions,
                              const Eigen::RowVectorXf& rewards,
                              const Eigen::MatrixXf& next_observations,
@@ -111,6 +118,10 @@ class JointExperience {
   std::vector<std::uint8_t> slot_use_;
   std::vector<Eigen::Index> slot_column_;
   std::vector<Eigen::Index> picked_;  // sample()'s transition draws
+  // Per slot the agents' action indices (JointBatch::snapshot_action_indices)
+  // and whether every block of the slot is one-hot or zero.
+  std::vector<std::int32_t> action_indices_;
+  std::vector<std::uint8_t> one_hot_;
 };
 
 }  // namespace agvsim::learning

@@ -14,11 +14,14 @@
 
 #include "agvsim/policies/learning/adam.hpp"
 #include "agvsim/policies/learning/joint_experience.hpp"
+#include "agvsim/policies/learning/kernels.hpp"
 #include "agvsim/policies/learning/mlp.hpp"
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -52,6 +55,10 @@ struct MaddpgConfig {
   // Critic-only updates before the actor starts following the critic (its
   // early gradients are noise; cf. TD3's delayed policy updates, Fujimoto et al. 2018).
   std::size_t actor_delay_updates = 0;
+  // The kernel variant every network and optimiser of the learner runs on;
+  // none: kernels::selected() (AGVSIM_ISA, else the CPU's widest). The
+  // constructor throws std::runtime_error if this build or CPU lacks it.
+  std::optional<kernels::Isa> kernel_isa;
 };
 
 // Subtracted from the logit of a masked action.
@@ -71,6 +78,8 @@ class MaddpgLearner {
   Eigen::Index observation_dim() const { return observation_dim_; }
   Eigen::Index action_dim() const { return action_dim_; }
   const MaddpgConfig& config() const { return config_; }
+  // The kernels the learner computes with (its name says which ISA ran).
+  const kernels::Table& kernel_table() const { return *kernels_; }
 
   // Logits of agent i's actor (online network) for observations (obs_dim x B),
   // masked and shifted by the prior where the config says so.
@@ -108,20 +117,25 @@ class MaddpgLearner {
   // Appends the agent's one-hot index when parameters are shared.
   Eigen::MatrixXf with_identity(std::size_t agent, const Eigen::MatrixXf& input) const;
   // The critic's first-layer pre-activation W0 [x; a; e_i] + b0, from the
-  // column blocks of W0 one by one, never building the joint input.
+  // column blocks of W0 one by one, never building the joint input; with
+  // one_hot (JointBatch::snapshot_action_indices of these columns) the
+  // action block is a gather of W0's columns.
   Eigen::MatrixXf critic_first_preactivation(const Mlp& critic, std::size_t agent,
                                              const Eigen::Ref<const Eigen::MatrixXf>& joint_observations,
-                                             const Eigen::Ref<const Eigen::MatrixXf>& joint_actions) const;
-  // dLoss/dW0 and dLoss/db0 of a critic from dLoss/dz0, block by block likewise.
+                                             const Eigen::Ref<const Eigen::MatrixXf>& joint_actions,
+                                             const std::int32_t* one_hot) const;
+  // dLoss/dW0 and dLoss/db0 of a critic from dLoss/dz0, block by block
+  // likewise (the one-hot action block's as a scatter-add).
   void critic_first_layer_gradients(std::size_t agent, const Eigen::MatrixXf& delta,
                                     const Eigen::Ref<const Eigen::MatrixXf>& joint_observations,
                                     const Eigen::Ref<const Eigen::MatrixXf>& joint_actions,
-                                    ParameterList& gradients) const;
+                                    const std::int32_t* one_hot, ParameterList& gradients) const;
 
   std::size_t agents_;
   Eigen::Index observation_dim_;
   Eigen::Index action_dim_;
   MaddpgConfig config_;
+  const kernels::Table* kernels_;
   std::vector<Networks> nets_;
 };
 

@@ -14,6 +14,7 @@
 // are of the loss as given: averaging over the batch is the caller's choice.
 #pragma once
 
+#include "agvsim/policies/learning/kernels.hpp"
 #include "agvsim/policies/learning/parameters.hpp"
 
 #include <Eigen/Core>
@@ -101,6 +102,11 @@ class BasicMlp {
   Eigen::Index output_dim() const { return layer_dims_.back(); }
   std::size_t layer_count() const { return layer_dims_.size() - 1; }
 
+  // The kernel variant the float products run on (kernels::selected() unless
+  // set): a test compares variants, a learner keeps all its networks on one.
+  void set_kernels(const kernels::Table& table) { kernels_ = &table; }
+  const kernels::Table& kernel_table() const { return *kernels_; }
+
   // Text format, exact for the scalar type (shortest round-trip digits):
   // header line, layer widths, then every parameter block row by row.
   void write(std::ostream& out) const;
@@ -120,6 +126,7 @@ class BasicMlp {
   // activations_[l] the output of layer l (after ReLU for hidden layers);
   // empty until the first forward pass.
   std::vector<Matrix> activations_;
+  const kernels::Table* kernels_ = &kernels::selected();
 };
 
 using Mlp = BasicMlp<float>;
