@@ -31,6 +31,18 @@ TEST_F(LayoutGenerateCli, WritesAValidLayoutFolderWithAParkSpotPerAgv) {
   EXPECT_NE(validated.out.find("valid"), std::string::npos);
 }
 
+TEST_F(LayoutGenerateCli, PrintsTheRateItIsSizedForAndKeepsTheCompactStyle) {
+  const auto run = agvsim("layout generate --agvs 100 -o " + quoted(path("sized")));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("sized for 100 AGVs, about 438 orders/h"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("doors 3 south + 3 north"), std::string::npos) << run.out;
+  const auto compact = agvsim("layout generate --agvs 100 --style compact -o " + quoted(path("compact")));
+  ASSERT_EQ(compact.exit_code, 0) << compact.out << compact.err;
+  EXPECT_EQ(compact.out.find("sized for"), std::string::npos) << compact.out;
+  EXPECT_NE(compact.out.find("20 doors"), std::string::npos) << compact.out;  // as before issue 19
+  EXPECT_EQ(agvsim("layout generate --agvs 10 --style tidal -o " + quoted(path("none"))).exit_code, 2);
+}
+
 TEST_F(LayoutGenerateCli, RefusesAnEmptyFleetOrAMissingOutput) {
   EXPECT_EQ(agvsim("layout generate --agvs 0 -o " + quoted(path("none"))).exit_code, 2);
   EXPECT_EQ(agvsim("layout generate --agvs 10").exit_code, 2);
