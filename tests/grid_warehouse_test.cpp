@@ -159,8 +159,10 @@ TEST(GridWarehouse, LetsEveryParkedAgvReachTheNorthAisleWithoutCrossingThePark) 
   // Out of the spot, west along its lane to the next southbound connector
   // (every second one), down through the lanes.
   const double step_m = (config.narrow_aisle_width_m + config.rack_depth_m) / 2.0;
+  // The north doors' row, when there is one, lies between the aisle and the lanes.
+  const double doors_m = config.north_door_count > 0 ? config.door_spur_m : 0.0;
   const double bound_m = config.park_spur_m + 2.0 * config.park_connector_spacing * step_m +
-                         static_cast<double>(lane_ys.size()) * config.park_lane_spacing_m;
+                         static_cast<double>(lane_ys.size()) * config.park_lane_spacing_m + doors_m;
   RoutePlanner planner(layout);
   for (const auto park : layout.nodes_of_kind(NodeKind::park)) {
     const auto route = planner.shortest_route_to_any(park, north);
