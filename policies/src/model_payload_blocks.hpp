@@ -212,13 +212,17 @@ class BlockReader {
   // A block of exactly rows x cols elements of type T read into `out`.
   template <class T>
   void exact(T* out, std::uint64_t rows, std::uint64_t cols, std::string_view what) {
-    const std::uint64_t start = offset_;
-    const BlockShape shape = next<T>(what);
-    if (shape.rows != rows || shape.cols != cols) {
-      fail(start, what_ + ": shape " + std::to_string(shape.rows) + " x " + std::to_string(shape.cols) +
-                      " where the model has " + std::to_string(rows) + " x " + std::to_string(cols));
-    }
-    data(out, shape);
+    data(out, exact_shape<T>(rows, cols, what));
+  }
+
+  // The same into a new vector, allocated only once the block's header says
+  // it is that shape and its data is in the payload.
+  template <class T>
+  std::vector<T> exact_vector(std::uint64_t rows, std::uint64_t cols, std::string_view what) {
+    const BlockShape shape = exact_shape<T>(rows, cols, what);
+    std::vector<T> values(static_cast<std::size_t>(shape.rows * shape.cols));
+    data(values.data(), shape);
+    return values;
   }
 
   // A block of `rows` rows and any column count (checked by next()).
@@ -265,6 +269,16 @@ class BlockReader {
   }
 
  private:
+  template <class T>
+  BlockShape exact_shape(std::uint64_t rows, std::uint64_t cols, std::string_view what) {
+    const std::uint64_t start = offset_;
+    const BlockShape shape = next<T>(what);
+    if (shape.rows != rows || shape.cols != cols) {
+      fail(start, what_ + ": shape " + std::to_string(shape.rows) + " x " + std::to_string(shape.cols) +
+                      " where the model has " + std::to_string(rows) + " x " + std::to_string(cols));
+    }
+    return shape;
+  }
   static std::uint64_t position(std::istream& in) {
     const auto here = in.tellg();
     return here < 0 ? 0 : static_cast<std::uint64_t>(here);

@@ -113,8 +113,8 @@ void QLearningPolicy::load(std::istream& in) {
     check_block_count(section, 2 * static_cast<std::uint64_t>(agents), agents, 2);
     for (std::size_t t = 0; t < tables.size(); ++t) {
       const std::vector<std::uint64_t> keys = read_keys(section, t);
-      std::vector<double> values(keys.size() * kActionCount);
-      section.exact(values.data(), kActionCount, keys.size(), "table " + std::to_string(t) + " values");
+      const std::vector<double> values =
+          section.exact_vector<double>(kActionCount, keys.size(), "table " + std::to_string(t) + " values");
       tables[t].reserve(keys.size());
       for (std::size_t i = 0; i < keys.size(); ++i) {
         ActionValues q{};
@@ -187,10 +187,11 @@ void RouteQLearningPolicy::load(std::istream& in) {
     check_block_count(section, 3 * static_cast<std::uint64_t>(count), count, 3);
     for (std::size_t t = 0; t < tables.size(); ++t) {
       const std::vector<std::uint64_t> keys = read_keys(section, t);
-      std::vector<double> delta(keys.size() * kRouteActionCount);
-      std::vector<std::uint32_t> visits(keys.size() * kRouteActionCount);
-      section.exact(delta.data(), kRouteActionCount, keys.size(), "table " + std::to_string(t) + " values");
-      section.exact(visits.data(), kRouteActionCount, keys.size(), "table " + std::to_string(t) + " visits");
+      // Each block is allocated only after its header is checked against the bytes left.
+      const std::vector<double> delta =
+          section.exact_vector<double>(kRouteActionCount, keys.size(), "table " + std::to_string(t) + " values");
+      const std::vector<std::uint32_t> visits = section.exact_vector<std::uint32_t>(
+          kRouteActionCount, keys.size(), "table " + std::to_string(t) + " visits");
       tables[t].reserve(keys.size());
       for (std::size_t i = 0; i < keys.size(); ++i) {
         Entry e;
