@@ -157,6 +157,36 @@ TEST(EcoPolicy, PaperScenarioCompletesAllThirtyTasksWithoutCollision) {
   EXPECT_TRUE(violations.empty()) << violations.front().what;
 }
 
+// The paper's 30 AGVs plan one by one at t = 0; later repairs free slots an
+// AGV already standing for minutes would never see without asking again.
+TEST(EcoPolicy, RecheckingLongPlannedWaitsTakesTheGapsOthersLeaveAndSpendsLess) {
+  const PaperScenario p;
+  const auto run_with = [&](double recheck_s, std::size_t& shortened) {
+    EcoPolicyConfig config;
+    config.seed = 1;
+    config.wait_recheck_s = recheck_s;
+    EcoPolicy eco(p.layout, config);
+    SimulationConfig sim_config;
+    sim_config.seed = 1;
+    Simulation sim(p.layout, p.tasks, sim_config, eco);
+    TraceRecorder trace;
+    sim.add_observer(trace);
+    RunResult result = sim.run();
+    EXPECT_EQ(result.tasks_completed, 30u);
+    const auto violations = validate(p.layout, trace.events);
+    EXPECT_TRUE(violations.empty()) << violations.front().what;
+    shortened = eco.stats().shortened_waits;
+    return result;
+  };
+  std::size_t shortened_without = 0, shortened_with = 0;
+  const RunResult without = run_with(0.0, shortened_without);
+  const RunResult with = run_with(EcoPolicyConfig{}.wait_recheck_s, shortened_with);
+  EXPECT_EQ(shortened_without, 0u);
+  EXPECT_GT(shortened_with, 0u);
+  EXPECT_LT(with.total_energy_j, without.total_energy_j);
+  EXPECT_LT(with.makespan_s, without.makespan_s);
+}
+
 TEST(EcoPolicy, SameSeedSameRun) {
   const PaperScenario p;
   const RunResult a = run_paper(p, 7);

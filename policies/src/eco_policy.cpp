@@ -132,9 +132,27 @@ Decision EcoPolicy::decide(const DecisionContext& ctx) {
     }
   }
   if (!p.plan) return fallback(ctx, now_s);
+  const double recheck_s = config_.wait_recheck_s;
+  if (recheck_s > 0.0 && p.plan->steps[p.at].depart_s - now_s > recheck_s) replan_wait(ctx, now_s);
   const PlanStep& step = p.plan->steps[p.at];
-  if (now_s < step.depart_s) return Decision::halt_until(step.depart_s);
+  if (now_s < step.depart_s) {
+    return Decision::halt_until(recheck_s > 0.0 ? std::min(step.depart_s, now_s + recheck_s) : step.depart_s);
+  }
   return Decision::go_to(p.plan->steps[p.at + 1].node);
+}
+
+void EcoPolicy::replan_wait(const DecisionContext& ctx, double now_s) {
+  // The standing plan is still free for this AGV (its own reservations), so
+  // the search from here finds it or something no dearer; keep the new plan
+  // only when it arrives no later, so no goal or chain timing gets worse.
+  const AgvPlan saved = plans_[ctx.agv];
+  const double arrival_s = saved.plan->arrival_s();
+  const LegRequest leg{ctx.agv, ctx.node, ctx.heading_rad, ctx.phase, ctx.goal, ctx.payload_kg};
+  if (plan_chain(leg, now_s, false) && plans_[ctx.agv].plan->arrival_s() < arrival_s) {
+    ++stats_.shortened_waits;
+    return;
+  }
+  restore(leg, saved, now_s);
 }
 
 }  // namespace agvsim
