@@ -171,7 +171,7 @@ int run_simulate(SimulateArguments args) {
   }
   if (spec.check) {
     for (const auto& v : run.violations) fmt::print(stderr, "collision: {}\n", v.what);
-    if (run.violations.empty()) fmt::print("checker          no collisions in {} trace events\n", run.events.size());
+    if (run.violations.empty()) fmt::print("checker          no collisions in {} trace events\n", run.checked_events);
   }
   if (run.run_id) fmt::print("stored           run {} in {}\n", *run.run_id, args.db);
   if (!run.violations.empty()) return kExitInvalidInput;

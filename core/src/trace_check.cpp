@@ -1,182 +1,120 @@
 #include "agvsim/core/trace_check.hpp"
 
+#include "trace_check_findings.hpp"
+#include "trace_check_occupancy.hpp"
+#include "trace_check_zones.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cassert>
 #include <limits>
-#include <map>
+#include <numeric>
+#include <utility>
 
 namespace agvsim {
-namespace {
 
-struct Interval {
-  double begin_s;
-  double end_s;
-  std::size_t agv;
-  int direction = 0;  // aisles only: 0 = aisle.from -> aisle.to
-};
+using trace_check::Finding;
+using trace_check::FindingKind;
+using trace_check::Findings;
 
-constexpr double kOpenEnd = std::numeric_limits<double>::infinity();
+struct TraceChecker::Sweep {
+  Sweep(const Layout& layout, const std::vector<TrafficZone>& zones) : occupancy(layout), zones(layout, zones) {}
 
-// Reports every pair of intervals of different AGVs that overlap (touching
-// ends are fine: one leaves as the other arrives). `clash` filters aisle pairs.
-template <typename Clash>
-void overlaps(std::vector<Interval>& list, const std::string& where, Clash clash,
-              std::vector<TraceViolation>& out) {
-  std::sort(list.begin(), list.end(),
-            [](const Interval& a, const Interval& b) { return a.begin_s < b.begin_s; });
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    for (std::size_t j = i + 1; j < list.size() && list[j].begin_s < list[i].end_s; ++j) {
-      if (list[i].agv == list[j].agv || !clash(list[i], list[j])) continue;
-      out.push_back({list[j].begin_s, list[i].agv, list[j].agv,
-                     fmt::format("AGV {} and AGV {} both {} at {:.3f} s", list[i].agv + 1,
-                                 list[j].agv + 1, where, list[j].begin_s)});
-    }
+  void end_instant() {
+    occupancy.end_instant(findings);
+    zones.end_instant(findings);
   }
-}
 
-// One AGV's stay in a zone.
-struct ZoneStay {
-  double begin_s = 0.0;
-  double end_s = kOpenEnd;
-  std::size_t agv = 0;
-  AisleIndex entry_aisle = kNoAisle;  // kNoAisle: placed there
-  int entry_direction = 0;
+  trace_check::OccupancySweep occupancy;
+  trace_check::ZoneSweep zones;
+  Findings findings;
+  double instant_s = -std::numeric_limits<double>::infinity();
+  std::uint64_t events = 0;
+  bool finished = false;
 };
 
-void check_zone(const Layout& layout, const TrafficZone& zone, const std::vector<TraceEvent>& trace,
-                std::vector<TraceViolation>& out) {
-  std::vector<char> node_in(layout.node_count(), 0), aisle_in(layout.aisle_count(), 0);
-  for (NodeIndex n : zone.nodes) node_in.at(n) = 1;
-  for (AisleIndex a : zone.aisles) aisle_in.at(a) = 1;
-  std::map<std::size_t, std::size_t> open;  // AGV -> its stay in `stays`
-  std::vector<ZoneStay> stays;
-  const auto inside_now = [&](std::size_t agv) { return open.count(agv) > 0; };
-  const auto leave = [&](std::size_t agv, double time_s) {
-    stays[open.at(agv)].end_s = time_s;
-    open.erase(agv);
-  };
-  for (const TraceEvent& e : trace) {
-    bool inside = false;
-    if (e.kind == TraceKind::place) {
-      inside = node_in[e.node] != 0;
-    } else if (e.kind == TraceKind::depart) {
-      inside = node_in[e.to_node] != 0 || aisle_in[e.aisle] != 0;
-    } else if (e.kind == TraceKind::arrive) {
-      inside = node_in[e.node] != 0;
+TraceChecker::TraceChecker(const Layout& layout, const std::vector<TrafficZone>& zones)
+    : sweep_(std::make_unique<Sweep>(layout, zones)) {}
+
+TraceChecker::~TraceChecker() = default;
+
+std::size_t TraceChecker::events_seen() const { return sweep_->events; }
+
+void TraceChecker::on_trace(const TraceEvent& e) {
+  Sweep& s = *sweep_;
+  assert(!s.finished && "no events after finish()");
+  const std::uint64_t seq = s.events++;
+  if (e.kind != TraceKind::place && e.kind != TraceKind::depart && e.kind != TraceKind::arrive) return;
+  if (e.time_s != s.instant_s) {
+    if (e.time_s < s.instant_s) {
+      // Read as part of the current instant; the proof no longer holds, so say so.
+      s.findings.push_back({{e.time_s, e.agv, e.agv,
+                             fmt::format("AGV {}'s {} at {:.3f} s comes after an event at {:.3f} s: the trace is "
+                                         "out of time order",
+                                         e.agv + 1, to_string(e.kind), e.time_s, s.instant_s)},
+                            FindingKind::inconsistency, 0});
     } else {
-      continue;
+      s.end_instant();
+      s.instant_s = e.time_s;
     }
-    if (!inside) {
-      if (inside_now(e.agv)) leave(e.agv, e.time_s);
-      continue;
-    }
-    if (inside_now(e.agv)) continue;
-    ZoneStay stay{e.time_s, kOpenEnd, e.agv};
-    if (e.kind == TraceKind::depart) {
-      stay.entry_aisle = e.aisle;
-      stay.entry_direction = layout.aisle(e.aisle).from == e.node ? 0 : 1;
-    }
-    open[e.agv] = stays.size();
-    stays.push_back(stay);
   }
-  // An entry while another AGV is inside (a stay begun earlier, or at the
-  // same instant but first in the trace, not yet over): refused by
-  // single_vehicle, and by same_direction when both entered and by different
-  // ways. Stays are in trace order, so those still open are few (one per AGV).
-  std::vector<const ZoneStay*> active;
-  for (const ZoneStay& entry : stays) {
-    std::erase_if(active, [&](const ZoneStay* s) { return s->end_s <= entry.begin_s; });
-    active.push_back(&entry);
-    if (entry.entry_aisle == kNoAisle) continue;
-    for (const ZoneStay* other_stay : active) {
-      const ZoneStay& other = *other_stay;
-      if (other.agv == entry.agv) continue;
-      const bool same_way = other.entry_aisle == entry.entry_aisle && other.entry_direction == entry.entry_direction;
-      if (zone.rule == ZoneRule::same_direction && (other.entry_aisle == kNoAisle || same_way)) continue;
-      out.push_back({entry.begin_s, other.agv, entry.agv,
-                     fmt::format("AGV {} enters {} zone '{}' at {:.3f} s while AGV {} is inside{}", entry.agv + 1,
-                                 to_string(zone.rule), zone.id, entry.begin_s, other.agv + 1,
-                                 zone.rule == ZoneRule::same_direction ? " having entered another way" : "")});
-    }
+  switch (e.kind) {
+    case TraceKind::place:
+      s.occupancy.on_place(e, seq, s.findings);
+      s.zones.on_move(e, 0, seq);
+      break;
+    case TraceKind::depart:
+      s.occupancy.on_depart(e, seq, s.findings);
+      s.zones.on_move(e, s.occupancy.direction(e), seq);
+      break;
+    default:
+      s.occupancy.on_arrive(e, seq, s.findings);
+      s.zones.on_move(e, 0, seq);
+      break;
   }
 }
 
-}  // namespace
+std::vector<TraceViolation> TraceChecker::finish() {
+  Sweep& s = *sweep_;
+  assert(!s.finished && "finish() once");
+  s.finished = true;
+  s.end_instant();
+  s.occupancy.end_trace(s.findings);
+  return trace_check::ranked_violations(std::move(s.findings));
+}
+
+std::vector<TraceViolation> trace_check::ranked_violations(Findings findings) {
+  std::stable_sort(findings.begin(), findings.end(), [](const Finding& a, const Finding& b) {
+    if (a.violation.time_s != b.violation.time_s) return a.violation.time_s < b.violation.time_s;
+    if (a.kind != b.kind) return a.kind < b.kind;
+    return a.place < b.place;
+  });
+  std::vector<TraceViolation> out;
+  out.reserve(findings.size());
+  for (Finding& f : findings) out.push_back(std::move(f.violation));
+  return out;
+}
 
 std::vector<TraceViolation> validate(const Layout& layout, const std::vector<TraceEvent>& trace,
                                      const std::vector<TrafficZone>& zones) {
-  auto out = validate(layout, trace);
-  for (const TrafficZone& zone : zones) check_zone(layout, zone, trace, out);
-  std::stable_sort(out.begin(), out.end(),
-                   [](const TraceViolation& a, const TraceViolation& b) { return a.time_s < b.time_s; });
-  return out;
+  TraceChecker checker(layout, zones);
+  const auto earlier = [](const TraceEvent& a, const TraceEvent& b) { return a.time_s < b.time_s; };
+  if (std::is_sorted(trace.begin(), trace.end(), earlier)) {
+    for (const TraceEvent& e : trace) checker.on_trace(e);
+    return checker.finish();
+  }
+  // Hand-made traces list an AGV's events together; the engine's never come out of order.
+  std::vector<std::size_t> order(trace.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return earlier(trace[a], trace[b]); });
+  for (std::size_t k : order) checker.on_trace(trace[k]);
+  return checker.finish();
 }
 
 std::vector<TraceViolation> validate(const Layout& layout, const std::vector<TraceEvent>& trace) {
-  std::vector<TraceViolation> out;
-  std::map<NodeIndex, std::vector<Interval>> at_node;
-  std::map<AisleIndex, std::vector<Interval>> on_aisle;
-  struct AgvTrack {
-    NodeIndex node = kNoNode;
-    double since_s = 0.0;
-    NodeIndex driving_to = kNoNode;
-    AisleIndex aisle = kNoAisle;
-    int direction = 0;
-  };
-  std::map<std::size_t, AgvTrack> agvs;
-
-  for (const TraceEvent& e : trace) {
-    AgvTrack& s = agvs[e.agv];
-    switch (e.kind) {
-      case TraceKind::place:
-        s.node = e.node;
-        s.since_s = e.time_s;
-        break;
-      case TraceKind::depart:
-        if (s.node != e.node || s.driving_to != kNoNode) {
-          out.push_back({e.time_s, e.agv, e.agv,
-                         fmt::format("AGV {} departs from a node it is not at", e.agv + 1)});
-        }
-        at_node[e.node].push_back({s.since_s, e.time_s, e.agv});
-        s.driving_to = e.to_node;
-        s.aisle = e.aisle;
-        s.direction = layout.aisle(e.aisle).from == e.node ? 0 : 1;
-        s.since_s = e.time_s;
-        break;
-      case TraceKind::arrive:
-        if (s.driving_to != e.node) {
-          out.push_back({e.time_s, e.agv, e.agv,
-                         fmt::format("AGV {} arrives where it was not driving", e.agv + 1)});
-        }
-        on_aisle[s.aisle].push_back({s.since_s, e.time_s, e.agv, s.direction});
-        s.node = e.node;
-        s.driving_to = kNoNode;
-        s.since_s = e.time_s;
-        break;
-      default: break;
-    }
-  }
-  for (const auto& [agv, s] : agvs) {
-    if (s.driving_to == kNoNode && s.node != kNoNode) {
-      at_node[s.node].push_back({s.since_s, kOpenEnd, agv});
-    }
-  }
-  for (auto& [node, list] : at_node) {
-    overlaps(list, "at node " + layout.node(node).id,
-             [](const Interval&, const Interval&) { return true; }, out);
-  }
-  for (auto& [aisle, list] : on_aisle) {
-    if (layout.aisle(aisle).lanes > 1) continue;
-    const Aisle& a = layout.aisle(aisle);
-    overlaps(list,
-             fmt::format("head-on on the one-lane aisle {}-{}", layout.node(a.from).id,
-                         layout.node(a.to).id),
-             [](const Interval& x, const Interval& y) { return x.direction != y.direction; }, out);
-  }
-  std::sort(out.begin(), out.end(),
-            [](const TraceViolation& a, const TraceViolation& b) { return a.time_s < b.time_s; });
-  return out;
+  return validate(layout, trace, {});
 }
 
 }  // namespace agvsim

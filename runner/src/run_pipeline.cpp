@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -308,12 +309,18 @@ ExecutedRun execute(PreparedRun& prepared, ResultStore* store, const std::vector
   const RunScenario& s = *prepared.scenario;
   Simulation sim(s.layout, s.tasks, s.config, *prepared.policy, nullptr, make_dispatcher(s.dispatcher));
   TraceRecorder trace;
-  if (prepared.spec.check || prepared.spec.store_trace) sim.add_observer(trace);
+  if (prepared.spec.store_trace) sim.add_observer(trace);
+  // The checker reads the events as they come, so a checked run records no trace.
+  std::optional<TraceChecker> checker;
+  if (prepared.spec.check) sim.add_observer(checker.emplace(s.layout, s.config.zones));
   for (SimulationObserver* observer : observers) sim.add_observer(*observer);
   ExecutedRun run;
   run.result = sim.run();
   run.bound = compare_with_lower_bound(s.layout, s.tasks, run.result, s.config.motion, EnergyModel(s.config.energy));
-  if (prepared.spec.check) run.violations = validate(s.layout, trace.events, s.config.zones);
+  if (checker) {
+    run.violations = checker->finish();
+    run.checked_events = checker->events_seen();
+  }
   run.events = std::move(trace.events);
   if (store != nullptr) {
     RunInfo info = prepared.info;

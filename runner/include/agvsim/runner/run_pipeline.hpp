@@ -90,7 +90,8 @@ struct ExecutedRun {
   RunResult result;
   LowerBoundComparison bound;  // a run cut short against the work it did
   std::vector<TraceViolation> violations;  // the trace checker's findings (empty: none, or not checked)
-  std::vector<TraceEvent> events;  // the trace, when checked or stored
+  std::size_t checked_events = 0;  // trace events the checker read (0: not checked)
+  std::vector<TraceEvent> events;  // the trace, when stored
   std::optional<std::int64_t> run_id;  // set when stored
 };
 
