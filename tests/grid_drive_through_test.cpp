@@ -72,7 +72,7 @@ INSTANTIATE_TEST_SUITE_P(Fleets, DriveThroughFleet, ::testing::Values(10, 30, 10
 
 TEST(DriveThrough, GrowsTheDoorsWithTheFleetOnBothMainAisles) {
   int previous = 0;
-  for (const std::size_t agvs : {30, 100, 300, 1000}) {
+  for (const std::size_t agvs : std::vector<std::size_t>{30, 100, 300, 1000}) {
     const auto config = grid_warehouse_for_fleet(agvs);
     const int doors = config.door_count + config.north_door_count;
     EXPECT_GT(doors, previous) << agvs;
