@@ -55,7 +55,7 @@ TEST(LayoutFolder, LoadsTheSmallWarehouse) {
   const Layout layout = load_layout_folder(kSmallWarehouse);
   EXPECT_EQ(layout.node_count(), 12u);
   EXPECT_EQ(layout.aisle_count(), 14u);
-  EXPECT_EQ(boost::num_edges(layout.graph()), 26u);  // two forward aisles give one arc each
+  EXPECT_EQ(layout.arc_count(), 26u);  // two forward aisles give one arc each
   ASSERT_EQ(layout.obstacles().size(), 1u);
   EXPECT_EQ(layout.obstacles()[0].id, "R1");
   EXPECT_EQ(layout.obstacles()[0].width_m, 4.0);

@@ -33,7 +33,7 @@ double DispatchTripEnergy::trip_j(NodeIndex at, std::optional<double> heading_ra
   for (const Arc& first : layout_->arcs_from(at)) {
     // Entering `first` along its own heading costs no turn in the field; the
     // engine's own maneuver from the AGV's heading is added instead.
-    const double rest_m = field.cost_via(at, heading_rad_of(*layout_, at, first.to), first, goal);
+    const double rest_m = field.cost_via(at, first.heading_rad, first, goal);
     if (!std::isfinite(rest_m)) continue;
     double turn_m = 0.0;
     if (heading_rad) {

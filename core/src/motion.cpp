@@ -23,7 +23,7 @@ double sector_centre_rad(Action action) {
 }
 
 Maneuver make_maneuver(const Layout& layout, NodeIndex at, double heading_rad, const Arc& arc) {
-  const double edge_heading = heading_rad_of(layout, at, arc.to);
+  const double edge_heading = arc.heading_rad;  // heading_rad_of(layout, at, arc.to), tabulated
   const double delta = turn_angle_rad(heading_rad, edge_heading);
   Maneuver m{arc, delta, false, edge_heading};
   if (action_for_relative_angle(delta) == Action::backward) {
@@ -63,7 +63,7 @@ std::optional<Maneuver> resolve_action(const Layout& layout, NodeIndex at, doubl
   std::optional<Arc> best;
   double best_offset = 0.0;
   for (const Arc& arc : layout.arcs_from(at)) {
-    const double delta = turn_angle_rad(heading_rad, heading_rad_of(layout, at, arc.to));
+    const double delta = turn_angle_rad(heading_rad, arc.heading_rad);
     if (action_for_relative_angle(delta) != action) continue;
     const double offset = std::abs(turn_angle_rad(sector_centre_rad(action), delta));
     if (!best || offset < best_offset) {

@@ -4,6 +4,9 @@
 // weak components by depth-first search on the undirected view.
 #include "agvsim/graph/connectivity.hpp"
 
+#include "boost_layout_view.hpp"
+
+#include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/breadth_first_search.hpp>
 #include <boost/graph/strong_components.hpp>
 #include <boost/graph/connected_components.hpp>
@@ -32,16 +35,16 @@ class ReachedRecorder : public boost::default_bfs_visitor {
 }  // namespace
 
 std::vector<bool> reachable_from(const Layout& layout, std::span<const NodeIndex> sources) {
-  const auto& graph = layout.graph();
+  const BoostLayoutView graph{&layout};
   std::vector<bool> reached(layout.node_count(), false);
   if (sources.empty()) return reached;
   assert(std::all_of(sources.begin(), sources.end(),
                      [&](NodeIndex s) { return s < layout.node_count(); }));
   std::vector<boost::default_color_type> colour(layout.node_count(), boost::white_color);
-  boost::queue<LayoutGraph::vertex_descriptor> queue;
+  boost::queue<BoostLayoutView::vertex_descriptor> queue;
   boost::breadth_first_search(
       graph, sources.begin(), sources.end(), queue, ReachedRecorder(reached),
-      boost::make_iterator_property_map(colour.begin(), boost::get(boost::vertex_index, graph)));
+      boost::make_iterator_property_map(colour.begin(), get(boost::vertex_index, graph)));
   return reached;
 }
 
@@ -51,23 +54,22 @@ std::vector<bool> reaching(const Layout& layout, std::span<const NodeIndex> targ
   assert(std::all_of(targets.begin(), targets.end(),
                      [&](NodeIndex t) { return t < layout.node_count(); }));
   // Driving the reversed arcs from the targets finds every node that drives to one.
-  const auto reversed = boost::make_reverse_graph(layout.graph());
+  const BoostLayoutView graph{&layout};
+  const auto reversed = boost::make_reverse_graph(graph);
   std::vector<boost::default_color_type> colour(layout.node_count(), boost::white_color);
-  boost::queue<LayoutGraph::vertex_descriptor> queue;
+  boost::queue<BoostLayoutView::vertex_descriptor> queue;
   boost::breadth_first_search(
       reversed, targets.begin(), targets.end(), queue, ReachedRecorder(reached),
-      boost::make_iterator_property_map(colour.begin(),
-                                        boost::get(boost::vertex_index, layout.graph())));
+      boost::make_iterator_property_map(colour.begin(), get(boost::vertex_index, graph)));
   return reached;
 }
 
 std::vector<std::size_t> strong_component_of(const Layout& layout) {
-  const auto& graph = layout.graph();
+  const BoostLayoutView graph{&layout};
   std::vector<std::size_t> component(layout.node_count(), 0);
   if (layout.node_count() == 0) return component;
   boost::strong_components(
-      graph, boost::make_iterator_property_map(component.begin(),
-                                               boost::get(boost::vertex_index, graph)));
+      graph, boost::make_iterator_property_map(component.begin(), get(boost::vertex_index, graph)));
   return component;
 }
 

@@ -1,7 +1,10 @@
 #include "agvsim/graph/layout.hpp"
 
+#include "agvsim/graph/geometry.hpp"
+
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 
@@ -45,8 +48,7 @@ NodeIndex Layout::add_node(Node node) {
   by_id_.emplace(node.id, index);
   for (const auto& alias : node.aliases) by_alias_[alias].push_back(index);
   nodes_.push_back(std::move(node));
-  const auto vertex = boost::add_vertex(graph_);
-  static_cast<void>(vertex);  // vecS: the vertex descriptor equals the node index
+  arcs_.invalidate();
   return index;
 }
 
@@ -56,10 +58,8 @@ AisleIndex Layout::add_aisle(Aisle aisle) {
   }
   if (aisle.from == aisle.to) throw std::invalid_argument("aisle is a self-loop");
   const auto index = static_cast<AisleIndex>(aisles_.size());
-  const ArcProps props{index, aisle.length_m, aisle.max_speed_mps};
-  boost::add_edge(aisle.from, aisle.to, props, graph_);
-  if (aisle.direction == AisleDirection::both) boost::add_edge(aisle.to, aisle.from, props, graph_);
   aisles_.push_back(aisle);
+  arcs_.invalidate();
   return index;
 }
 
@@ -109,32 +109,63 @@ std::vector<NodeIndex> Layout::nodes_of_kind(NodeKind kind) const {
   return out;
 }
 
-std::vector<Arc> Layout::arcs_from(NodeIndex n) const {
-  std::vector<Arc> out;
-  for (auto [it, end] = boost::out_edges(n, graph_); it != end; ++it) {
-    const auto& p = graph_[*it];
-    out.push_back({static_cast<NodeIndex>(boost::target(*it, graph_)), p.aisle, p.length_m,
-                   p.max_speed_mps});
-  }
-  return out;
+const ArcTable& Layout::arc_table() const {
+  return arcs_.get([this] { return build_arc_table(); });
 }
 
-std::vector<Arc> Layout::arcs_into(NodeIndex n) const {
-  std::vector<Arc> out;
-  for (auto [it, end] = boost::in_edges(n, graph_); it != end; ++it) {
-    const auto& p = graph_[*it];
-    out.push_back({static_cast<NodeIndex>(boost::source(*it, graph_)), p.aisle, p.length_m,
-                   p.max_speed_mps});
+// A counting sort of the arcs by tail (out) and by head (in). It is stable, so
+// each node's arcs keep the order they were added in: aisle by aisle, the
+// forward arc then the reverse one.
+ArcTable Layout::build_arc_table() const {
+  ArcTable t;
+  t.out_begin.assign(nodes_.size() + 1, 0);
+  t.in_begin.assign(nodes_.size() + 1, 0);
+  const auto for_each_arc = [&](const auto& visit) {
+    for (AisleIndex a = 0; a < aisles_.size(); ++a) {
+      const Aisle& aisle = aisles_[a];
+      visit(aisle.from, aisle.to, a, aisle);
+      if (aisle.direction == AisleDirection::both) visit(aisle.to, aisle.from, a, aisle);
+    }
+  };
+  for_each_arc([&](NodeIndex tail, NodeIndex head, AisleIndex, const Aisle&) {
+    ++t.out_begin[tail + 1];
+    ++t.in_begin[head + 1];
+  });
+  for (std::size_t n = 0; n < nodes_.size(); ++n) {
+    t.out_begin[n + 1] += t.out_begin[n];
+    t.in_begin[n + 1] += t.in_begin[n];
   }
-  return out;
+  t.out_arcs.resize(t.out_begin.back());
+  t.in_arcs.resize(t.in_begin.back());
+  std::vector<std::uint32_t> out_next(t.out_begin.begin(), t.out_begin.end() - 1);
+  std::vector<std::uint32_t> in_next(t.in_begin.begin(), t.in_begin.end() - 1);
+  for_each_arc([&](NodeIndex tail, NodeIndex head, AisleIndex a, const Aisle& aisle) {
+    const double heading = heading_rad(nodes_[tail].position, nodes_[head].position);
+    t.out_arcs[out_next[tail]++] = Arc{head, a, aisle.length_m, aisle.max_speed_mps, heading};
+    t.in_arcs[in_next[head]++] = Arc{tail, a, aisle.length_m, aisle.max_speed_mps, heading};
+  });
+  return t;
+}
+
+std::span<const Arc> Layout::arcs_from(NodeIndex n) const {
+  assert(n < nodes_.size());
+  const ArcTable& t = arc_table();
+  return std::span<const Arc>(t.out_arcs).subspan(t.out_begin[n], t.out_begin[n + 1] - t.out_begin[n]);
+}
+
+std::span<const Arc> Layout::arcs_into(NodeIndex n) const {
+  assert(n < nodes_.size());
+  const ArcTable& t = arc_table();
+  return std::span<const Arc>(t.in_arcs).subspan(t.in_begin[n], t.in_begin[n + 1] - t.in_begin[n]);
 }
 
 std::optional<Arc> Layout::arc_between(NodeIndex a, NodeIndex b) const {
-  std::optional<Arc> best;
-  for (const auto& arc : arcs_from(a)) {
-    if (arc.to == b && (!best || arc.length_m < best->length_m)) best = arc;
+  const Arc* best = nullptr;
+  for (const Arc& arc : arcs_from(a)) {
+    if (arc.to == b && (best == nullptr || arc.length_m < best->length_m)) best = &arc;
   }
-  return best;
+  if (best == nullptr) return std::nullopt;
+  return *best;
 }
 
 }  // namespace agvsim

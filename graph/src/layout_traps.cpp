@@ -13,8 +13,6 @@
 #include <optional>
 #include <utility>
 
-#include <boost/range/iterator_range.hpp>
-
 namespace agvsim {
 namespace {
 
@@ -175,7 +173,6 @@ void find_narrow_runs(const Layout& layout, const AisleWalker& walker, const Lay
 
 // Can `to` be reached from `from` without driving through `avoid`?
 bool reaches_avoiding(const Layout& layout, NodeIndex from, NodeIndex to, NodeIndex avoid) {
-  const auto& graph = layout.graph();
   std::vector<bool> reached(layout.node_count(), false);
   std::deque<NodeIndex> queue{from};
   reached[from] = true;
@@ -184,8 +181,8 @@ bool reaches_avoiding(const Layout& layout, NodeIndex from, NodeIndex to, NodeIn
     const NodeIndex n = queue.front();
     queue.pop_front();
     if (n == to) return true;
-    for (const auto arc : boost::make_iterator_range(boost::out_edges(n, graph))) {
-      const auto next = static_cast<NodeIndex>(boost::target(arc, graph));
+    for (const Arc& arc : layout.arcs_from(n)) {
+      const NodeIndex next = arc.to;
       if (!reached[next]) {
         reached[next] = true;
         queue.push_back(next);

@@ -1,5 +1,9 @@
-// A* and reverse Dijkstra on Boost.Graph; see shortest_path.hpp for the references.
+// A* and reverse Dijkstra on Boost.Graph, run on the layout's arc table
+// (boost_layout_view.hpp); see shortest_path.hpp for the references.
 #include "agvsim/graph/shortest_path.hpp"
+
+#include "agvsim/graph/geometry.hpp"
+#include "boost_layout_view.hpp"
 
 #include <boost/graph/astar_search.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
@@ -16,12 +20,9 @@
 namespace agvsim {
 namespace {
 
-using Edge = boost::graph_traits<LayoutGraph>::edge_descriptor;
+using Edge = LayoutArcRef;
 
-ArcSlot slot_of(const Layout& layout, const Edge& e) {
-  const auto& g = layout.graph();
-  return arc_slot(layout, static_cast<NodeIndex>(boost::source(e, g)), g[e].aisle);
-}
+ArcSlot slot_of(const Layout& layout, const Edge& e) { return arc_slot(layout, e.tail, e.aisle); }
 
 // Arcs a query may use: finite cost, aisle not blocked, head node not blocked.
 // Filtering (rather than an infinite weight) keeps Boost's A* from queueing
@@ -34,10 +35,7 @@ struct ArcAllowed {
   std::uint32_t stamp = 0;
 
   bool operator()(const Edge& e) const {
-    const auto& g = layout->graph();
-    const auto& props = g[e];
-    const auto head = boost::target(e, g);
-    return node_stamp[head] != stamp && aisle_stamp[props.aisle] != stamp &&
+    return node_stamp[e.head] != stamp && aisle_stamp[e.aisle] != stamp &&
            std::isfinite((*costs)[slot_of(*layout, e)]);
   }
 };
@@ -82,8 +80,8 @@ struct SearchRecorder : boost::default_astar_visitor {
   }
   template <class Graph>
   void edge_relaxed(const Edge& e, const Graph& g) const {
-    const auto head = boost::target(e, g);
-    (*pred_node)[head] = static_cast<NodeIndex>(boost::source(e, g));
+    const auto head = target(e, g);
+    (*pred_node)[head] = static_cast<NodeIndex>(source(e, g));
     (*pred_slot)[head] = slot_of(*layout, e);
   }
 };
@@ -106,9 +104,11 @@ ArcCosts::ArcCosts(const Layout& layout, const ArcCostFn& cost)
   };
   for (AisleIndex a = 0; a < layout.aisle_count(); ++a) {
     const Aisle& aisle = layout.aisle(a);
-    account(2 * a, aisle.from, Arc{aisle.to, a, aisle.length_m, aisle.max_speed_mps});
+    const double heading = heading_rad(layout.node(aisle.from).position, layout.node(aisle.to).position);
+    account(2 * a, aisle.from, Arc{aisle.to, a, aisle.length_m, aisle.max_speed_mps, heading});
     if (aisle.direction == AisleDirection::both) {
-      account(2 * a + 1, aisle.to, Arc{aisle.from, a, aisle.length_m, aisle.max_speed_mps});
+      const double back = heading_rad(layout.node(aisle.to).position, layout.node(aisle.from).position);
+      account(2 * a + 1, aisle.to, Arc{aisle.from, a, aisle.length_m, aisle.max_speed_mps, back});
     }
   }
   heuristic_scale_ = std::isfinite(scale) ? scale : 0.0;
@@ -175,10 +175,10 @@ Route RoutePlanner::search(NodeIndex from, std::span<const NodeIndex> targets,
   if (target_stamp_.at(from) == stamp_) return Route{{from}, {}, 0.0, 0.0};
   if (targets.empty()) return {};
 
-  const LayoutGraph& g = layout_->graph();
+  const BoostLayoutView g{layout_};
   const ArcAllowed allowed{layout_, &costs, node_block_stamp_.data(), aisle_block_stamp_.data(),
                            stamp_};
-  const boost::filtered_graph<LayoutGraph, ArcAllowed> usable(g, allowed);
+  const boost::filtered_graph<BoostLayoutView, ArcAllowed> usable(g, allowed);
   const EuclideanToNearestTarget heuristic{layout_, &target_points_, costs.heuristic_scale()};
   SearchRecorder recorder;
   recorder.layout = layout_;
@@ -188,7 +188,7 @@ Route RoutePlanner::search(NodeIndex from, std::span<const NodeIndex> targets,
   recorder.pred_node = &pred_node_;
   recorder.pred_slot = &pred_slot_;
   recorder.expansions = &expansions_;
-  const auto index = boost::get(boost::vertex_index, g);
+  const auto index = get(boost::vertex_index, g);
   const auto weight = boost::make_function_property_map<Edge, double>(
       [&](const Edge& e) { return costs[slot_of(*layout_, e)]; });
 
@@ -259,10 +259,10 @@ std::vector<double> RoutePlanner::costs_to(NodeIndex target, const ArcCosts& cos
                                            const RouteBlocks& blocks) {
   begin_query({}, blocks);
   std::vector<double> result(layout_->node_count(), kUnreachable);
-  const LayoutGraph& g = layout_->graph();
+  const BoostLayoutView g{layout_};
   const ArcAllowed allowed{layout_, &costs, node_block_stamp_.data(), aisle_block_stamp_.data(),
                            stamp_};
-  const boost::filtered_graph<LayoutGraph, ArcAllowed> usable(g, allowed);
+  const boost::filtered_graph<BoostLayoutView, ArcAllowed> usable(g, allowed);
   const auto reversed = boost::make_reverse_graph(usable);
   using ReverseEdge = boost::graph_traits<decltype(reversed)>::edge_descriptor;
   // A reversed edge keeps its original descriptor, so the cost is the one of
@@ -273,7 +273,7 @@ std::vector<double> RoutePlanner::costs_to(NodeIndex target, const ArcCosts& cos
       reversed, target,
       boost::weight_map(weight)
           .distance_map(
-              boost::make_iterator_property_map(result.begin(), boost::get(boost::vertex_index, g)))
+              boost::make_iterator_property_map(result.begin(), get(boost::vertex_index, g)))
           .distance_inf(kUnreachable));
   return result;
 }

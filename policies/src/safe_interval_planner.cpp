@@ -147,7 +147,10 @@ SafeIntervalPlanner::SafeIntervalPlanner(const Layout& layout, MotionConfig moti
       moves_(layout.node_count()),
       search_(std::make_unique<Search>(layout.node_count())) {
   arcs_.reserve(layout.node_count());
-  for (NodeIndex n = 0; n < layout.node_count(); ++n) arcs_.push_back(layout.arcs_from(n));
+  for (NodeIndex n = 0; n < layout.node_count(); ++n) {
+    const auto out = layout.arcs_from(n);
+    arcs_.emplace_back(out.begin(), out.end());
+  }
 }
 
 const SafeIntervalPlanner::MovesFrom& SafeIntervalPlanner::moves_from(NodeIndex node,

@@ -1,16 +1,19 @@
 // The warehouse as a graph: nodes (racks, halts, parks, doors, ...) joined by
-// aisles. Boost.Graph holds the topology; this header is the small interface
-// the rest of agvsim uses, so the graph library stays an implementation detail.
+// aisles. The directed arcs are kept in compressed sparse row form (one array
+// of arcs, sorted by node, plus where each node's arcs begin), so the engine's
+// hot path reads a node's arcs as a span without allocating. Boost.Graph runs
+// the searches on that table through an adapter private to graph/'s sources,
+// so this header, which nearly every file includes, stays free of it.
 //
 // An aisle is one physical edge. A two-way aisle becomes two directed arcs that
 // share the aisle's index, so the safety layer can lock the aisle as a whole
 // (no head-on passing on a one-lane aisle) while routing follows arcs.
 #pragma once
 
-#include <boost/graph/adjacency_list.hpp>
-
+#include <atomic>
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
@@ -91,21 +94,64 @@ struct Outline {
   friend bool operator==(const Outline&, const Outline&) = default;
 };
 
-// Bundled properties of the Boost graph.
-struct ArcProps {
-  AisleIndex aisle = kNoAisle;
-  double length_m = 0.0;
-  double max_speed_mps = kNoSpeedLimit;
-};
-using LayoutGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS,
-                                          boost::no_property, ArcProps>;
-
-// One directed way out of a node.
+// One directed way out of a node (from arcs_from; arcs_into names the node
+// the arc comes from in `to`).
 struct Arc {
   NodeIndex to = kNoNode;
   AisleIndex aisle = kNoAisle;
   double length_m = 0.0;
   double max_speed_mps = kNoSpeedLimit;
+  // Direction the arc is driven in, heading_rad(tail position, head position)
+  // (geometry.hpp), tabulated because the engine asks for it at every step.
+  double heading_rad = 0.0;
+};
+
+// The arcs in compressed sparse row form: node n's out-arcs are
+// out_arcs[out_begin[n] .. out_begin[n + 1]), likewise in-arcs. Each node's
+// arcs are in the order their aisles were added (an aisle's forward arc
+// before its reverse one), the order Boost's adjacency_list kept them in, so
+// searches break ties as they always did.
+struct ArcTable {
+  std::vector<std::uint32_t> out_begin;
+  std::vector<Arc> out_arcs;
+  std::vector<std::uint32_t> in_begin;
+  std::vector<Arc> in_arcs;
+};
+
+// The arc table of a layout, built on first use after the layout changed:
+// layouts are mutated only while loading, and building once then is linear,
+// where keeping the table sorted on every add_aisle would be quadratic.
+// Concurrent readers of one layout (parallel runs) build it once under the
+// mutex. A copy starts unbuilt and builds from its own layout's aisles.
+class LazyArcTable {
+ public:
+  LazyArcTable() = default;
+  LazyArcTable(const LazyArcTable&) {}
+  LazyArcTable& operator=(const LazyArcTable&) {
+    invalidate();
+    return *this;
+  }
+  ~LazyArcTable() = default;
+
+  // Only from a layout's mutators, which have it to themselves.
+  void invalidate() { built_.store(false, std::memory_order_relaxed); }
+
+  template <class Build>
+  const ArcTable& get(const Build& build) const {
+    if (!built_.load(std::memory_order_acquire)) {
+      const std::lock_guard lock(mutex_);
+      if (!built_.load(std::memory_order_relaxed)) {
+        table_ = build();
+        built_.store(true, std::memory_order_release);
+      }
+    }
+    return table_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::atomic<bool> built_{false};
+  mutable ArcTable table_;
 };
 
 class Layout {
@@ -137,13 +183,16 @@ class Layout {
   std::vector<NodeIndex> resolve(std::string_view id_or_alias) const;
 
   std::vector<NodeIndex> nodes_of_kind(NodeKind kind) const;
-  // Directed ways out of / into a node (a forward aisle gives one arc only).
-  std::vector<Arc> arcs_from(NodeIndex n) const;
-  std::vector<Arc> arcs_into(NodeIndex n) const;
-  // The aisle joining a and b that may be driven a -> b, if any.
+  // Directed ways out of / into a node (a forward aisle gives one arc only),
+  // valid until the layout next changes. An in-arc's `to` is the node it
+  // comes from.
+  std::span<const Arc> arcs_from(NodeIndex n) const;
+  std::span<const Arc> arcs_into(NodeIndex n) const;
+  // Directed arcs in all (a two-way aisle counts twice).
+  std::size_t arc_count() const { return arc_table().out_arcs.size(); }
+  // The shortest aisle joining a and b that may be driven a -> b (the first
+  // added among equals), if any.
   std::optional<Arc> arc_between(NodeIndex a, NodeIndex b) const;
-
-  const LayoutGraph& graph() const { return graph_; }
 
  private:
   std::vector<Node> nodes_;
@@ -152,7 +201,9 @@ class Layout {
   std::optional<Outline> outline_;
   std::unordered_map<std::string, NodeIndex> by_id_;
   std::unordered_map<std::string, std::vector<NodeIndex>> by_alias_;
-  LayoutGraph graph_;
+  const ArcTable& arc_table() const;
+  ArcTable build_arc_table() const;
+  LazyArcTable arcs_;
 };
 
 }  // namespace agvsim
