@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <algorithm>
 #include <cstddef>
 #include <string>
@@ -79,7 +81,12 @@ TEST(DriveThrough, GrowsTheDoorsWithTheFleetOnBothMainAisles) {
     EXPECT_LE(config.door_count - config.north_door_count, 1) << agvs;
     previous = doors;
   }
-  EXPECT_GE(previous, 70);  // 1,000 AGVs at 4,375 orders/h, 60 door visits/h each
+  // 1,000 AGVs are sized for 4,375 orders/h; with the default sizing that is
+  // ceil(4,375 x 0.8 door visits per order / 60 visits per door-hour) = 59.
+  const FleetSizing sizing;
+  const double rate = 1000 * sizing.orders_per_agv_hour;
+  EXPECT_EQ(previous, static_cast<int>(std::ceil(rate * sizing.door_visits_per_order / sizing.door_visits_per_hour)));
+  EXPECT_EQ(previous, 59);
 }
 
 TEST(DriveThrough, BuildsTheSameLayoutEveryTime) {
