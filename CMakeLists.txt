@@ -11,7 +11,6 @@ option(AGVSIM_NATIVE "Optimise for the building machine (-march=native)" OFF)
 # Tests, benchmarks and examples only when agvsim is the project being built,
 # not when another project adds it (add_subdirectory, FetchContent).
 option(AGVSIM_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
-option(AGVSIM_ONE_TEST_PROGRAM "Link all of tests/*_test.cpp into one program, agvsim_tests (fewer links: CI)" OFF)
 option(AGVSIM_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(AGVSIM_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
 option(AGVSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

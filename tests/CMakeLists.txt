@@ -1,6 +1,5 @@
-# The tests: each tests/*_test.cpp is a program of its own (or all of them one
-# program, AGVSIM_ONE_TEST_PROGRAM), linked against every library; each
-# GoogleTest case becomes its own ctest entry.
+# The tests: each tests/*_test.cpp is a program of its own, linked against
+# every library; each GoogleTest case becomes its own ctest entry.
 include(GoogleTest)
 file(GLOB test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
 if(NOT AGVSIM_WITH_MPI)  # mpirun sweeps are built only with MPI
@@ -30,27 +29,21 @@ function(agvsim_add_test_program name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-if(AGVSIM_ONE_TEST_PROGRAM)
-  # One program for the whole suite (the sanitize preset, so CI): every test
-  # file keeps its cases in an anonymous namespace, so they link together, and
-  # the build makes one link of the libraries with the sanitizers' runtime
-  # instead of one per file. ctest still runs each case in its own process.
-  agvsim_add_test_program(agvsim_tests ${test_sources})
-  target_precompile_headers(agvsim_tests PRIVATE ${test_pch})
-else()
-  # One program per file (daily work): a change to one test relinks only it.
-  set(pch_owner "")
-  foreach(source IN LISTS test_sources)
-    get_filename_component(name "${source}" NAME_WE)
-    agvsim_add_test_program(${name} "${source}")
-    if(pch_owner STREQUAL "")
-      target_precompile_headers(${name} PRIVATE ${test_pch})
-      set(pch_owner ${name})
-    else()
-      target_precompile_headers(${name} REUSE_FROM ${pch_owner})
-    endif()
-  endforeach()
-endif()
+# One program per file: a change to one test relinks only it. (One program
+# for the whole suite was tried for CI: 117 fewer links, but under the
+# sanitizers each of the 1,163 test processes then started a 285 MB program,
+# about 0.5 s more apiece, which cost more than the links saved.)
+set(pch_owner "")
+foreach(source IN LISTS test_sources)
+  get_filename_component(name "${source}" NAME_WE)
+  agvsim_add_test_program(${name} "${source}")
+  if(pch_owner STREQUAL "")
+    target_precompile_headers(${name} PRIVATE ${test_pch})
+    set(pch_owner ${name})
+  else()
+    target_precompile_headers(${name} REUSE_FROM ${pch_owner})
+  endif()
+endforeach()
 
 # The shipped conflict scenarios (data/scenarios, docs/engine.md "Conflict
 # scenarios"): one ctest entry per scenario folder, running every policy its
