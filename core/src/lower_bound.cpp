@@ -1,5 +1,7 @@
 #include "agvsim/core/lower_bound.hpp"
 
+#include "unserved_task.hpp"
+
 #include "agvsim/core/cost_field_cache.hpp"
 #include "agvsim/core/dispatch.hpp"
 #include "agvsim/graph/connectivity.hpp"
@@ -9,7 +11,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <fmt/format.h>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -98,18 +99,13 @@ double energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks
         }
       }
       if (std::all_of(next.begin(), next.end(), [](const auto& kv) { return !std::isfinite(kv.second); })) {
-        throw std::invalid_argument(fmt::format(
-            "task '{}' cannot be carried out by AGV {}: no route from its park spot {} through {} to {}",
-            task.id, agv + 1, layout.node(homes[agv]).id, task.load_name, task.unload_name));
+        refuse_unserved_task(layout, task, agv, homes[agv]);
       }
       at = std::move(next);
     }
     double best = std::numeric_limits<double>::infinity();
     for (const auto& [from, so_far] : at) best = std::min(best, so_far + legs.cost(from, homes[agv], 0.0));
-    if (!std::isfinite(best)) {
-      throw std::invalid_argument(fmt::format("AGV {} cannot return to its park spot {} after its last task",
-                                              agv + 1, layout.node(homes[agv]).id));
-    }
+    if (!std::isfinite(best)) refuse_no_way_home(layout, agv, homes[agv]);
     total_j += best;
   }
   return total_j;
@@ -160,15 +156,7 @@ double order_energy_lower_bound_j(const Layout& layout, const std::vector<Task>&
   }
   const double service_j =
       energy.stationary_j(motion.load_duration_s) + energy.stationary_j(motion.unload_duration_s);
-  double total_j = 0.0;
-  for (std::size_t t = 0; t < tasks.size(); ++t) {  // summed in task order, as always
-    if (!std::isfinite(leg_j[t])) {
-      throw std::invalid_argument(fmt::format("task '{}' cannot be carried out: no route from {} to {}",
-                                              tasks[t].id, tasks[t].load_name, tasks[t].unload_name));
-    }
-    total_j += leg_j[t] + service_j;
-  }
-  return total_j;
+  return sum_order_legs_j(tasks, leg_j, service_j);
 }
 
 namespace {
@@ -223,10 +211,7 @@ void check_tasks_reachable(const Layout& layout, const std::vector<Task>& tasks,
       const bool served = std::ranges::any_of(task.load_nodes, [&](NodeIndex load) {
         return std::ranges::any_of(task.unload_nodes, [&](NodeIndex unload) { return reach.reaches(load, unload); });
       });
-      if (!served) {
-        throw std::invalid_argument(fmt::format("task '{}' cannot be carried out: no route from {} to {}", task.id,
-                                                task.load_name, task.unload_name));
-      }
+      if (!served) refuse_unserved_order(task);
     }
     return;
   }
@@ -253,16 +238,11 @@ void check_tasks_reachable(const Layout& layout, const std::vector<Task>& tasks,
           next.push_back(unload);
         }
       }
-      if (next.empty()) {
-        throw std::invalid_argument(fmt::format(
-            "task '{}' cannot be carried out by AGV {}: no route from its park spot {} through {} to {}", task.id,
-            agv + 1, layout.node(homes[agv]).id, task.load_name, task.unload_name));
-      }
+      if (next.empty()) refuse_unserved_task(layout, task, agv, homes[agv]);
       at = std::move(next);
     }
     if (std::ranges::none_of(at, [&](NodeIndex from) { return reach.reaches(from, homes[agv]); })) {
-      throw std::invalid_argument(fmt::format("AGV {} cannot return to its park spot {} after its last task",
-                                              agv + 1, layout.node(homes[agv]).id));
+      refuse_no_way_home(layout, agv, homes[agv]);
     }
   }
 }

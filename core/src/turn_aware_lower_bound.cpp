@@ -1,8 +1,9 @@
 #include "agvsim/core/turn_aware_lower_bound.hpp"
 
+#include "unserved_task.hpp"
+
 #include "agvsim/graph/geometry.hpp"
 
-#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +13,6 @@
 #include <numbers>
 #include <optional>
 #include <queue>
-#include <stdexcept>
 #include <tuple>
 #include <utility>
 
@@ -258,17 +258,10 @@ double turn_aware_energy_lower_bound_j(const Layout& layout, const std::vector<T
       add_to_each(loaded, load_j);
       at = search.arrivals(loaded, task.unload_nodes, task.payload_kg.value_or(energy.config().default_payload_kg));
       add_to_each(at, unload_j);
-      if (at.empty()) {
-        throw std::invalid_argument(fmt::format(
-            "task '{}' cannot be carried out by AGV {}: no route from its park spot {} through {} to {}", task.id,
-            agv + 1, layout.node(homes[agv]).id, task.load_name, task.unload_name));
-      }
+      if (at.empty()) refuse_unserved_task(layout, task, agv, homes[agv]);
     }
     const double best = cheapest(search.arrivals(at, {homes[agv]}, 0.0));
-    if (!std::isfinite(best)) {
-      throw std::invalid_argument(fmt::format("AGV {} cannot return to its park spot {} after its last task",
-                                              agv + 1, layout.node(homes[agv]).id));
-    }
+    if (!std::isfinite(best)) refuse_no_way_home(layout, agv, homes[agv]);
     total_j += best;
   }
   return total_j;
@@ -301,15 +294,7 @@ double turn_aware_order_energy_lower_bound_j(const Layout& layout, const std::ve
     const std::vector<double> cheapest_j = search.cheapest_arrivals(starts, drops, pickup.second);
     for (const std::size_t t : orders) leg_j[t] = cheapest_j[drop_index.at(tasks[t].unload_nodes)];
   }
-  double total_j = 0.0;
-  for (std::size_t t = 0; t < tasks.size(); ++t) {  // summed in task order, as always
-    if (!std::isfinite(leg_j[t])) {
-      throw std::invalid_argument(fmt::format("task '{}' cannot be carried out: no route from {} to {}",
-                                              tasks[t].id, tasks[t].load_name, tasks[t].unload_name));
-    }
-    total_j += leg_j[t] + service_j;
-  }
-  return total_j;
+  return sum_order_legs_j(tasks, leg_j, service_j);
 }
 
 }  // namespace agvsim
