@@ -255,11 +255,12 @@ int render(const RenderArguments& arguments) {
 struct GenerateArguments {
   std::size_t agvs = 0;
   std::string output_folder;
-  GridStyle style = GridStyle::drive_through;
+  std::string style = "drive-through";  // or "compact" (checked by the option)
 };
 
 int generate(const GenerateArguments& arguments) {
-  const FleetSizing sizing = arguments.style == GridStyle::compact ? compact_fleet_sizing() : FleetSizing{};
+  const GridStyle style = arguments.style == "compact" ? GridStyle::compact : GridStyle::drive_through;
+  const FleetSizing sizing = style == GridStyle::compact ? compact_fleet_sizing() : FleetSizing{};
   const auto config = grid_warehouse_for_fleet(arguments.agvs, sizing);
   const auto layout = make_grid_warehouse(config);
   std::filesystem::create_directories(arguments.output_folder);
@@ -268,7 +269,7 @@ int generate(const GenerateArguments& arguments) {
              "{} repair bays\n",
              arguments.agvs, config.block_rows, config.block_columns, config.park_count,
              config.door_count + config.north_door_count, config.charger_count, config.repair_count);
-  if (arguments.style == GridStyle::drive_through) {
+  if (style == GridStyle::drive_through) {
     const auto capacity = grid_warehouse_capacity(config, sizing);
     fmt::print("sized for {} AGVs, about {:.0f} orders/h ({:.0f} per AGV; doors {} south + {} north, "
                "{:.0f} orders/h at {:g} visits/h each; {} narrow aisles, {:.0f} orders/h at {:g} rack "
@@ -331,10 +332,7 @@ void add_layout_commands(CLI::App& app, CommandActions& actions) {
                    "drive-through: doors on both main aisles, drive-through door, charger and repair bays, "
                    "rack slots in pockets, sized for the fleet's orders/h (docs/formats.md); compact: the "
                    "generator before, spurs and rack slots on the narrow aisles")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, GridStyle>{{"drive-through", GridStyle::drive_through},
-                                           {"compact", GridStyle::compact}},
-          CLI::ignore_case))
+      ->check(CLI::IsMember({"drive-through", "compact"}))
       ->capture_default_str();
   actions.push_back({generate_command, [generated] { return generate(*generated); }});
 
