@@ -187,6 +187,36 @@ TEST(EcoPolicy, RecheckingLongPlannedWaitsTakesTheGapsOthersLeaveAndSpendsLess) 
   EXPECT_LT(with.makespan_s, without.makespan_s);
 }
 
+// A group of two or three AGVs has only a handful of distinct neighbourhoods:
+// the search gives up after lns_stall_rounds rounds in a row kept nothing,
+// instead of replanning the same few AGVs for the whole budget.
+TEST(EcoPolicy, LargeNeighbourhoodSearchStopsAfterStallRoundsThatKeptNothing) {
+  const PaperScenario p;
+  const auto run_with = [&](std::size_t stall_rounds) {
+    EcoPolicyConfig config;
+    config.seed = 1;
+    config.plan_budget_s = 0.0;  // rounds only, so the counts do not depend on the machine
+    config.lns_stall_rounds = stall_rounds;
+    EcoPolicy eco(p.layout, config);
+    SimulationConfig sim_config;
+    sim_config.seed = 1;
+    Simulation sim(p.layout, p.tasks, sim_config, eco);
+    const RunResult result = sim.run();
+    EXPECT_EQ(result.tasks_completed, 30u);
+    return eco.stats();
+  };
+  const EcoStats whole_budget = run_with(0);
+  const std::size_t budget = EcoPolicyConfig{}.plan_budget_iterations;
+  const std::size_t stall = EcoPolicyConfig{}.lns_stall_rounds;
+  ASSERT_GT(whole_budget.lns_iterations, 0u);
+  EXPECT_EQ(whole_budget.lns_iterations % budget, 0u);
+  const EcoStats stopping = run_with(stall);
+  EXPECT_LT(stopping.lns_iterations, whole_budget.lns_iterations);
+  // Each kept round is preceded by fewer than `stall` rounds that kept nothing,
+  // and each group ends with at most `stall` of them.
+  EXPECT_LE(stopping.lns_iterations, stall * (stopping.lns_improvements + stopping.group_rounds));
+}
+
 TEST(EcoPolicy, SameSeedSameRun) {
   const PaperScenario p;
   const RunResult a = run_paper(p, 7);

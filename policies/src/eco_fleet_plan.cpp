@@ -179,7 +179,9 @@ void EcoPolicy::plan_group(std::vector<LegRequest> group, double now_s) {
   std::vector<std::size_t> pick(group.size());
   std::iota(pick.begin(), pick.end(), std::size_t{0});
   std::vector<AgvPlan> saved;
+  std::size_t stalled = 0;
   for (std::size_t it = 0; it < config_.plan_budget_iterations; ++it) {
+    if (config_.lns_stall_rounds > 0 && stalled >= config_.lns_stall_rounds) break;
     if (config_.plan_budget_s > 0.0) {
       const std::chrono::duration<double> spent = std::chrono::steady_clock::now() - wall_start;
       if (spent.count() > config_.plan_budget_s) break;
@@ -211,8 +213,10 @@ void EcoPolicy::plan_group(std::vector<LegRequest> group, double now_s) {
     }
     if (after_j < before_j - 1e-6) {
       ++stats_.lns_improvements;
+      stalled = 0;
       continue;
     }
+    ++stalled;
     for (std::size_t k = 0; k < size; ++k) table_.release(group[pick[k]].agv);
     for (std::size_t k = 0; k < size; ++k) restore(group[pick[k]], saved[k], now_s);
   }
