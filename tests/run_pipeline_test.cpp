@@ -4,6 +4,7 @@
 // scenario across its seeds; batches keep their runs together.
 #include "agvsim/io/result_store.hpp"
 #include "agvsim/io/store_merge.hpp"
+#include "agvsim/policies/learning/kernels.hpp"
 #include "agvsim/policies/registry.hpp"
 #include "agvsim/runner/run_pipeline.hpp"
 #include "support/cli_runner.hpp"
@@ -11,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -86,6 +88,23 @@ TEST(RunSpec, SaysWhatASeedChanges) {
   EXPECT_EQ(seed_changes(paper_spec("qlearning")), "nothing");  // untrained and greedy
   // eco's neighbourhood search draws from the seed: its seeds are not one outcome.
   EXPECT_EQ(seed_changes(paper_spec("eco")), "planning search");
+}
+
+// A network's kernels differ per x86-64 level (speed, last bits of a sum),
+// so a MADDPG run records the one it used; a planner has none to record.
+TEST(RunPipeline, RecordsTheKernelLevelOfANetworkLearnerOnly) {
+  const auto value_of = [](const RunInfo& info, const std::string& key) -> std::optional<std::string> {
+    for (const auto& [k, v] : info.params) {
+      if (k == key) return v;
+    }
+    return std::nullopt;
+  };
+  for (const char* learner : {"maddpg", "eps-maddpg"}) {
+    const PreparedRun run = prepare(paper_spec(learner));
+    EXPECT_EQ(value_of(run.info, "kernel_isa"), std::string(learning::kernels::selected().name)) << learner;
+  }
+  EXPECT_EQ(value_of(prepare(paper_spec("qlearning")).info, "kernel_isa"), std::nullopt);
+  EXPECT_EQ(value_of(prepare(paper_spec("reserve")).info, "kernel_isa"), std::nullopt);
 }
 
 TEST(RunPipeline, APreparedRunMayMoveBeforeItRuns) {

@@ -5,6 +5,7 @@
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/lorr_io.hpp"
 #include "agvsim/io/zones_io.hpp"
+#include "agvsim/policies/learning/kernels.hpp"
 #include "agvsim/runner/model_files.hpp"
 #include "agvsim/runner/shift_settings.hpp"
 
@@ -94,6 +95,11 @@ KeyValues describe_run(const RunSpec& spec, const RunScenario& scenario) {
     params.emplace_back("epsilon", fmt::format("{}", o.epsilon));
     params.emplace_back("actions", std::string(to_string(o.actions)));
     params.emplace_back("reward", std::string(to_string(o.reward)));
+  }
+  if (spec.policy.find("maddpg") != std::string::npos) {
+    // The kernels differ per x86-64 level in speed and in the last bits of
+    // their sums, so which one trained or ran a network is part of the run.
+    params.emplace_back("kernel_isa", learning::kernels::selected().name);
   }
   for (auto& p : planner_option_params(spec.policy, spec.planner)) params.push_back(std::move(p));
   if (is_lorr_problem_path(spec.orders) || is_lorr_problem_path(spec.tasks)) {
