@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include <algorithm>
+#include <optional>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -76,7 +77,9 @@ TEST(DriveThrough, GrowsTheDoorsWithTheFleetOnBothMainAisles) {
   int previous = 0;
   for (const std::size_t agvs : std::vector<std::size_t>{30, 100, 300, 1000}) {
     const auto config = grid_warehouse_for_fleet(agvs);
-    const int doors = config.door_count + config.north_door_count;
+    const int doors = grid_warehouse_capacity(config).doors;  // the main aisles' and the bands'
+    EXPECT_EQ(static_cast<std::size_t>(doors),
+              make_grid_warehouse(config).nodes_of_kind(NodeKind::door).size()) << agvs;
     EXPECT_GT(doors, previous) << agvs;
     EXPECT_LE(config.door_count - config.north_door_count, 1) << agvs;
     previous = doors;
@@ -87,6 +90,87 @@ TEST(DriveThrough, GrowsTheDoorsWithTheFleetOnBothMainAisles) {
   const double rate = 1000 * sizing.orders_per_agv_hour;
   EXPECT_EQ(previous, static_cast<int>(std::ceil(rate * sizing.door_visits_per_order / sizing.door_visits_per_hour)));
   EXPECT_EQ(previous, 59);
+}
+
+// Park spots are pockets beside the narrow aisles, between the main aisles,
+// and the first N of them (the homes of a fleet of N) lie in every block row.
+TEST_P(DriveThroughFleet, SpreadsTheParkSpotsOverTheRackArea) {
+  const std::size_t agvs = GetParam();
+  const auto config = grid_warehouse_for_fleet(agvs);
+  const auto layout = make_grid_warehouse(config);
+  std::optional<double> south_y_m, north_y_m;
+  for (NodeIndex n = 0; n < layout.node_count(); ++n) {
+    if (layout.node(n).id.rfind("south-", 0) == 0) south_y_m = layout.node(n).position.y_m;
+    if (layout.node(n).id.rfind("north-", 0) == 0) north_y_m = layout.node(n).position.y_m;
+  }
+  ASSERT_TRUE(south_y_m && north_y_m);
+  auto parks = layout.nodes_of_kind(NodeKind::park);
+  ASSERT_EQ(parks.size(), static_cast<std::size_t>(config.park_count));
+  std::sort(parks.begin(), parks.end(), [&](NodeIndex a, NodeIndex b) { return layout.node(a).id < layout.node(b).id; });
+  std::vector<double> home_ys;
+  for (std::size_t i = 0; i < parks.size(); ++i) {
+    const auto park = parks[i];
+    const auto out = layout.arcs_from(park);
+    ASSERT_EQ(out.size(), 1u) << layout.node(park).id;
+    EXPECT_EQ(layout.node(out.front().to).id.rfind("aisle", 0), 0u) << layout.node(park).id;
+    EXPECT_GT(layout.node(park).position.y_m, *south_y_m);
+    EXPECT_LT(layout.node(park).position.y_m, *north_y_m);
+    if (i < agvs) home_ys.push_back(layout.node(park).position.y_m);
+  }
+  // Every block row holds at least one home: rows are rack_length + a cross aisle (or a band) apart.
+  std::sort(home_ys.begin(), home_ys.end());
+  const double row_pitch_m = config.slots_per_rack * config.slot_pitch_m + config.cross_aisle_width_m;
+  const double bands_m = config.band_lane_gap_m;
+  for (std::size_t i = 1; i < home_ys.size(); ++i) {
+    EXPECT_LE(home_ys[i] - home_ys[i - 1], row_pitch_m + bands_m) << agvs;
+  }
+}
+
+// Large fleets get door bands: a band every FleetSizing::rows_per_band block
+// rows, as many doors in each as the doors divided by the door lines (both
+// main aisles and every band), each band door entered from one of the
+// band's lanes and left to the other, alternately northbound and southbound.
+TEST(DriveThrough, PutsDoorBandsThroughTheRackAreaOfALargeFleet) {
+  const FleetSizing sizing;
+  const auto config = grid_warehouse_for_fleet(1000, sizing);
+  const int bands = (config.block_rows - 1) / sizing.rows_per_band;
+  ASSERT_GE(bands, 2);
+  const int doors = grid_warehouse_capacity(config, sizing).doors;
+  EXPECT_EQ(doors, 59);
+  EXPECT_EQ(config.band_door_count, doors / (2 + bands));
+  EXPECT_EQ(config.door_count + config.north_door_count + bands * config.band_door_count, doors);
+  const auto layout = make_grid_warehouse(config);
+  int northbound = 0;
+  int southbound = 0;
+  for (const auto door : layout.nodes_of_kind(NodeKind::door)) {
+    const auto queue = layout.arcs_into(door).front().to;
+    const auto from = layout.arcs_into(queue).front().to;
+    const auto to = layout.arcs_from(door).front().to;
+    const std::string& from_id = layout.node(from).id;
+    const std::string& to_id = layout.node(to).id;
+    if (from_id.rfind("south-", 0) == 0 || from_id.rfind("north-", 0) == 0) continue;  // a main aisle's
+    // cross<k>-<g> is a band's lower lane, band<k>-<g> its upper one.
+    const bool up = from_id.rfind("cross", 0) == 0;
+    EXPECT_EQ(to_id.rfind(up ? "band" : "cross", 0), 0u) << layout.node(door).id << ": " << from_id << " -> " << to_id;
+    EXPECT_EQ(from_id.substr(from_id.find_first_of("0123456789")), to_id.substr(to_id.find_first_of("0123456789")))
+        << layout.node(door).id;  // the same band, the same g
+    (layout.node(to).position.y_m > layout.node(from).position.y_m ? northbound : southbound) += 1;
+  }
+  EXPECT_EQ(northbound + southbound, bands * config.band_door_count);
+  EXPECT_LE(std::abs(northbound - southbound), bands);
+}
+
+// The drive-through style gives a fleet of N (1 + N / fleet_doubling_nodes)
+// times the paper's nodes per AGV (rack slots and waypoints, 434 for 30).
+TEST_P(DriveThroughFleet, HasTheNodesPerAgvTheSizingRuleGives) {
+  const std::size_t agvs = GetParam();
+  const FleetSizing sizing;
+  const auto layout = make_grid_warehouse(grid_warehouse_for_fleet(agvs, sizing));
+  const auto fleet = static_cast<double>(agvs);
+  const double wanted = fleet * (1.0 + fleet / sizing.fleet_doubling_nodes) / sizing.agvs_per_aisle_node;
+  const auto nodes = layout.nodes_of_kind(NodeKind::rack).size() + layout.nodes_of_kind(NodeKind::waypoint).size();
+  EXPECT_GE(static_cast<double>(nodes), std::ceil(wanted) - 1e-9);
+  EXPECT_LE(static_cast<double>(nodes), 1.5 * wanted);  // and not much emptier
 }
 
 TEST(DriveThrough, BuildsTheSameLayoutEveryTime) {

@@ -146,7 +146,10 @@ TEST(GridWarehouse, MakesEveryNthNarrowAisleOneWayAlternatelyNorthAndSouth) {
 }
 
 TEST(GridWarehouse, LetsEveryParkedAgvReachTheNorthAisleWithoutCrossingThePark) {
-  const auto config = grid_warehouse_for_fleet(300);
+  // Park lanes north of everything (the drive-through style puts the park
+  // spots beside the narrow aisles instead).
+  auto config = grid_warehouse_for_fleet(300);
+  config.parks_in_rack_area = false;
   const auto layout = make_grid_warehouse(config);
   std::vector<NodeIndex> north;
   std::set<double> lane_ys;

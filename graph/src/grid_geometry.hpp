@@ -28,9 +28,33 @@ struct GridGeometry {
   int slots_per_face() const { return config.block_rows * config.slots_per_rack; }
 
   double south_y_m() const { return config.margin_m + config.door_spur_m; }
+  // Door bands: cross aisle c is a band's lower lane; the bands below a
+  // block push it north by their lane gap.
+  // One band per band_every_rows block rows (the first after as many),
+  // spread evenly so that no section of racks is much thinner than another.
+  int band_count() const { return config.band_every_rows > 0 ? (config.block_rows - 1) / config.band_every_rows : 0; }
+  bool is_band(int cross) const {
+    const int bands = band_count();
+    for (int k = 1; k <= bands; ++k) {
+      if (k * config.block_rows / (bands + 1) == cross + 1) return true;
+    }
+    return false;
+  }
+  int bands_below(int block) const {
+    int bands = 0;
+    for (int c = 0; c < block; ++c) bands += is_band(c) ? 1 : 0;
+    return bands;
+  }
+  double band_upper_y_m(int cross) const { return cross_y_m(cross) + config.band_lane_gap_m; }
+  // Band doors stand between the narrow aisles (odd g), spread evenly.
+  std::vector<int> band_door_places() const {
+    std::vector<int> gs;
+    for (int g = 1; g < east_g(); g += 2) gs.push_back(g);
+    return gs;
+  }
   double rack_y_m(int block) const {
     return south_y_m() + config.main_aisle_gap_m +
-           block * (rack_length_m() + config.cross_aisle_width_m);
+           block * (rack_length_m() + config.cross_aisle_width_m) + bands_below(block) * config.band_lane_gap_m;
   }
   double slot_y_m(int slot) const {  // 1-based from the south
     const int block = (slot - 1) / config.slots_per_rack;
@@ -60,7 +84,20 @@ struct GridGeometry {
     return gs;
   }
   int parks_per_lane() const { return 2 * static_cast<int>(park_gs().size()); }
-  int park_lane_count() const { return (config.park_count + parks_per_lane() - 1) / parks_per_lane(); }
+  int park_lane_count() const {
+    if (config.parks_in_rack_area) return 0;
+    return (config.park_count + parks_per_lane() - 1) / parks_per_lane();
+  }
+  // Parks in the rack area: rack segments (one narrow aisle beside one rack
+  // block), park pockets per segment, and where park j of a segment sits.
+  int rack_segments() const { return config.block_rows * (config.block_columns + 1); }
+  int park_pockets_per_rack() const {
+    if (!config.parks_in_rack_area || config.park_count == 0) return 0;
+    return (config.park_count + rack_segments() - 1) / rack_segments();
+  }
+  int park_within(int park) const {
+    return (2 * park + 1) * config.slots_per_rack / (2 * park_pockets_per_rack()) + 1;
+  }
 
   // Drive-through: the chargers that do not fit on the side aisles (after
   // the repair bays) line charger lanes above the park lanes, one on each
@@ -116,7 +153,9 @@ struct GridGeometry {
   int north_door_positions() const { return static_cast<int>(door_places(true).size()); }
   // Door d of `count` at one of the places, spread evenly.
   int door_g(int door, int count, bool north) const {
-    const auto places = door_places(north);
+    return spread(door_places(north), door, count);
+  }
+  static int spread(const std::vector<int>& places, int door, int count) {
     const auto n = static_cast<int>(places.size());
     return places[static_cast<std::size_t>((2 * door + 1) * n / (2 * count))];
   }
@@ -136,7 +175,10 @@ struct GridGeometry {
   // Side-aisle crossings: cross aisles and the north aisle, then the lanes.
   std::vector<double> rack_crossing_ys() const {
     std::vector<double> crossings;
-    for (int c = 0; c + 1 < config.block_rows; ++c) crossings.push_back(cross_y_m(c));
+    for (int c = 0; c + 1 < config.block_rows; ++c) {
+      crossings.push_back(cross_y_m(c));
+      if (is_band(c)) crossings.push_back(band_upper_y_m(c));
+    }
     crossings.push_back(north_y_m());
     return crossings;
   }

@@ -17,7 +17,10 @@ using detail::GridGeometry;
 std::size_t grid_rack_area_aisle_nodes(const GridWarehouseConfig& config) {
   const GridGeometry geometry{config};
   const auto narrow = static_cast<std::size_t>((config.block_columns + 1) * geometry.slots_per_face());
-  const auto cross = static_cast<std::size_t>((config.block_rows - 1) * (geometry.east_g() / 2 + 1));
+  // A door band's two lanes have a node at every g, a cross aisle at every other.
+  const int bands = geometry.band_count();
+  const auto cross = static_cast<std::size_t>((config.block_rows - 1 - bands) * (geometry.east_g() / 2 + 1) +
+                                              bands * 2 * (geometry.east_g() + 1));
   const auto main = static_cast<std::size_t>(2 * (geometry.east_g() + 1));
   return narrow + cross + main;
 }
@@ -32,11 +35,14 @@ int at_least_one(double count) { return std::max(1, static_cast<int>(std::ceil(c
 // The fewest columns that give `target_nodes` rack-area aisle nodes with the
 // candidate's rows; the count grows linearly in the columns.
 // With rack pockets the pockets count too: an AGV at a rack stands in one.
+// Halt bays are not counted (the paper's 434 are rack slots and waypoints),
+// nor park pockets, which the caller adds to its target: each may take a
+// rack slot's place.
 std::size_t counted_nodes(const GridWarehouseConfig& config) {
-  const std::size_t pockets = config.rack_pockets
-      ? static_cast<std::size_t>(2 * config.block_columns * config.block_rows * config.slots_per_rack)
-      : 0;
-  return grid_rack_area_aisle_nodes(config) + pockets;
+  if (!config.rack_pockets) return grid_rack_area_aisle_nodes(config);
+  const int faces = 2 * config.block_columns * config.block_rows * config.slots_per_rack;
+  const int halts = config.block_rows * (config.block_columns + 1) * config.halts_per_rack;
+  return grid_rack_area_aisle_nodes(config) + static_cast<std::size_t>(std::max(0, faces - halts));
 }
 
 int columns_for(GridWarehouseConfig candidate, std::size_t target_nodes) {
@@ -90,12 +96,14 @@ GridWarehouseConfig drive_through_for_fleet(double fleet, GridWarehouseConfig co
                                             const FleetSizing& sizing, std::size_t target_nodes) {
   config.drive_through_bays = true;
   config.rack_pockets = true;
+  config.parks_in_rack_area = true;
+  target_nodes += static_cast<std::size_t>(config.park_count);  // the park pockets take rack slots' places
   const double rate = fleet * sizing.orders_per_agv_hour;
   // One door on each main aisle at least, so both halves of the loop serve.
   const int doors = std::max(2, at_least_one(rate * sizing.door_visits_per_order / sizing.door_visits_per_hour));
   const int aisles = at_least_one(rate * sizing.rack_visits_per_order / sizing.aisle_visits_per_hour);
-  config.door_count = (doors + 1) / 2;
-  config.north_door_count = doors / 2;
+  config.band_every_rows = sizing.rows_per_band;
+  config.first_cross_westbound = true;
 
   // Shapes within max_aspect first; the nearest to it only if none is.
   std::optional<GridWarehouseConfig> best, nearest;
@@ -105,6 +113,13 @@ GridWarehouseConfig drive_through_for_fleet(double fleet, GridWarehouseConfig co
     GridWarehouseConfig candidate = config;
     candidate.block_rows = rows;
     candidate.block_columns = std::max(aisles - 1, columns_for(candidate, target_nodes));
+    // The doors shared evenly between the door lines (the main aisles and
+    // the bands), the main aisles taking what does not divide.
+    const int bands = GridGeometry{candidate}.band_count();
+    candidate.band_door_count = bands > 0 ? doors / (2 + bands) : 0;
+    const int perimeter = doors - bands * candidate.band_door_count;
+    candidate.door_count = (perimeter + 1) / 2;
+    candidate.north_door_count = perimeter / 2;
     // Widen until both main aisles hold their doors.
     for (;;) {
       const GridGeometry geometry{candidate};
@@ -149,7 +164,7 @@ GridWarehouseConfig grid_warehouse_for_fleet(std::size_t agvs, const FleetSizing
         sizing.agvs_per_repair > 0.0 && sizing.width_per_height > 0.0 && sizing.max_aspect >= 1.0 &&
         sizing.orders_per_agv_hour > 0.0 && sizing.door_visits_per_order > 0.0 &&
         sizing.rack_visits_per_order > 0.0 && sizing.door_visits_per_hour > 0.0 &&
-        sizing.aisle_visits_per_hour > 0.0)) {
+        sizing.aisle_visits_per_hour > 0.0 && sizing.fleet_doubling_nodes >= 0.0 && sizing.rows_per_band >= 0)) {
     throw std::invalid_argument(
         "grid_warehouse_for_fleet: ratios must be positive, park_spots_per_agv and max_aspect at least 1");
   }
@@ -159,14 +174,18 @@ GridWarehouseConfig grid_warehouse_for_fleet(std::size_t agvs, const FleetSizing
   config.park_count = at_least_one(fleet * sizing.park_spots_per_agv);
   config.charger_count = at_least_one(fleet / sizing.agvs_per_charger);
   config.repair_count = at_least_one(fleet / sizing.agvs_per_repair);
-  const auto target_nodes = static_cast<std::size_t>(std::ceil(fleet / sizing.agvs_per_aisle_node));
-  return sizing.style == GridStyle::compact ? compact_for_fleet(fleet, config, sizing, target_nodes)
-                                            : drive_through_for_fleet(fleet, config, sizing, target_nodes);
+  if (sizing.style == GridStyle::compact) {
+    const auto target_nodes = static_cast<std::size_t>(std::ceil(fleet / sizing.agvs_per_aisle_node));
+    return compact_for_fleet(fleet, config, sizing, target_nodes);
+  }
+  const double spread = sizing.fleet_doubling_nodes > 0.0 ? 1.0 + fleet / sizing.fleet_doubling_nodes : 1.0;
+  const auto target_nodes = static_cast<std::size_t>(std::ceil(fleet * spread / sizing.agvs_per_aisle_node));
+  return drive_through_for_fleet(fleet, config, sizing, target_nodes);
 }
 
 GridCapacity grid_warehouse_capacity(const GridWarehouseConfig& config, const FleetSizing& sizing) {
   GridCapacity capacity;
-  capacity.doors = config.door_count + config.north_door_count;
+  capacity.doors = config.door_count + config.north_door_count + GridGeometry{config}.band_count() * config.band_door_count;
   capacity.narrow_aisles = config.block_columns + 1;
   capacity.door_orders_per_hour = capacity.doors * sizing.door_visits_per_hour / sizing.door_visits_per_order;
   capacity.rack_orders_per_hour = capacity.narrow_aisles * sizing.aisle_visits_per_hour / sizing.rack_visits_per_order;

@@ -32,7 +32,12 @@
 // pocket beside its narrow aisle, so an AGV loading at a rack leaves the
 // aisle free (Bartholdi & Hackman, Warehouse & Distribution Science, ch. 4
 // and 5: forward-pick slots off the travel aisle, cross-docking doors on
-// opposite walls).
+// opposite walls). For large fleets two more things: the park spots are
+// pockets beside the narrow aisles too, spread over the whole rack area
+// (park lanes north of everything made every AGV leave and come back
+// through the north main aisle, which 1,000 AGVs jammed), and every few
+// block rows a cross aisle is a door band, two one-way lanes with doors
+// between them that double as ways across.
 //
 // Ids: rack faces are lettered like spreadsheet columns (A..Z, AA, AB, ...),
 // column c has faces 2c (west) and 2c+1 (east); slot codes are the face and
@@ -40,8 +45,12 @@
 // aisle node is named by its west face's code with the east face's code as
 // alias (with pockets: each pocket by its face's code, the aisle node
 // aisleKK-SS). Waypoints are lower-case (south-07, cross2-12, aisle03-045,
-// lane1-09, door3-queue); PARK01.. (alias "Park", zero-padded to the count's
-// width), DOOR1.. ("Door"), CHG1.. ("Charger"), REP1.. ("Repair"). With the
+// lane1-09, door3-queue; a door band's lower lane keeps its cross aisle's
+// name, its upper one is band4-013); PARK01.. (alias "Park", zero-padded to
+// the count's width; beside the narrow aisles, numbered one per rack segment
+// from the south-west first, so any fleet's homes spread over the area),
+// DOOR1.. ("Door": south, north, then the bands'), CHG1.. ("Charger"),
+// REP1.. ("Repair"). With the
 // defaults the rack area has the paper's shape: 13 columns x 3 blocks x 8
 // slots, faces A..Z, slots 01..24.
 #pragma once
@@ -95,6 +104,31 @@ struct GridWarehouseConfig {
   // bays take the place of one pocket each), the aisle itself waypoints only;
   // false: the slots are the narrow aisle's nodes, as in the paper.
   bool rack_pockets = false;
+  // Park spots as pockets beside the narrow aisles (needs rack_pockets),
+  // spread over the rack segments, instead of park lanes north of
+  // everything: the fleet starts and rests all over the rack area, so it
+  // neither leaves nor comes back through one main aisle.
+  bool parks_in_rack_area = false;
+
+  // Door bands (needs drive_through_bays): one cross aisle in every
+  // band_every_rows block rows, spread evenly, is a highway instead, a pair of one-way
+  // lanes band_lane_gap_m apart, both running as the cross aisle would
+  // (not opposite: see grid_warehouse.cpp), that the narrow aisles cross, with
+  // band_door_count doors in each band between the lanes. A band door is
+  // entered from one lane through its queue node and left to the other
+  // lane, alternately northbound and southbound: a drive-through door that
+  // is also a way across the band. Doors inside the rack area shorten the
+  // trips to and from them and spread the door traffic over more aisles
+  // than the two main ones; 0: no band (every cross aisle a single lane).
+  int band_every_rows = 0;
+  int band_door_count = 0;
+  double band_lane_gap_m = 6.0;
+  // Cross aisle c runs east when c is even (the paper's loops: the first one
+  // east like the south main aisle); true: when c is odd, so directions
+  // alternate from the south aisle on and every section between door bands
+  // has lanes both ways (with bands and the first cross aisle east, the
+  // southern section's only westbound lane locked up at 1,000 AGVs).
+  bool first_cross_westbound = false;
 
   double door_spur_m = 4.0;          // south main aisle to a door bay
   double park_spur_m = 3.0;          // park lane to a park spot, either side
@@ -128,6 +162,12 @@ struct FleetSizing {
   // area's nodes are counted here, so the generated map is a little emptier;
   // with rack pockets the pockets count too (an AGV at a rack stands in one).
   double agvs_per_aisle_node = 30.0 / 434.0;
+  // Drive-through style: a fleet of N gets 1 + N / fleet_doubling_nodes
+  // times the nodes per AGV above. A larger layout has longer trips, so a
+  // larger share of its fleet drives at once: 1,000 AGVs at the paper's
+  // density stood blocked 29 % of a 1-hour shift and served 3,582 of 4,455
+  // orders, at 1.5 times the nodes 6 % and 4,068. 0: the paper's density.
+  double fleet_doubling_nodes = 2000.0;
   double park_spots_per_agv = 1.1;  // spare spots: an idle AGV finds a free one nearby
   double agvs_per_charger = 5.0;    // paper: 6 chargers
   double agvs_per_door = 5.0;       // compact style only: paper's 6 doors (at most one every other main-aisle node)
@@ -159,6 +199,10 @@ struct FleetSizing {
   // shift gridlocked for good after 3 h (2,748 of 10,638 orders done), with
   // every 4th aisle one-way too; all one-way, 10,478 were done.
   int one_way_aisle_every = 1;
+  // Drive-through style: a door band every rows_per_band block rows
+  // (GridWarehouseConfig::band_every_rows), the doors shared evenly between
+  // the main aisles and the bands; 0: doors on the main aisles only.
+  int rows_per_band = 4;
 };
 
 // The sizing of the generator before issue 19: compact style, doors in the
@@ -168,10 +212,13 @@ FleetSizing compact_fleet_sizing();
 
 // A warehouse where `agvs` AGVs fit comfortably: at least one park spot per
 // AGV, chargers in the paper's proportion, and as many rack-area aisle nodes
-// per AGV as the paper has. Drive-through style: doors on both main aisles,
-// as many as door capacity needs for agvs * orders_per_agv_hour orders/h,
-// narrow aisles enough for the rack visits, and among the shapes that hold
-// all that, the one nearest width_per_height within max_aspect. Throws
+// per AGV as the paper has. Drive-through style: (1 + agvs /
+// fleet_doubling_nodes) times those nodes, the park spots beside the narrow
+// aisles, as many doors as door capacity needs for agvs * orders_per_agv_hour
+// orders/h shared between both main aisles and a door band every
+// rows_per_band block rows, narrow aisles enough for the rack visits, and
+// among the shapes that hold all that, the one nearest width_per_height
+// within max_aspect. Throws
 // std::invalid_argument for 0 or a ratio that is not positive.
 GridWarehouseConfig grid_warehouse_for_fleet(std::size_t agvs, const FleetSizing& sizing = {});
 
