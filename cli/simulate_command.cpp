@@ -126,6 +126,13 @@ void print_run_summary(const RunSpec& spec, const RunResult& r, std::size_t task
   fmt::print("tasks done       {} / {}\n", r.tasks_completed, task_count);
   fmt::print("makespan         {:.1f} s (last AGV parked at {:.1f} s)\n", r.makespan_s, r.end_s);
   fmt::print("total energy     {:.1f} kJ ({})\n", r.total_energy_j / 1e3, energy_against_bound(r, bound));
+  if (bound.basis == BoundBasis::every_task && bound.ratio && r.energy_lower_bound_tight_j &&
+      r.energy_lower_bound_capacity_j && *r.energy_lower_bound_capacity_j > 0.0) {
+    // The tighter bounds of every task (docs/engine.md, "Energy lower bound").
+    fmt::print("tighter bounds   {:.1f} kJ with turns ({:.3f} x), {:.1f} kJ with service capacity ({:.3f} x)\n",
+               *r.energy_lower_bound_tight_j / 1e3, r.total_energy_j / *r.energy_lower_bound_tight_j,
+               *r.energy_lower_bound_capacity_j / 1e3, r.total_energy_j / *r.energy_lower_bound_capacity_j);
+  }
   fmt::print("conflicts        {} (vertex {}, head-on {}, following {})\n", r.conflict_count(),
              r.conflicts_by_kind[0], r.conflicts_by_kind[1], r.conflicts_by_kind[2]);
   fmt::print("deadlocks        {}\n", r.deadlocks.size());

@@ -49,4 +49,26 @@ TEST_F(CliLowerBound, AFinishedRunKeepsTheBoundOfEveryTaskAndTheHelpNamesExitCod
   EXPECT_NE(help.out.find("4 gridlock"), std::string::npos) << help.out;
 }
 
+// The capacity-aware bound of fixed tasks is stored and printed beside the
+// tight one, never below it; a shift (dispatched orders) has none.
+TEST_F(CliLowerBound, FixedTasksStoreTheCapacityBoundBesideTheTightOneAndAShiftStoresNone) {
+  const std::string db = path("bounds.sqlite");
+  const auto run = agvsim("simulate --policy shortest --db " + quoted(db));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_TRUE(std::regex_search(run.out, std::regex("tighter bounds +[0-9.]+ kJ with turns \\([0-9.]+ x\\), [0-9.]+ kJ "
+                                                    "with service capacity \\([0-9.]+ x\\)")))
+      << run.out;
+  const auto shift = agvsim("simulate --policy shortest --orders-per-seed 60,0.25 --db " + quoted(db));
+  ASSERT_EQ(shift.exit_code, 0) << shift.out << shift.err;
+  EXPECT_EQ(shift.out.find("tighter bounds"), std::string::npos) << shift.out;
+  const agvsim::ResultStore store(db);
+  const auto rows = store.query("SELECT energy_lower_bound_capacity_j > energy_lower_bound_tight_j, "
+                                "energy_lower_bound_capacity_j <= total_energy_j, "
+                                "energy_lower_bound_capacity_j IS NULL FROM runs ORDER BY run_id");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0][0], "1");  // the paper's doors force standing the tight bound leaves out
+  EXPECT_EQ(rows[0][1], "1");
+  EXPECT_EQ(rows[1][2], "1");
+}
+
 }  // namespace

@@ -1,5 +1,6 @@
 #include "simulation_engine.hpp"
 
+#include "agvsim/core/capacity_lower_bound.hpp"
 #include "agvsim/core/lower_bound.hpp"
 #include "agvsim/core/turn_aware_lower_bound.hpp"
 
@@ -272,6 +273,10 @@ RunResult SimulationEngine::run() {
     result_.energy_lower_bound_tight_j =
         fixed ? turn_aware_energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_)
               : turn_aware_order_energy_lower_bound_j(*layout_, tasks_, config_.motion, energy_);
+    if (fixed) {
+      result_.energy_lower_bound_capacity_j = capacity_energy_lower_bound_j(
+          *layout_, tasks_, homes_, config_.motion, energy_, {}, result_.energy_lower_bound_tight_j);
+    }
   }
   policy_->end_run(*this);
   return std::move(result_);

@@ -3,6 +3,7 @@
 #include "result_schema_v5.hpp"
 #include "result_schema_v7.hpp"
 #include "result_schema_v8.hpp"
+#include "result_schema_v9.hpp"
 #include "result_views.hpp"
 
 #include <fmt/format.h>
@@ -324,7 +325,7 @@ CREATE TABLE training_evaluations (
 
 // kMigrations[v] brings a file at schema version v to v + 1 (version 0 = empty file).
 constexpr std::array<std::string_view, ResultStore::kSchemaVersion> kMigrations{
-    kSchemaV1, kSchemaV2, kSchemaV3, kSchemaV4, kSchemaV5, kSchemaV6, kSchemaV7, kSchemaV8};
+    kSchemaV1, kSchemaV2, kSchemaV3, kSchemaV4, kSchemaV5, kSchemaV6, kSchemaV7, kSchemaV8, kSchemaV9};
 
 std::int64_t read_pragma(const sqlite::Database& db, std::string_view pragma) {
   sqlite::Statement statement(db, fmt::format("PRAGMA {}", pragma));

@@ -88,6 +88,7 @@ RunRow make_run_row(const std::string& store_path, const RunInfo& info, const Ru
           scenario_fingerprint(layout, tasks, info.energy_preset, info.scenario_settings, info.tasks_generator),
       .batch_id = info.batch_id,
       .energy_lower_bound_tight_j = result.energy_lower_bound_tight_j,
+      .energy_lower_bound_capacity_j = result.energy_lower_bound_capacity_j,
   };
 }
 

@@ -66,7 +66,8 @@ inline constexpr auto kRunsTable = table<RunRow>(
     column("energy_ratio", &RunRow::energy_ratio),
     column("scenario_key", &RunRow::scenario_key),
     column("batch_id", &RunRow::batch_id),
-    column("energy_lower_bound_tight_j", &RunRow::energy_lower_bound_tight_j));
+    column("energy_lower_bound_tight_j", &RunRow::energy_lower_bound_tight_j),
+    column("energy_lower_bound_capacity_j", &RunRow::energy_lower_bound_capacity_j));
 
 inline constexpr auto kRunParamsTable = table<RunParamRow>(
     "run_params",

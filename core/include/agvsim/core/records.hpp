@@ -181,6 +181,9 @@ struct RunResult {
   // The turn-aware bound (core/turn_aware_lower_bound.hpp), of the same
   // work as energy_lower_bound_j; nullopt where not computed.
   std::optional<double> energy_lower_bound_tight_j;
+  // The tight bound with the standing that shared service nodes force
+  // (core/capacity_lower_bound.hpp); fixed assignment only, else nullopt.
+  std::optional<double> energy_lower_bound_capacity_j;
   std::size_t tasks_completed = 0;
   std::array<std::size_t, kConflictKindCount> conflicts_by_kind{};
   double wait_s = 0.0;  // sum of the conflicts' durations = sum of the AGVs' wait_s

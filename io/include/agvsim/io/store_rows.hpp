@@ -61,6 +61,7 @@ struct RunRow {
   std::optional<std::string> scenario_key;
   std::optional<std::int64_t> batch_id;
   std::optional<double> energy_lower_bound_tight_j;  // NULL: not computed (runs before version 8)
+  std::optional<double> energy_lower_bound_capacity_j;  // NULL: not computed (dynamic dispatch, before version 9)
   bool operator==(const RunRow&) const = default;
 };
 
