@@ -8,6 +8,10 @@
 //       --orders-out writes one CSV row per order (who served it, when, how
 //       far), the same columns simpy_shift.py --orders-out writes, so the two
 //       models can be compared order by order (compare_orders.py).
+//   anchors_bench paper --policy P --profile-runs N
+//       the paper shift N times, nothing counted or printed: what to put
+//       under perf record (the move-counting run's observer would add the
+//       engine's trace events to the profile).
 //   anchors_bench grid --agvs N
 //       the scaling series: grid_warehouse_for_fleet(N), a flat Poisson stream
 //       of 35 orders per AGV (as shift_bench's BM_GridShift), dstar-lite,
@@ -157,9 +161,16 @@ void run_and_print(const ShiftCase& shift) {
   std::fflush(stdout);
 }
 
+void run_untimed(const ShiftCase& shift) {
+  auto policy = agvsim::make_policy(shift.policy, *shift.layout, kSeed);
+  agvsim::Simulation sim(*shift.layout, shift.orders, config_for(shift), *policy, nullptr,
+                         agvsim::make_dispatcher("fifo-nearest"));
+  if (sim.run().tasks_completed == 0) throw std::runtime_error("the shift completed no order");
+}
+
 int usage() {
   std::fprintf(stderr,
-               "usage: anchors_bench paper [--policy shortest|dstar-lite] [--orders-out FILE]\n"
+               "usage: anchors_bench paper [--policy shortest|dstar-lite] [--orders-out FILE | --profile-runs N]\n"
                "       anchors_bench grid --agvs N\n");
   return 2;
 }
@@ -172,12 +183,15 @@ int main(int argc, char** argv) try {
   std::string policy = "dstar-lite";
   std::size_t agvs = 0;
   std::string orders_out;
+  std::size_t profile_runs = 0;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string_view flag = argv[i];
     if (flag == "--policy") {
       policy = argv[i + 1];
     } else if (flag == "--orders-out") {
       orders_out = argv[i + 1];
+    } else if (flag == "--profile-runs") {
+      profile_runs = static_cast<std::size_t>(std::strtoull(argv[i + 1], nullptr, 10));
     } else if (flag == "--agvs") {
       agvs = static_cast<std::size_t>(std::strtoull(argv[i + 1], nullptr, 10));
     } else {
@@ -196,6 +210,10 @@ int main(int argc, char** argv) try {
                     .rack_stock = false,
                     .orders_out = orders_out,
                     .count_moves = true};
+    if (profile_runs > 0) {
+      for (std::size_t run = 0; run < profile_runs; ++run) run_untimed(shift);
+      return 0;
+    }
     run_and_print(shift);
     return 0;
   }
