@@ -6,7 +6,11 @@
 
 #include "agvsim/core/policy.hpp"
 #include "agvsim/graph/heading_search.hpp"
+#include "agvsim/policies/shortest_route_search.hpp"
 
+#include <cstddef>
+#include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace agvsim {
@@ -31,7 +35,28 @@ class ShortestPolicy final : public RoutingPolicy {
   };
   const Layout* layout_;
   ShortestPolicyConfig config_;
-  TurnAwarePlanner planner_;
+  // A route with nothing blocked depends only on where the AGV stands, its
+  // heading (the bits: an arrival heading repeats exactly) and the goal, and
+  // a shift drives the same legs again and again (the paper shift asks 3,195
+  // routes, 2,313 different ones), so each is searched once. Kept across
+  // runs; at most kMaxCachedRouteNodes nodes in all, after which new routes
+  // are searched and not kept.
+  struct RouteKey {
+    NodeIndex from = kNoNode;
+    NodeIndex goal = kNoNode;
+    std::uint64_t heading_bits = 0;
+    bool operator==(const RouteKey&) const = default;
+  };
+  struct RouteKeyHash {
+    std::size_t operator()(const RouteKey& k) const;
+  };
+  static constexpr std::size_t kMaxCachedRouteNodes = std::size_t{1} << 22;  // 16 MiB of nodes
+  const std::vector<NodeIndex>& route(NodeIndex from, double heading_rad, NodeIndex goal);
+
+  ShortestRouteSearch search_;  // TurnAwarePlanner's routes, turn penalties tabulated
+  std::unordered_map<RouteKey, std::vector<NodeIndex>, RouteKeyHash> routes_;
+  std::size_t cached_route_nodes_ = 0;
+  std::vector<NodeIndex> uncached_route_;  // the last route searched past the cap
   std::vector<Plan> plans_;
 };
 
