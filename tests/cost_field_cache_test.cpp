@@ -10,10 +10,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 #include <cstddef>
 #include <optional>
 #include <random>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace agvsim {
@@ -85,6 +88,64 @@ TEST(CostFieldCache, ASearchCutShortHasSettledItsNodesAtTheirFinalCostInOrder) {
       last = s->cost;
     }
   }
+}
+
+// The settling order of a heap of (cost, node) pairs with lazy deletion, the
+// open list ReverseCostSearch had before its indexed heap: the indexed heap
+// must settle the same nodes in the same order, ties included.
+std::vector<SettledNode> lazy_heap_order(const Layout& layout, std::span<const NodeIndex> targets,
+                                         const ArcCosts& costs) {
+  std::vector<double> cost(layout.node_count(), kUnreachable);
+  std::vector<bool> settled(layout.node_count(), false);
+  std::vector<std::pair<double, NodeIndex>> heap;
+  const auto relax = [&](NodeIndex n, double c) {
+    if (!(c < cost[n])) return;
+    cost[n] = c;
+    heap.emplace_back(c, n);
+    std::ranges::push_heap(heap, std::greater<>());
+  };
+  for (const NodeIndex t : targets) relax(t, 0.0);
+  std::vector<SettledNode> order;
+  while (!heap.empty()) {
+    std::ranges::pop_heap(heap, std::greater<>());
+    const auto [c, n] = heap.back();
+    heap.pop_back();
+    if (settled[n] || c > cost[n]) continue;
+    settled[n] = true;
+    order.push_back({n, c});
+    for (NodeIndex tail = 0; tail < layout.node_count(); ++tail) {
+      for (const Arc& arc : layout.arcs_from(tail)) {
+        if (arc.to != n || settled[tail]) continue;
+        const ArcSlot slot = arc_slot(layout, tail, arc.aisle);
+        if (c + costs[slot] < kUnreachable) relax(tail, c + costs[slot]);
+      }
+    }
+  }
+  return order;
+}
+
+TEST(CostFieldCache, SettlesInTheOrderOfAHeapOfCostNodePairs) {
+  std::mt19937 rng(11);
+  std::size_t ties = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const Layout layout = random_layout(rng, 7, 6);
+    // Lengths give many equal costs (ties by node), the random costs few.
+    const ArcCosts costs = trial % 2 == 0 ? ArcCosts::distance(layout) : random_costs(layout, rng);
+    const std::vector<NodeIndex> targets = {static_cast<NodeIndex>(trial % layout.node_count()),
+                                            static_cast<NodeIndex>((3 * trial + 5) % layout.node_count())};
+    const std::vector<SettledNode> expected = lazy_heap_order(layout, targets, costs);
+    ReverseCostSearch search(layout);
+    search.start(targets, costs);
+    std::vector<SettledNode> got;
+    while (const std::optional<SettledNode> s = search.next()) got.push_back(*s);
+    ASSERT_EQ(got.size(), expected.size()) << "trial " << trial;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].node, expected[i].node) << "trial " << trial << ", settled #" << i;
+      EXPECT_EQ(got[i].cost, expected[i].cost) << "trial " << trial << ", settled #" << i;
+      ties += i > 0 && got[i].cost == got[i - 1].cost;
+    }
+  }
+  EXPECT_GT(ties, 0U) << "no equal costs: the order among ties went untested";
 }
 
 TEST(CostFieldCache, EvictsTheLeastRecentlyUsedFieldAndNeverHoldsMoreThanItsCap) {

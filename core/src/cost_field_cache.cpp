@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cassert>
-#include <functional>
 
 namespace agvsim {
 
@@ -13,7 +12,8 @@ ReverseCostSearch::ReverseCostSearch(const Layout& layout)
       in_begin_(layout.node_count() + 1, 0),
       cost_(layout.node_count(), kUnreachable),
       reached_stamp_(layout.node_count(), 0),
-      settled_stamp_(layout.node_count(), 0) {
+      settled_stamp_(layout.node_count(), 0),
+      heap_pos_(layout.node_count(), 0) {
   // The slots as ArcCosts numbers them (shortest_path.hpp: arc_slot).
   const auto for_each_arc = [&](auto&& visit) {
     for (AisleIndex a = 0; a < layout.aisle_count(); ++a) {
@@ -47,33 +47,64 @@ void ReverseCostSearch::start(std::span<const NodeIndex> targets, const ArcCosts
 }
 
 void ReverseCostSearch::relax(NodeIndex node, double cost) {
-  if (reached_stamp_[node] == stamp_ && !(cost < cost_[node])) return;
+  if (reached_stamp_[node] == stamp_) {
+    if (!(cost < cost_[node])) return;
+    cost_[node] = cost;  // still open: only settled nodes are never relaxed again
+    heap_[heap_pos_[node]].cost = cost;
+    sift_up(heap_pos_[node]);
+    return;
+  }
   reached_stamp_[node] = stamp_;
   cost_[node] = cost;
-  heap_.emplace_back(cost, node);
-  std::ranges::push_heap(heap_, std::greater<>());
+  heap_.push_back({cost, node});
+  sift_up(heap_.size() - 1);
+}
+
+void ReverseCostSearch::sift_up(std::size_t i) {
+  const Open moving = heap_[i];
+  while (i > 0) {
+    const std::size_t parent = (i - 1) / 2;
+    if (!moving.before(heap_[parent])) break;
+    heap_[i] = heap_[parent];
+    heap_pos_[heap_[i].node] = static_cast<std::uint32_t>(i);
+    i = parent;
+  }
+  heap_[i] = moving;
+  heap_pos_[moving.node] = static_cast<std::uint32_t>(i);
+}
+
+void ReverseCostSearch::sift_down(std::size_t i) {
+  const Open moving = heap_[i];
+  for (;;) {
+    std::size_t child = 2 * i + 1;
+    if (child >= heap_.size()) break;
+    if (child + 1 < heap_.size() && heap_[child + 1].before(heap_[child])) ++child;
+    if (!heap_[child].before(moving)) break;
+    heap_[i] = heap_[child];
+    heap_pos_[heap_[i].node] = static_cast<std::uint32_t>(i);
+    i = child;
+  }
+  heap_[i] = moving;
+  heap_pos_[moving.node] = static_cast<std::uint32_t>(i);
 }
 
 std::optional<SettledNode> ReverseCostSearch::next() {
-  while (!heap_.empty()) {
-    std::ranges::pop_heap(heap_, std::greater<>());
-    const auto [cost, node] = heap_.back();
-    heap_.pop_back();
-    // Lazy deletion: settled already, or a cheaper entry was pushed later.
-    if (settled_stamp_[node] == stamp_ || cost > cost_[node]) continue;
-    settled_stamp_[node] = stamp_;
-    ++settled_;
-    for (std::size_t i = in_begin_[node]; i < in_begin_[node + 1]; ++i) {
-      const NodeIndex tail = in_tail_[i];
-      if (settled_stamp_[tail] == stamp_) continue;
-      // The cost of driving tail -> node, then on to the target: the sum
-      // Boost's reverse search forms, in the same order.
-      const double via = cost + (*costs_)[in_slot_[i]];
-      if (via < kUnreachable) relax(tail, via);
-    }
-    return SettledNode{node, cost};
+  if (heap_.empty()) return std::nullopt;
+  const auto [cost, node] = heap_.front();
+  heap_.front() = heap_.back();
+  heap_.pop_back();
+  if (!heap_.empty()) sift_down(0);
+  settled_stamp_[node] = stamp_;
+  ++settled_;
+  for (std::size_t i = in_begin_[node]; i < in_begin_[node + 1]; ++i) {
+    const NodeIndex tail = in_tail_[i];
+    if (settled_stamp_[tail] == stamp_) continue;
+    // The cost of driving tail -> node, then on to the target: the sum
+    // Boost's reverse search forms, in the same order.
+    const double via = cost + (*costs_)[in_slot_[i]];
+    if (via < kUnreachable) relax(tail, via);
   }
-  return std::nullopt;
+  return SettledNode{node, cost};
 }
 
 void ReverseCostSearch::finish_into(std::vector<double>& field) {

@@ -61,8 +61,20 @@ class ReverseCostSearch {
   std::size_t settled_count() const { return settled_; }
 
  private:
-  using Entry = std::pair<double, NodeIndex>;  // cost, node: a min-heap on cost
   void relax(NodeIndex node, double cost);
+  // The open list: a binary min-heap of nodes on (cost, node), each node in
+  // it once, its place in heap_pos_, lowered in place when a cheaper way is
+  // found. Settles in the order a heap of (cost, node) pairs with lazy
+  // deletion did (the cheapest, the lower node among equal costs), without
+  // the stale entries that heap kept and popped.
+  struct Open {
+    double cost;
+    NodeIndex node;
+    // The cheapest first, the lower node among equal costs.
+    bool before(const Open& o) const { return cost < o.cost || (cost == o.cost && node < o.node); }
+  };
+  void sift_up(std::size_t i);
+  void sift_down(std::size_t i);
 
   const Layout* layout_;
   const ArcCosts* costs_ = nullptr;
@@ -74,7 +86,8 @@ class ReverseCostSearch {
   std::vector<double> cost_;
   std::vector<std::uint32_t> reached_stamp_;
   std::vector<std::uint32_t> settled_stamp_;
-  std::vector<Entry> heap_;
+  std::vector<Open> heap_;                // costs inline: no lookup per comparison
+  std::vector<std::uint32_t> heap_pos_;  // by node, valid while it is in heap_
   std::uint32_t stamp_ = 0;
   std::size_t settled_ = 0;
 };
