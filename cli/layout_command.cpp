@@ -20,6 +20,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <filesystem>
 #include <map>
@@ -265,17 +266,26 @@ int generate(const GenerateArguments& arguments) {
   const auto layout = make_grid_warehouse(config);
   std::filesystem::create_directories(arguments.output_folder);
   write_layout_folder(layout, arguments.output_folder);
+  // Counted in the layout: the door bands' doors are not in door_count.
+  const auto doors = std::count_if(layout.nodes().begin(), layout.nodes().end(),
+                                   [](const Node& n) { return n.kind == NodeKind::door; });
   fmt::print("grid warehouse for {} AGVs: {} x {} rack blocks, {} parks, {} doors, {} chargers, "
              "{} repair bays\n",
-             arguments.agvs, config.block_rows, config.block_columns, config.park_count,
-             config.door_count + config.north_door_count, config.charger_count, config.repair_count);
+             arguments.agvs, config.block_rows, config.block_columns, config.park_count, doors,
+             config.charger_count, config.repair_count);
   if (style == GridStyle::drive_through) {
     const auto capacity = grid_warehouse_capacity(config, sizing);
-    fmt::print("sized for {} AGVs, about {:.0f} orders/h ({:.0f} per AGV; doors {} south + {} north, "
+    const int band_doors = capacity.doors - config.door_count - config.north_door_count;
+    const std::string in_bands =
+        band_doors > 0 && config.band_door_count > 0
+            ? fmt::format(" + {} in {} door band{}", band_doors, band_doors / config.band_door_count,
+                          band_doors / config.band_door_count == 1 ? "" : "s")
+            : std::string();
+    fmt::print("sized for {} AGVs, about {:.0f} orders/h ({:.0f} per AGV; doors {} south + {} north{}, "
                "{:.0f} orders/h at {:g} visits/h each; {} narrow aisles, {:.0f} orders/h at {:g} rack "
                "visits/h each)\n",
                arguments.agvs, static_cast<double>(arguments.agvs) * sizing.orders_per_agv_hour,
-               sizing.orders_per_agv_hour, config.door_count, config.north_door_count,
+               sizing.orders_per_agv_hour, config.door_count, config.north_door_count, in_bands,
                capacity.door_orders_per_hour, sizing.door_visits_per_hour, capacity.narrow_aisles,
                capacity.rack_orders_per_hour, sizing.aisle_visits_per_hour);
   }

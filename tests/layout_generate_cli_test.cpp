@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <regex>
 #include <string>
 
 namespace agvsim::testing {
@@ -41,6 +42,23 @@ TEST_F(LayoutGenerateCli, PrintsTheRateItIsSizedForAndKeepsTheCompactStyle) {
   EXPECT_EQ(compact.out.find("sized for"), std::string::npos) << compact.out;
   EXPECT_NE(compact.out.find("20 doors"), std::string::npos) << compact.out;  // as before issue 19
   EXPECT_EQ(agvsim("layout generate --agvs 10 --style tidal -o " + quoted(path("none"))).exit_code, 2);
+}
+
+// From 300 AGVs on, doors also line door bands inside the rack area: the
+// summary counts them, and its doors are the layout's door nodes.
+TEST_F(LayoutGenerateCli, CountsTheDoorsOfTheDoorBandsInItsSummary) {
+  const std::string folder = path("banded");
+  const auto run = agvsim("layout generate --agvs 300 -o " + quoted(folder));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  std::smatch total, split;
+  ASSERT_TRUE(std::regex_search(run.out, total, std::regex("parks, ([0-9]+) doors,"))) << run.out;
+  ASSERT_TRUE(std::regex_search(run.out, split,
+                                std::regex("doors ([0-9]+) south \\+ ([0-9]+) north \\+ ([0-9]+) in ([0-9]+) door band")))
+      << run.out;
+  const int doors = std::stoi(total[1]);
+  EXPECT_EQ(std::stoi(split[1]) + std::stoi(split[2]) + std::stoi(split[3]), doors);
+  EXPECT_GE(std::stoi(split[4]), 1);
+  EXPECT_EQ(load_layout(folder).nodes_of_kind(NodeKind::door).size(), static_cast<std::size_t>(doors));
 }
 
 TEST_F(LayoutGenerateCli, RefusesAnEmptyFleetOrAMissingOutput) {
