@@ -7,12 +7,25 @@
 // The layout's D* Lite tables are built once and shared by all AGVs; each AGV
 // keeps one search for the whole run and reset()s it for a new goal, so a new
 // leg costs what it searches rather than O(nodes + aisles).
+//
+// A fresh leg's search depends only on its start and goal (reset() makes it
+// the search a new DStarLite would be), and until a refusal raises a cost
+// the AGV only follows its next hops: the route path() walks. So the route
+// of each (start, goal) is kept, and an AGV starting a leg already driven
+// follows the kept route without searching; only when something else
+// happens (a refusal, a node off the route) is its search brought to where
+// the AGV is (reset, search, move_start along the route) and used as before.
+// The paper shift drives 2,931 legs, 2,056 of them different; 554 are then
+// driven without a search.
 #pragma once
 
 #include "agvsim/core/policy.hpp"
 #include "agvsim/graph/dstar_lite.hpp"
 
+#include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -43,12 +56,29 @@ class DStarLitePolicy final : public RoutingPolicy {
 
  private:
   struct AgvSearch {
-    std::optional<DStarLite> search;  // empty until the AGV's first leg
+    std::optional<DStarLite> search;  // empty until the AGV's first searched leg
+    NodeIndex leg_start = kNoNode;
+    NodeIndex leg_goal = kNoNode;
     NodeIndex last_node = kNoNode;
     std::vector<std::pair<NodeIndex, NodeIndex>> raised;  // arcs with a blocked penalty
     std::size_t detours = 0;  // refusals that raised a cost on this leg
+    // Following a kept route (search then holds an older leg's state): the
+    // AGV stands at (*route)[at], which is last_node. Null: search is the leg's.
+    const std::vector<NodeIndex>* route = nullptr;
+    std::size_t at = 0;
   };
   void restore_costs(AgvSearch& s);
+  void start_leg(AgvSearch& s, NodeIndex start, NodeIndex goal);
+  // The search a kept route stands for, at the AGV's place on it.
+  void materialise(AgvSearch& s);
+  static Decision follow(const AgvSearch& s);
+
+  // Routes of fresh legs by (start << 32 | goal), kept for the policy's
+  // life (the graph does not change); at most kMaxKeptRouteNodes nodes in
+  // all, after which new routes are searched and not kept.
+  static constexpr std::size_t kMaxKeptRouteNodes = std::size_t{1} << 22;  // 16 MiB of nodes
+  std::unordered_map<std::uint64_t, std::vector<NodeIndex>> kept_routes_;
+  std::size_t kept_route_nodes_ = 0;
 
   const Layout* layout_;
   DStarLitePolicyConfig config_;
