@@ -8,6 +8,7 @@
 #include "agvsim/io/task_io.hpp"
 #include "agvsim/policies/registry.hpp"
 #include "support/scenario_builder.hpp"
+#include "support/shipped_scenarios.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,15 +22,17 @@ namespace agvsim {
 namespace {
 
 using testing::ScenarioBuilder;
+using testing::fleet_setting;
+using testing::shipped_scenarios;
 
-// A door at the end of a spur, two arms of equal length to two parks, a
-// rack on each arm: both AGVs reach the door at the same instant.
-ScenarioBuilder two_arms_one_door() {
+// A door at the end of a spur, two arms to two parks, a rack on each arm;
+// with the second park at x = 6 m both AGVs reach the door at one instant.
+ScenarioBuilder two_arms_one_door(double second_park_x_m = 6.0) {
   ScenarioBuilder s;
   s.node("D", 0.0, 0.0, NodeKind::door).node("W", 0.0, 3.0);
   s.node("A", -3.0, 3.0).node("B", 3.0, 3.0);
   s.node("RA", -3.0, 6.0, NodeKind::rack).node("RB", 3.0, 6.0, NodeKind::rack);
-  s.park("P1", -6.0, 3.0).park("P2", 6.0, 3.0);
+  s.park("P1", -6.0, 3.0).park("P2", second_park_x_m, 3.0);
   s.edge("D", "W").edge("W", "A").edge("W", "B").edge("A", "RA").edge("B", "RB").edge("P1", "A").edge("P2", "B");
   s.task("D", "RA").task("D", "RB");
   return s;
@@ -61,13 +64,7 @@ TEST(CapacityLowerBound, AddsNothingWhenTheAgvsShareNoServiceNode) {
 TEST(CapacityLowerBound, ArrivalsMoreThanOneServiceApartAddNothing) {
   // The second arm is 11 m longer: its AGV reaches the door 11 s after the
   // first, when the first one's 10 s of loading are over.
-  ScenarioBuilder s;
-  s.node("D", 0.0, 0.0, NodeKind::door).node("W", 0.0, 3.0);
-  s.node("A", -3.0, 3.0).node("B", 3.0, 3.0);
-  s.node("RA", -3.0, 6.0, NodeKind::rack).node("RB", 3.0, 6.0, NodeKind::rack);
-  s.park("P1", -6.0, 3.0).park("P2", 17.0, 3.0);
-  s.edge("D", "W").edge("W", "A").edge("W", "B").edge("A", "RA").edge("B", "RB").edge("P1", "A").edge("P2", "B");
-  s.task("D", "RA").task("D", "RB");
+  const ScenarioBuilder s = two_arms_one_door(17.0);
   const MotionConfig motion;
   const EnergyModel energy;
   const double tight_j = turn_aware_energy_lower_bound_j(s.layout, s.tasks, homes_of(s), motion, energy);
@@ -83,26 +80,6 @@ TEST(CapacityLowerBound, IsTheTightBoundWithAcceleration) {
   const EnergyModel energy(physical);
   EXPECT_DOUBLE_EQ(capacity_energy_lower_bound_j(s.layout, s.tasks, homes_of(s), motion, energy),
                    turn_aware_energy_lower_bound_j(s.layout, s.tasks, homes_of(s), motion, energy));
-}
-
-std::vector<std::filesystem::path> shipped_scenarios() {
-  const std::filesystem::path root = std::filesystem::path(AGVSIM_SOURCE_DIR) / "data";
-  std::vector<std::filesystem::path> folders{root / "paper"};
-  for (const auto& entry : std::filesystem::directory_iterator(root / "scenarios")) {
-    if (std::filesystem::exists(entry.path() / "tasks.csv")) folders.push_back(entry.path());
-  }
-  std::sort(folders.begin(), folders.end());
-  return folders;
-}
-
-// The fleet size a scenario's settings.csv gives (0: one AGV per task).
-std::size_t fleet_setting(const std::filesystem::path& folder) {
-  std::ifstream settings(folder / "settings.csv");
-  std::string line;
-  while (std::getline(settings, line)) {
-    if (line.rfind("agvs,", 0) == 0) return std::stoul(line.substr(5));
-  }
-  return 0;
 }
 
 TEST(CapacityLowerBound, IsAtLeastTheTightBoundAndAtMostEveryCompletedRunOfTheScenarioSuite) {

@@ -8,6 +8,7 @@
 #include "agvsim/io/task_io.hpp"
 #include "agvsim/policies/registry.hpp"
 #include "support/scenario_builder.hpp"
+#include "support/shipped_scenarios.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,6 +24,8 @@ namespace agvsim {
 namespace {
 
 using testing::ScenarioBuilder;
+using testing::fleet_setting;
+using testing::shipped_scenarios;
 
 // Every walk of at most kMaxArcs arcs from the park spot (facing out)
 // through load, unload and back, each arc driven as the engine's
@@ -151,27 +154,6 @@ TEST(TurnAwareLowerBound, EqualsTheEnergyOfAnUndisturbedRunAndExceedsThePresentB
   EXPECT_GT(turned_rad, 0.0);
   EXPECT_NEAR(*out.result.energy_lower_bound_tight_j - out.result.energy_lower_bound_j,
               EnergyModel().turn_j(turned_rad, config.motion.max_turn_rate_radps, 0.0), 1e-6);
-}
-
-std::vector<std::filesystem::path> shipped_scenarios() {
-  const std::filesystem::path root = std::filesystem::path(AGVSIM_SOURCE_DIR) / "data";
-  std::vector<std::filesystem::path> folders{root / "paper"};
-  for (const auto& entry : std::filesystem::directory_iterator(root / "scenarios")) {
-    if (std::filesystem::exists(entry.path() / "tasks.csv")) folders.push_back(entry.path());
-  }
-  std::sort(folders.begin(), folders.end());
-  return folders;
-}
-
-// The fleet size a scenario's settings.csv gives (0: one AGV per task). Its
-// battery settings are left out: charging only adds energy.
-std::size_t fleet_setting(const std::filesystem::path& folder) {
-  std::ifstream settings(folder / "settings.csv");
-  std::string line;
-  while (std::getline(settings, line)) {
-    if (line.rfind("agvs,", 0) == 0) return std::stoul(line.substr(5));
-  }
-  return 0;
 }
 
 TEST(TurnAwareLowerBound, IsAtLeastThePresentBoundAndAtMostTheEnergyOfEveryCompletedRunOfTheScenarioSuite) {
