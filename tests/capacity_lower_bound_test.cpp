@@ -3,6 +3,7 @@
 // reach one door at the same moment cost exactly one service of standing
 // more; it is never below the tight bound and never above a completed run.
 #include "agvsim/core/capacity_lower_bound.hpp"
+#include "agvsim/core/lower_bound.hpp"
 #include "agvsim/core/turn_aware_lower_bound.hpp"
 #include "agvsim/io/layout_io.hpp"
 #include "agvsim/io/task_io.hpp"
@@ -111,6 +112,47 @@ TEST(CapacityLowerBound, IsAtLeastTheTightBoundAndAtMostEveryCompletedRunOfTheSc
   }
   EXPECT_GE(completed, shipped_scenarios().size() * 4);  // most runs finish
   EXPECT_GT(above_tight, 0u);  // the paper's doors, at least
+}
+
+// An AGV that stays where its last task ends (or parks at the nearest free
+// spot) never drives home: the fixed-task bounds then end each chain at the
+// last unload, so they stay below such runs, and below the paper's rule.
+TEST(CapacityLowerBound, EveryFixedTaskBoundLeavesOutTheDriveHomeWhenIdleAgvsDoNotGoHome) {
+  std::size_t completed = 0;
+  for (const std::filesystem::path& folder : shipped_scenarios()) {
+    const Layout layout = load_layout(folder.string());
+    const std::vector<Task> tasks = load_tasks((folder / "tasks.csv").string(), layout);
+    for (const IdleRule idle : {IdleRule::stay, IdleRule::nearest_park}) {
+      for (const char* policy_name : {"shortest", "reserve"}) {
+        SimulationConfig config;
+        config.idle = idle;
+        config.agv_count = fleet_setting(folder);
+        auto policy = make_policy(policy_name, layout, 1);
+        Simulation sim(layout, tasks, config, *policy);
+        const RunResult r = sim.run();
+        const std::string what = folder.filename().string() + " / " + policy_name + " / " + std::string(to_string(idle));
+        if (r.status != RunStatus::completed) continue;
+        ++completed;
+        ASSERT_TRUE(r.energy_lower_bound_tight_j && r.energy_lower_bound_capacity_j) << what;
+        EXPECT_LE(r.energy_lower_bound_j, r.total_energy_j * (1 + 1e-12)) << what;
+        EXPECT_LE(*r.energy_lower_bound_tight_j, r.total_energy_j * (1 + 1e-12)) << what;
+        EXPECT_LE(*r.energy_lower_bound_capacity_j, r.total_energy_j * (1 + 1e-12)) << what;
+      }
+    }
+  }
+  EXPECT_GE(completed, shipped_scenarios().size() * 2);
+  const std::string paper = std::string(AGVSIM_SOURCE_DIR) + "/data/paper";
+  const Layout layout = load_layout(paper);
+  const std::vector<Task> tasks = load_tasks(paper + "/tasks.csv", layout);
+  std::vector<NodeIndex> homes;
+  for (NodeIndex n : layout.nodes_of_kind(NodeKind::park)) homes.push_back(n);
+  homes.resize(tasks.size());
+  const MotionConfig motion;
+  const EnergyModel energy;
+  EXPECT_LT(energy_lower_bound_j(layout, tasks, homes, motion, energy, ChainEnd::last_unload),
+            energy_lower_bound_j(layout, tasks, homes, motion, energy));
+  EXPECT_LT(turn_aware_energy_lower_bound_j(layout, tasks, homes, motion, energy, ChainEnd::last_unload),
+            turn_aware_energy_lower_bound_j(layout, tasks, homes, motion, energy));
 }
 
 }  // namespace

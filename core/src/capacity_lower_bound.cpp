@@ -39,9 +39,10 @@ struct Stage {
   std::optional<double> release_s;
 };
 
-// The chain the tight bound assumes: tasks in release order, then home.
+// The chain the tight bound assumes: tasks in release order, then home
+// (with ChainEnd::home). Its first 2 x tasks stages are the services.
 std::vector<Stage> chain_of(const std::vector<Task>& tasks, std::vector<std::size_t> list, NodeIndex home,
-                            const MotionConfig& motion, const EnergyModel& energy) {
+                            const MotionConfig& motion, const EnergyModel& energy, ChainEnd end) {
   std::stable_sort(list.begin(), list.end(),
                    [&](std::size_t a, std::size_t b) { return tasks[a].release_s < tasks[b].release_s; });
   std::vector<Stage> stages;
@@ -51,7 +52,7 @@ std::vector<Stage> chain_of(const std::vector<Task>& tasks, std::vector<std::siz
     stages.push_back({task.unload_nodes, task.payload_kg.value_or(energy.config().default_payload_kg),
                       motion.unload_duration_s, std::nullopt});
   }
-  stages.push_back({{home}, 0.0, 0.0, std::nullopt});
+  if (end == ChainEnd::home) stages.push_back({{home}, 0.0, 0.0, std::nullopt});
   return stages;
 }
 
@@ -124,9 +125,9 @@ bool moving_never_draws_less_than_standing(const MotionConfig& motion, const Ene
 double capacity_energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
                                      const std::vector<NodeIndex>& homes, const MotionConfig& motion,
                                      const EnergyModel& energy, const CapacityBoundConfig& config,
-                                     std::optional<double> known_tight_j) {
+                                     std::optional<double> known_tight_j, ChainEnd end) {
   const double tight_j =
-      known_tight_j ? *known_tight_j : turn_aware_energy_lower_bound_j(layout, tasks, homes, motion, energy);
+      known_tight_j ? *known_tight_j : turn_aware_energy_lower_bound_j(layout, tasks, homes, motion, energy, end);
   if (homes.empty() || !moving_never_draws_less_than_standing(motion, energy)) return tight_j;
   std::vector<std::vector<std::size_t>> by_agv(homes.size());
   for (std::size_t t = 0; t < tasks.size(); ++t) {
@@ -136,14 +137,14 @@ double capacity_energy_lower_bound_j(const Layout& layout, const std::vector<Tas
   std::map<std::vector<NodeIndex>, std::set<std::size_t>> agvs_serving;  // by node set
   for (std::size_t agv = 0; agv < homes.size(); ++agv) {
     if (by_agv[agv].empty()) continue;
-    chains[agv] = chain_of(tasks, by_agv[agv], homes[agv], motion, energy);
-    for (std::size_t k = 0; k + 1 < chains[agv].size(); ++k) agvs_serving[sorted(chains[agv][k].nodes)].insert(agv);
+    chains[agv] = chain_of(tasks, by_agv[agv], homes[agv], motion, energy, end);
+    for (std::size_t k = 0; k < 2 * by_agv[agv].size(); ++k) agvs_serving[sorted(chains[agv][k].nodes)].insert(agv);
   }
   // Each AGV's first service at a set another AGV serves too; the AGVs
   // whose first such set is the same form a group.
   std::map<std::vector<NodeIndex>, std::vector<std::pair<std::size_t, std::size_t>>> groups;  // (agv, stage)
   for (std::size_t agv = 0; agv < homes.size(); ++agv) {
-    for (std::size_t k = 0; k + 1 < chains[agv].size(); ++k) {
+    for (std::size_t k = 0; k < 2 * by_agv[agv].size(); ++k) {
       auto key = sorted(chains[agv][k].nodes);
       if (agvs_serving[key].size() < 2) continue;
       groups[std::move(key)].emplace_back(agv, k);

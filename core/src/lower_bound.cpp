@@ -67,7 +67,7 @@ std::vector<NodeIndex> sorted_set(std::vector<NodeIndex> nodes) {
 
 double energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
                             const std::vector<NodeIndex>& homes, const MotionConfig& motion,
-                            const EnergyModel& energy) {
+                            const EnergyModel& energy, ChainEnd end) {
   if (homes.empty()) return 0.0;
   LegCosts legs(layout, motion, energy);
   std::vector<std::vector<std::size_t>> by_agv(homes.size());
@@ -104,7 +104,9 @@ double energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks
       at = std::move(next);
     }
     double best = std::numeric_limits<double>::infinity();
-    for (const auto& [from, so_far] : at) best = std::min(best, so_far + legs.cost(from, homes[agv], 0.0));
+    for (const auto& [from, so_far] : at) {
+      best = std::min(best, so_far + (end == ChainEnd::home ? legs.cost(from, homes[agv], 0.0) : 0.0));
+    }
     if (!std::isfinite(best)) refuse_no_way_home(layout, agv, homes[agv]);
     total_j += best;
   }

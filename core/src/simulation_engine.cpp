@@ -266,16 +266,18 @@ RunResult SimulationEngine::run() {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   // Outside wall_s, as when the constructor computed them.
   const bool fixed = dispatcher_->uses_fixed_agv();
+  // Only the paper's rule sends an AGV back to its own spot after its tasks.
+  const ChainEnd end = config_.idle == IdleRule::home ? ChainEnd::home : ChainEnd::last_unload;
   result_.energy_lower_bound_j =
-      fixed ? energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_)
+      fixed ? energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_, end)
             : order_energy_lower_bound_j(*layout_, tasks_, config_.motion, energy_);
   if (config_.tight_lower_bound) {
     result_.energy_lower_bound_tight_j =
-        fixed ? turn_aware_energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_)
+        fixed ? turn_aware_energy_lower_bound_j(*layout_, tasks_, homes_, config_.motion, energy_, end)
               : turn_aware_order_energy_lower_bound_j(*layout_, tasks_, config_.motion, energy_);
     if (fixed) {
       result_.energy_lower_bound_capacity_j = capacity_energy_lower_bound_j(
-          *layout_, tasks_, homes_, config_.motion, energy_, {}, result_.energy_lower_bound_tight_j);
+          *layout_, tasks_, homes_, config_.motion, energy_, {}, result_.energy_lower_bound_tight_j, end);
     }
   }
   policy_->end_run(*this);

@@ -26,7 +26,7 @@ double start_heading_rad(const Layout& layout, NodeIndex home) {
 
 double turn_aware_energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
                                        const std::vector<NodeIndex>& homes, const MotionConfig& motion,
-                                       const EnergyModel& energy) {
+                                       const EnergyModel& energy, ChainEnd end) {
   if (homes.empty()) return 0.0;
   PoseSearch search(layout, motion, energy);
   std::vector<std::vector<std::size_t>> by_agv(homes.size());
@@ -51,7 +51,7 @@ double turn_aware_energy_lower_bound_j(const Layout& layout, const std::vector<T
       add_to_each(at, unload_j);
       if (at.empty()) refuse_unserved_task(layout, task, agv, homes[agv]);
     }
-    const double best = cheapest(search.arrivals(at, {homes[agv]}, 0.0));
+    const double best = cheapest(end == ChainEnd::home ? search.arrivals(at, {homes[agv]}, 0.0) : at);
     if (!std::isfinite(best)) refuse_no_way_home(layout, agv, homes[agv]);
     total_j += best;
   }

@@ -33,6 +33,7 @@
 #pragma once
 
 #include "agvsim/core/energy_model.hpp"
+#include "agvsim/core/lower_bound.hpp"
 #include "agvsim/core/motion.hpp"
 #include "agvsim/core/task.hpp"
 #include "agvsim/graph/layout.hpp"
@@ -54,6 +55,6 @@ struct CapacityBoundConfig {
 double capacity_energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
                                      const std::vector<NodeIndex>& homes, const MotionConfig& motion,
                                      const EnergyModel& energy, const CapacityBoundConfig& config = {},
-                                     std::optional<double> tight_j = std::nullopt);
+                                     std::optional<double> tight_j = std::nullopt, ChainEnd end = ChainEnd::home);
 
 }  // namespace agvsim

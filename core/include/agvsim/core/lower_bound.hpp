@@ -23,12 +23,17 @@
 
 namespace agvsim {
 
+// Where an AGV's chain of fixed tasks ends: back at its park spot (the
+// paper; SimulationConfig::idle = home), or at its last unload (any other
+// idle rule: whatever it drives afterwards is >= 0 and left out).
+enum class ChainEnd : std::uint8_t { home, last_unload };
+
 // homes[i] is AGV i's park spot; tasks without a fixed AGV go to AGV index % fleet.
 // Throws std::invalid_argument naming the task (or AGV) when no route exists:
 // such a scenario can never complete.
 double energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
                             const std::vector<NodeIndex>& homes, const MotionConfig& motion,
-                            const EnergyModel& energy);
+                            const EnergyModel& energy, ChainEnd end = ChainEnd::home);
 // With dynamic dispatch nobody knows in advance which AGV drives which empty
 // leg, so the bound counts only what every order costs whoever serves it:
 // its cheapest loaded leg and its loading and unloading. Throws like the above.

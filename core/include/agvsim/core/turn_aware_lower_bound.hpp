@@ -35,6 +35,7 @@
 #pragma once
 
 #include "agvsim/core/energy_model.hpp"
+#include "agvsim/core/lower_bound.hpp"
 #include "agvsim/core/motion.hpp"
 #include "agvsim/core/task.hpp"
 #include "agvsim/graph/layout.hpp"
@@ -52,7 +53,7 @@ double start_heading_rad(const Layout& layout, NodeIndex home);
 // Throws std::invalid_argument naming the task (or AGV) when no route exists.
 double turn_aware_energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
                                        const std::vector<NodeIndex>& homes, const MotionConfig& motion,
-                                       const EnergyModel& energy);
+                                       const EnergyModel& energy, ChainEnd end = ChainEnd::home);
 // Dynamic dispatch: every order's loaded leg with its turns, from a free
 // heading, plus loading and unloading. Throws like the above.
 double turn_aware_order_energy_lower_bound_j(const Layout& layout, const std::vector<Task>& tasks,
