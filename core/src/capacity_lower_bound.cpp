@@ -15,6 +15,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <utility>
 #include <vector>
 
 namespace agvsim {
@@ -82,23 +83,13 @@ class ChainSearch {
     return poses;
   }
 
-  // The earliest arrival at `node` for stage k's service, after stages [0, k).
-  double earliest_arrival_s(const std::vector<Pose>& start, const std::vector<Stage>& stages, std::size_t k,
-                            NodeIndex node) {
+  // Every pose stage k's service at `node` can start from (each heading it
+  // can arrive with), at the time it arrives there after stages [0, k).
+  std::vector<Pose> arrivals_at(const std::vector<Pose>& start, const std::vector<Stage>& stages, std::size_t k,
+                                NodeIndex node) {
     std::vector<Pose> poses = run(start, stages, 0, k, kTime, true);
     if (stages[k].release_s) hold_until(poses, *stages[k].release_s);
-    return cheapest(search_->arrivals(poses, {node}, stages[k].payload_kg, kTime));
-  }
-
-  // Every pose stage k's service at `node` can start from (each heading it
-  // can arrive with), at cost 0 plus the service's seconds: where the rest
-  // of the chain starts.
-  std::vector<Pose> poses_at(const std::vector<Pose>& start, const std::vector<Stage>& stages, std::size_t k,
-                             NodeIndex node) {
-    std::vector<Pose> poses = run(start, stages, 0, k, kTime, true);
-    poses = search_->arrivals(poses, {node}, stages[k].payload_kg, kTime);
-    for (Pose& p : poses) p.cost_j = 0.0;
-    return poses;
+    return search_->arrivals(poses, {node}, stages[k].payload_kg, kTime);
   }
 
   static constexpr Weights kTime{0.0, 1.0};
@@ -172,8 +163,10 @@ double capacity_energy_lower_bound_j(const Layout& layout, const std::vector<Tas
       tight_terms_j += cheapest(chain.run(start, stages, 0, stages.size(), Weights{}, false));
       for (const NodeIndex d : nodes) {
         walk_j[m].push_back(cheapest(chain.run(start, stages, 0, stages.size(), beyond_standing, false, k, d)));
-        arrive_s[m].push_back(chain.earliest_arrival_s(start, stages, k, d));
-        rest_s[m].push_back(cheapest(chain.run(chain.poses_at(start, stages, k, d), stages, k + 1, stages.size(),
+        std::vector<Pose> at_d = chain.arrivals_at(start, stages, k, d);
+        arrive_s[m].push_back(cheapest(at_d));
+        for (Pose& p : at_d) p.cost_j = 0.0;  // the rest of the chain, timed from the service's start
+        rest_s[m].push_back(cheapest(chain.run(std::move(at_d), stages, k + 1, stages.size(),
                                                ChainSearch::kTime, false)));
       }
     }
